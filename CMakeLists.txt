@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SPACEDYN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPACEDYN_BUILD_BENCH "Build the Google Benchmark suite (bench/)" ON)
 set(SPACEDYN_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 # Warnings are errors in every target of this project.
@@ -29,4 +30,9 @@ if(SPACEDYN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SPACEDYN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
 endif()

@@ -17,7 +17,11 @@ packages=(
   libbenchmark-dev    # benchmarks (bench/)
   liburdfdom-dev      # URDF loading (io/)
   libtinyxml2-dev
-  clang               # second compiler
+  liborocos-kdl-dev   # oracles for tests and benchmarks: Orocos KDL with its URDF parser,
+  libkdl-parser-dev
+  libmujoco-dev       # and MuJoCo
+  clang               # second compiler, libFuzzer
+  libclang-rt-14-dev  # clang's sanitizer and fuzzer runtimes
   clang-format        # formatting check
   gnuplot-nox         # plots of the paper reproduction
 )
