@@ -12,6 +12,8 @@ endif()
 option(SPACEDYN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPACEDYN_BUILD_BENCH "Build the Google Benchmark suite (bench/)" ON)
 set(SPACEDYN_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+option(BUILD_SHARED_LIBS "Build libspacedyn as a shared library (default: static)" OFF)
+option(SPACEDYN_INSTALL "Generate the install rules (cmake --install)" ${PROJECT_IS_TOP_LEVEL})
 
 # Warnings are errors in every target of this project.
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
@@ -25,6 +27,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(libspacedyn)
 add_subdirectory(apps)
+if(SPACEDYN_INSTALL)
+  include(cmake/SpacedynInstall.cmake)
+endif()
 
 if(SPACEDYN_BUILD_TESTS)
   enable_testing()

@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "eval.hpp"
+#include "spacedyn/version.hpp"
 #include "teleop_commands.hpp"
 
 namespace spacedyn::cli {
@@ -20,6 +21,8 @@ std::string eval_usage() {
 
 std::string usage() {
   return "usage: spacedyn COMMAND [options]      (spacedyn COMMAND --help for details)\n"
+         "       spacedyn --help | -h               this text\n"
+         "       spacedyn --version | -V            prints \"spacedyn X.Y.Z\"\n"
          "\n"
          "commands:\n"
          "  eval       SpaceDyn quantities of the cases of a reference-format JSON file\n"
@@ -39,6 +42,10 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "--help" || command == "-h" || command == "help") {
     out << usage();
+    return 0;
+  }
+  if (command == "--version" || command == "-V") {
+    out << "spacedyn " << SPACEDYN_VERSION_STRING << "\n";
     return 0;
   }
   if (command == "eval") return run_eval(rest, out, err);

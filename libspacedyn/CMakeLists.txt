@@ -18,7 +18,11 @@ add_library(spacedyn
   src/io/model_json.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
+# spacedyn/version.hpp (SPACEDYN_VERSION_STRING, ...) is generated from the project version.
+set(SPACEDYN_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/include/spacedyn/version.hpp CACHE INTERNAL "")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${SPACEDYN_VERSION_HEADER} @ONLY)
 target_include_directories(spacedyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

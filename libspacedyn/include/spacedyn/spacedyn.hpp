@@ -1,5 +1,6 @@
 #pragma once
 // Everything the library offers, in pipeline order.
+#include "spacedyn/version.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/rotation.hpp"
 #include "spacedyn/model.hpp"

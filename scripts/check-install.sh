@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Uses an installed spacedyn the way a user does, from a temporary prefix:
+#   1. cmake --install BUILD_DIR --prefix TMP;
+#   2. configures and builds the consumer project docs/examples/ (find_package(spacedyn),
+#      target spacedyn::spacedyn) against it, runs it on the built-in rrc7 and on the
+#      installed model file, and checks that it reports its checks passed;
+#   3. compiles the README's quick-start snippet with the installed pkg-config file and runs it;
+#   4. runs the installed tool (spacedyn --version).
+# usage: scripts/check-install.sh [BUILD_DIR]   (default: build; it must be built already)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prefix=$work/install
+# Runs a command with its output in a log, shown only if it fails.
+quiet() {
+  "$@" >"$work/step.log" 2>&1 || { cat "$work/step.log" >&2; echo "check-install.sh: failed: $*" >&2; return 1; }
+}
+
+echo "== cmake --install $build --prefix $prefix"
+quiet cmake --install "$build" --prefix "$prefix"
+
+echo "== docs/examples against the installed package"
+quiet cmake -S docs/examples -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$prefix"
+quiet cmake --build "$work/consumer"
+for model in "" "$prefix/share/spacedyn/models/rrc7.json"; do
+  "$work/consumer/consumer" $model | tee "$work/consumer.out"
+  grep -qx 'consumer: all checks passed' "$work/consumer.out"
+done
+
+echo "== README quick start with pkg-config"
+bash scripts/extract-quickstart.sh README.md >"$work/quickstart.cpp"
+pc=$(find "$prefix" -name spacedyn.pc)
+[ -n "$pc" ] || { echo "check-install.sh: no spacedyn.pc installed" >&2; exit 1; }
+# shellcheck disable=SC2046  # the flags are words
+c++ -std=c++17 -O2 -Wall -Wextra -Wpedantic -Werror "$work/quickstart.cpp" -o "$work/quickstart" \
+  $(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --cflags --libs spacedyn)
+"$work/quickstart" >"$work/quickstart.out"
+[ -s "$work/quickstart.out" ] || { echo "check-install.sh: the quick start printed nothing" >&2; exit 1; }
+if grep -qiE 'nan|inf' "$work/quickstart.out"; then
+  echo "check-install.sh: the quick start printed a non-finite number" >&2
+  exit 1
+fi
+echo "quick start: $(wc -l <"$work/quickstart.out") lines of output"
+
+echo "== installed tool"
+"$prefix/bin/spacedyn" --version
+echo "check-install.sh: ok"

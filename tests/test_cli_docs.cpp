@@ -1,0 +1,161 @@
+// docs/cli.md against the tool itself: `spacedyn --help` and, for every command it lists,
+// `spacedyn COMMAND --help` must appear verbatim as a fenced block of docs/cli.md under the
+// heading "### `spacedyn COMMAND --help`", and no heading may name a command that is gone.
+// scripts/update-cli-doc.sh regenerates those blocks from the built binary.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "spacedyn/version.hpp"
+
+namespace {
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+// `spacedyn args...` in process (the code path of the binary's main).
+Outcome run_cli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  Outcome r;
+  r.status = spacedyn::cli::run(args, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+// Standard output and exit status of the built binary run with one argument.
+Outcome run_binary(const std::string& arg) {
+  Outcome r;
+  FILE* pipe = popen((std::string("'") + SPACEDYN_CLI_PATH + "' " + arg).c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[256];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
+  const int wait_status = pclose(pipe);
+  r.status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+  return r;
+}
+
+// The lines of a text, without their newlines.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Command names of the "commands:" section of `spacedyn --help`: the first word of each
+// indented line up to the next blank line.
+std::vector<std::string> listed_commands(const std::string& help) {
+  std::vector<std::string> commands;
+  bool in_section = false;
+  const std::regex entry("^  ([A-Za-z0-9_-]+)(\\s.*)?$");
+  for (const std::string& line : lines_of(help)) {
+    if (!in_section) {
+      in_section = line == "commands:";
+      continue;
+    }
+    std::smatch m;
+    if (line.empty()) break;
+    if (std::regex_match(line, m, entry)) commands.push_back(m[1]);
+  }
+  return commands;
+}
+
+// docs/cli.md: its fenced blocks (content with a final newline) by the heading above them.
+struct CliDoc {
+  std::vector<std::pair<std::string, std::string>> blocks;  // (last heading, block text)
+  std::vector<std::string> headings;
+};
+
+CliDoc read_cli_doc() {
+  std::ifstream in(std::string(SPACEDYN_SOURCE_DIR) + "/docs/cli.md");
+  EXPECT_TRUE(in.good()) << "cannot read docs/cli.md";
+  CliDoc doc;
+  std::string heading, block;
+  bool in_block = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("```", 0) == 0) {
+      if (in_block) doc.blocks.emplace_back(heading, block);
+      in_block = !in_block;
+      block.clear();
+    } else if (in_block) {
+      block += line + "\n";
+    } else if (line.rfind("#", 0) == 0) {
+      heading = line;
+      doc.headings.push_back(line);
+    }
+  }
+  EXPECT_FALSE(in_block) << "docs/cli.md: unterminated fenced block";
+  return doc;
+}
+
+// The text of the block under `heading`, or "<missing>".
+std::string block_under(const CliDoc& doc, const std::string& heading) {
+  for (const auto& [h, text] : doc.blocks)
+    if (h == heading) return text;
+  return "<missing>";
+}
+
+const char* kUpdate = " (regenerate with scripts/update-cli-doc.sh build/apps/spacedyn)";
+
+TEST(CliDocs, TopLevelHelpIsDocumentedVerbatim) {
+  const Outcome help = run_cli({"--help"});
+  ASSERT_EQ(help.status, 0);
+  EXPECT_EQ(block_under(read_cli_doc(), "### `spacedyn --help`"), help.out) << kUpdate;
+}
+
+TEST(CliDocs, EveryCommandHelpIsDocumentedVerbatim) {
+  const std::vector<std::string> commands = listed_commands(run_cli({"--help"}).out);
+  // The parser must find the commands that exist (else this test would check nothing).
+  ASSERT_GE(commands.size(), 3u);
+  EXPECT_EQ(commands[0], "eval");
+  const CliDoc doc = read_cli_doc();
+  for (const std::string& command : commands) {
+    SCOPED_TRACE(command);
+    const Outcome help = run_cli({command, "--help"});
+    EXPECT_EQ(help.status, 0);
+    EXPECT_EQ(help.err, "");
+    EXPECT_NE(help.out.find("usage: spacedyn " + command), std::string::npos) << help.out;
+    EXPECT_EQ(block_under(doc, "### `spacedyn " + command + " --help`"), help.out) << kUpdate;
+  }
+}
+
+TEST(CliDocs, NoSectionForAMissingCommand) {
+  const std::vector<std::string> commands = listed_commands(run_cli({"--help"}).out);
+  const std::set<std::string> known(commands.begin(), commands.end());
+  const std::regex section("^### `spacedyn ([^ `]+) --help`$");
+  int sections = 0;
+  for (const std::string& heading : read_cli_doc().headings) {
+    std::smatch m;
+    if (!std::regex_match(heading, m, section)) continue;
+    ++sections;
+    EXPECT_EQ(known.count(m[1]), 1u) << heading << ": not a command of spacedyn --help" << kUpdate;
+  }
+  EXPECT_EQ(sections, static_cast<int>(commands.size()));
+}
+
+TEST(CliDocs, VersionPrintsTheProjectVersion) {
+  const std::string expected = std::string("spacedyn ") + SPACEDYN_VERSION_STRING + "\n";
+  EXPECT_TRUE(std::regex_match(std::string(SPACEDYN_VERSION_STRING), std::regex("[0-9]+\\.[0-9]+\\.[0-9]+")));
+  for (const char* option : {"--version", "-V"}) {
+    const Outcome in_process = run_cli({option});
+    EXPECT_EQ(in_process.status, 0) << option;
+    EXPECT_EQ(in_process.out, expected) << option;
+    const Outcome binary = run_binary(option);
+    EXPECT_EQ(binary.status, 0) << option;
+    EXPECT_EQ(binary.out, expected) << option;
+  }
+}
+
+}  // namespace
