@@ -10,6 +10,8 @@ namespace spacedyn {
 /// RBDA 7.3) with a floating base, in world coordinates about O = R0:
 ///   IA_p += IA_i - U_i U_i' / D_i,  pA_p += pA_i + IA_i^a c_i + U_i u_i / D_i,
 ///   A_0 = -IA_0^-1 pA_0,  qdd_i = (u_i - U_i' (A_p + c_i)) / D_i.
+/// Result units: vd0 [m/s^2] (classical acceleration of the base centroid), wd0 [rad/s^2], both
+/// inertial; qdd [rad/s^2 or m/s^2]. `loads` must be sized for the model (Loads(model)). O(n).
 const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const State& state,
                                         const Loads& loads);
 

@@ -7,11 +7,14 @@ namespace spacedyn {
 /// Returns data.J_GJ (6 x n) for end point k: J_GJ = J_m - J_b H_b^-1 H_bm, so
 /// that with zero momentum the end-point twist (v; w) is J_GJ qd (inertial).
 /// H_b and H_bm (data.H_b, data.H_bm) come from one O(n) composite-inertia pass;
-/// H_b^-1 is applied by Cholesky. For a fixed base J_GJ = J_m.
+/// H_b^-1 is applied by Cholesky. For a fixed base J_GJ = J_m. k is 0-based (by increasing
+/// link index); rows (v [m/s]; w [rad/s]) per unit qd, inertial. Depends on the configuration of
+/// `state` only. For a free base also fills data.H_b (6 x 6) and data.H_bm (6 x n). O(n).
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& data, const State& state, int k);
 
 /// Drift term of calc_gj11 for a system with momentum PL = (P; L about R0):
-/// end-point twist = J_GJ qd + J_b H_b^-1 PL. Returns J_b H_b^-1 PL (6).
+/// end-point twist = J_GJ qd + J_b H_b^-1 PL. Returns J_b H_b^-1 PL (6: v [m/s]; w [rad/s]).
+/// PL: P [kg m/s] and L about the base centroid R0 [kg m^2/s], inertial.
 Vector6d generalized_jacobian_drift(const Model& model, Data& data, const State& state, int k,
                                     const Vector6d& PL);
 

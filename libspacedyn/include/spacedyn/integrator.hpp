@@ -11,7 +11,8 @@ namespace spacedyn {
 /// Accelerations come from forward_dynamics (articulated body). Afterwards
 /// `data` holds the intermediate values of the last stage, not of the new
 /// state: every algorithm recomputes what it needs from the state it is given,
-/// so call it (e.g. forward_kinematics) before reading data's fields.
+/// so call it (e.g. forward_kinematics) before reading data's fields. `loads` as in
+/// forward_dynamics (sized for the model, inertial). Four forward_dynamics evaluations.
 void rk4_step(const Model& model, Data& data, State& state, const Loads& loads, double dt);
 
 }  // namespace spacedyn

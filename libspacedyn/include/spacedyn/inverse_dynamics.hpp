@@ -15,6 +15,8 @@ namespace spacedyn {
 ///   V_i = V_p + S_i qd_i,  A_i = A_p + S_i qdd_i + V_i x S_i qd_i,
 ///   f_i = I_i A_i + V_i x* I_i V_i - f_ext_i,  tau_i = S_i' f_i (after f_p += f_i),
 /// with A_0 = (wd0; vd0 - w0 x v0 - g).
+/// Units: acc as in forward_accelerations; F0 [N], T0 [N m] (inertial), tau [N m or N]. Reads
+/// the whole state (configuration and velocities). O(n).
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E);

@@ -69,15 +69,15 @@ class Model {
   int num_endpoints() const { return static_cast<int>(endpoints_.size()); }
 
   double total_mass() const { return total_mass_; }         ///< derived: m0 + sum m_i [kg]
-  const Eigen::Vector3d& gravity() const { return gravity_; }
+  const Eigen::Vector3d& gravity() const { return gravity_; }  ///< [m/s^2], inertial
 
   // Per-body constants, indexed 0..n (entry 0 is the base; joint data unused there).
   int parent(int b) const { return parent_[b]; }
   JointType joint_type(int b) const { return joint_type_[b]; }
-  double mass(int b) const { return mass_[b]; }
-  const Eigen::Matrix3d& inertia(int b) const { return inertia_[b]; }  ///< about centroid, body frame
-  const Eigen::Vector3d& p_PJ(int b) const { return p_PJ_[b]; }        ///< parent centroid -> joint b, parent frame
-  const Eigen::Vector3d& p_LJ(int b) const { return p_LJ_[b]; }        ///< centroid b -> joint b, body frame (cc(b,b))
+  double mass(int b) const { return mass_[b]; }  ///< [kg]
+  const Eigen::Matrix3d& inertia(int b) const { return inertia_[b]; }  ///< about centroid, body frame [kg m^2]
+  const Eigen::Vector3d& p_PJ(int b) const { return p_PJ_[b]; }        ///< parent centroid -> joint b, parent frame [m]
+  const Eigen::Vector3d& p_LJ(int b) const { return p_LJ_[b]; }        ///< centroid b -> joint b, body frame [m] (cc(b,b))
   /// Rotation of body b's frame in its parent's at q = 0: Rx Ry Rz(Qi), x_P = R_PJ x_b.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const std::string& body_name(int b) const { return names_[b]; }

@@ -15,9 +15,10 @@ namespace spacedyn {
 void reaction_inertia(const Model& model, Data& data, const State& state);
 
 /// An orthonormal basis of the reaction null space ker(Ht_wphi): joint rates
-/// that leave the base attitude undisturbed (with zero momentum). `basis` must
-/// be n x (n - rank); with full row rank 3 that is n x (n - 3). Returns the
+/// that leave the base attitude undisturbed (with zero momentum). `basis` is
+/// resized to n x (n - rank); with full row rank 3 that is n x (n - 3). Returns the
 /// rank of Ht_wphi found (singular values above 1e-12 of the largest).
+/// Units: Ht_w [kg m^2]; a column of Ht_wphi [kg m^2] (revolute joint) or [kg m] (prismatic).
 /// Allocates (SVD); not for the hot path.
 int reaction_null_space(const Model& model, Data& data, const State& state,
                         Eigen::MatrixXd& basis);

@@ -23,8 +23,8 @@ struct State {
   explicit State(const Model& model)
       : q(Eigen::VectorXd::Zero(model.num_q())), qd(Eigen::VectorXd::Zero(model.num_q())) {}
 
-  /// Generalized velocity (v0, w0, qd) for a free base, qd for a fixed base.
-  /// `u` must have size model.num_v().
+  /// Generalized velocity (v0 [m/s], w0 [rad/s], qd) for a free base, qd for a fixed base;
+  /// v0, w0 inertial. `u` must have size model.num_v().
   void generalized_velocity(const Model& model, Eigen::Ref<Eigen::VectorXd> u) const;
 };
 

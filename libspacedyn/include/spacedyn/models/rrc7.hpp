@@ -16,10 +16,10 @@ struct Rrc7Assumptions {
   Eigen::Vector3d Qe{0.0, 0.0, 0.0};    ///< end-point frame rotation in link 7 [rad]
 };
 
-/// Link parameters of rrc7 (free base, no gravity).
+/// Link parameters of rrc7 (free base, no gravity; 7 revolute joints, one end point on link 7).
 LinkParameters rrc7_parameters(const Rrc7Assumptions& assumptions = {});
 
-/// The paper's initial configurations 1 and 2 [rad].
+/// The paper's initial configurations 1 and 2: joint angles q, size 7 [rad].
 Eigen::VectorXd rrc7_q_init1();
 Eigen::VectorXd rrc7_q_init2();
 
