@@ -30,35 +30,49 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${SPACEDYN_INSTALL_M
 # resolves its PRIVATE dependencies itself; a static one leaves them to the final link, so
 # the export names them as $<LINK_ONLY:Pkg::target> and the config must define those
 # targets. They are read from the target's link libraries, so a dependency added later
-# (e.g. PRIVATE urdfdom::urdfdom_model) is covered without editing this file, provided its
-# imported targets are namespaced by their package name (Pkg::..., found by
-# find_package(Pkg)). Plain library names and paths need no package and are kept as is.
+# (e.g. PRIVATE urdfdom::urdfdom_model or PkgConfig::TINYXML2) is covered without editing
+# this file: Pkg::target is taken from find_package(Pkg), PkgConfig::PREFIX from
+# pkg_check_modules(PREFIX IMPORTED_TARGET module). Plain library names and paths need nothing.
 get_target_property(_spacedyn_type spacedyn TYPE)
 if(_spacedyn_type STREQUAL "STATIC_LIBRARY")
   get_target_property(_spacedyn_links spacedyn LINK_LIBRARIES)
 else()
   get_target_property(_spacedyn_links spacedyn INTERFACE_LINK_LIBRARIES)
 endif()
-set(SPACEDYN_CONFIG_DEPENDENCIES "")
-set(SPACEDYN_PC_REQUIRES "")
+set(SPACEDYN_CONFIG_DEPENDENCIES "")       # CMake packages
+set(SPACEDYN_CONFIG_PKGCONFIG_MODULES "")  # PREFIX module pairs for pkg_check_modules
+set(SPACEDYN_PC_REQUIRES "")               # pkg-config modules for spacedyn.pc
 foreach(_link IN LISTS _spacedyn_links)
-  if(_link MATCHES "^([A-Za-z0-9_.+-]+)::" AND NOT CMAKE_MATCH_1 STREQUAL "Eigen3")
+  if(_link MATCHES "^PkgConfig::(.+)$")
+    set(_prefix "${CMAKE_MATCH_1}")
+    set(_module "${${_prefix}_MODULE_NAME}")
+    if(NOT _module)
+      message(FATAL_ERROR "spacedyn links ${_link} but ${_prefix}_MODULE_NAME is not set: "
+                          "use pkg_check_modules(${_prefix} IMPORTED_TARGET module) with one module")
+    endif()
+    list(APPEND SPACEDYN_CONFIG_PKGCONFIG_MODULES "${_prefix}" "${_module}")
+    list(APPEND SPACEDYN_PC_REQUIRES "${_module}")
+  elseif(_link MATCHES "^([A-Za-z0-9_.+-]+)::" AND NOT CMAKE_MATCH_1 STREQUAL "Eigen3")
     set(_package "${CMAKE_MATCH_1}")
     if(NOT DEFINED ${_package}_DIR)
-      message(FATAL_ERROR "spacedyn links ${_link}, but no package ${_package} was found with "
-                          "find_package(${_package}); the installed spacedynConfig.cmake could not "
-                          "find it for a static libspacedyn. Find it by its package name or extend "
-                          "cmake/SpacedynInstall.cmake.")
+      message(FATAL_ERROR "spacedyn links ${_link}, but no package ${_package} was found by "
+                          "find_package(${_package}), so the installed spacedynConfig.cmake could "
+                          "not find it for a static libspacedyn: find it by its package name, or "
+                          "extend cmake/SpacedynInstall.cmake")
     endif()
     if(NOT _package IN_LIST SPACEDYN_CONFIG_DEPENDENCIES)
       list(APPEND SPACEDYN_CONFIG_DEPENDENCIES "${_package}")
       # pkg-config module names are the lower-case package names (nlohmann_json, urdfdom, tinyxml2).
       string(TOLOWER "${_package}" _module)
-      string(APPEND SPACEDYN_PC_REQUIRES " ${_module}")
+      list(APPEND SPACEDYN_PC_REQUIRES "${_module}")
     endif()
   endif()
 endforeach()
 string(REPLACE ";" " " SPACEDYN_CONFIG_DEPENDENCIES "${SPACEDYN_CONFIG_DEPENDENCIES}")
+string(REPLACE ";" " " SPACEDYN_CONFIG_PKGCONFIG_MODULES "${SPACEDYN_CONFIG_PKGCONFIG_MODULES}")
+list(REMOVE_DUPLICATES SPACEDYN_PC_REQUIRES)
+list(PREPEND SPACEDYN_PC_REQUIRES "")  # a leading ", " after eigen3
+string(REPLACE ";" ", " SPACEDYN_PC_REQUIRES "${SPACEDYN_PC_REQUIRES}")
 
 install(EXPORT spacedynTargets NAMESPACE spacedyn:: DESTINATION ${SPACEDYN_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/spacedynConfig.cmake.in
