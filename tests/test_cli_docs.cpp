@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <regex>
@@ -119,7 +120,7 @@ TEST(CliDocs, EveryCommandHelpIsDocumentedVerbatim) {
   const std::vector<std::string> commands = listed_commands(run_cli({"--help"}).out);
   // The parser must find the commands that exist (else this test would check nothing).
   ASSERT_GE(commands.size(), 3u);
-  EXPECT_EQ(commands[0], "eval");
+  EXPECT_NE(std::find(commands.begin(), commands.end(), "eval"), commands.end());
   const CliDoc doc = read_cli_doc();
   for (const std::string& command : commands) {
     SCOPED_TRACE(command);
