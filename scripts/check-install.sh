@@ -37,7 +37,9 @@ pc=$(find "$prefix" -name spacedyn.pc)
 # shellcheck disable=SC2046  # the flags are words
 c++ -std=c++17 -O2 -Wall -Wextra -Wpedantic -Werror "$work/quickstart.cpp" -o "$work/quickstart" \
   $(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --cflags --libs spacedyn)
-"$work/quickstart" >"$work/quickstart.out"
+# (a shared libspacedyn in a non-system prefix is found through LD_LIBRARY_PATH, as a user would)
+libdir=$(PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --variable=libdir spacedyn)
+LD_LIBRARY_PATH=$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH} "$work/quickstart" >"$work/quickstart.out"
 [ -s "$work/quickstart.out" ] || { echo "check-install.sh: the quick start printed nothing" >&2; exit 1; }
 if grep -qiE 'nan|inf' "$work/quickstart.out"; then
   echo "check-install.sh: the quick start printed a non-finite number" >&2
