@@ -25,8 +25,9 @@ echo "== docs/examples against the installed package"
 quiet cmake -S docs/examples -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$prefix"
 quiet cmake --build "$work/consumer"
-for model in "" "$prefix/share/spacedyn/models/rrc7.json"; do
-  "$work/consumer/consumer" $model | tee "$work/consumer.out"
+for model in builtin "$prefix/share/spacedyn/models/rrc7.json"; do
+  if [ "$model" = builtin ]; then set --; else set -- "$model"; fi
+  "$work/consumer/consumer" "$@" | tee "$work/consumer.out"
   grep -qx 'consumer: all checks passed' "$work/consumer.out"
 done
 
