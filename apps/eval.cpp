@@ -12,6 +12,7 @@
 #include <sstream>
 #include <utility>
 
+#include "spacedyn/io/urdf.hpp"
 #include "spacedyn/spacedyn.hpp"
 
 namespace spacedyn::cli {
@@ -397,8 +398,9 @@ void format_into(const OrderedJson& value, int indent, std::string& text) {
 }  // namespace
 
 LinkParameters load_model_spec(const std::string& spec) {
-  // Built-in models by name, else a JSON model file.
+  // Built-in models by name, a URDF file (default options), else a JSON model file.
   if (spec == "rrc7") return rrc7_parameters();
+  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0) return import_urdf_file(spec).parameters;
   return read_link_parameters(spec);
 }
 

@@ -16,9 +16,15 @@ add_library(spacedyn
   src/teleop/simulation.cpp
   src/models/rrc7.cpp
   src/io/model_json.cpp
+  src/io/urdf_import.cpp
+  src/io/urdf_export.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
 target_include_directories(spacedyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+# URDF I/O (src/io/urdf*.cpp only): urdfdom parses, TinyXML2 gives line numbers and writes.
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json
+                      urdfdom::urdfdom_model tinyxml2::tinyxml2)

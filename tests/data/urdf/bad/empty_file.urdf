@@ -1,0 +1,1 @@
+<!-- expect: has no XML element -->
