@@ -4,6 +4,8 @@ add_library(spacedyn_cli STATIC
   cli.cpp
   eval.cpp
   teleop_commands.cpp
+  info.cpp
+  convert.cpp
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn nlohmann_json::nlohmann_json)

@@ -3,7 +3,9 @@
 
 #include <ostream>
 
+#include "convert.hpp"
 #include "eval.hpp"
+#include "info.hpp"
 #include "teleop_commands.hpp"
 
 namespace spacedyn::cli {
@@ -14,8 +16,8 @@ std::string eval_usage() {
          "  gravity, model and cases[] with name and input) and prints\n"
          "  {\"cases\": [{\"name\", \"output\"}]} as JSON: AA, RR, vv, ww, vd, wd, HH,\n"
          "  endpoints, r_ne_bias, r_ne, f_dyn, rk4_10_steps.\n"
-         "  --model MODEL  use MODEL instead of the file's model: \"rrc7\" (built in)\n"
-         "                 or a JSON model file; the file's gravity is kept.\n";
+         "  --model MODEL  use MODEL instead of the file's model: \"rrc7\" (built in),\n"
+         "                 a .urdf file or a JSON model file; the file's gravity is kept.\n";
 }
 
 std::string usage() {
@@ -25,8 +27,11 @@ std::string usage() {
          "  eval       SpaceDyn quantities of the cases of a reference-format JSON file\n"
          "  reproduce  the paper's teleoperation scenarios: CSV, plots, summary\n"
          "  teleop     one teleoperation simulation, trajectory as CSV\n"
+         "  info       the link tree, masses and end points of a model (URDF, JSON, rrc7)\n"
+         "  convert    a model between URDF, JSON link parameters and the built-in model\n"
          "\n" +
-         eval_usage() + "\n" + reproduce_usage() + "\n" + teleop_usage() +
+         eval_usage() + "\n" + reproduce_usage() + "\n" + teleop_usage() + "\n" + info_usage() + "\n" +
+         convert_usage() +
          "\nExit status: 0 on success, 2 on wrong usage or bad input (one line on stderr).\n";
 }
 
@@ -44,11 +49,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "eval") return run_eval(rest, out, err);
   if (command == "reproduce") return run_reproduce(rest, out, err);
   if (command == "teleop") return run_teleop_command(rest, out, err);
+  if (command == "info") return run_info(rest, out, err);
+  if (command == "convert") return run_convert(rest, out, err);
   std::string shown = command.substr(0, 80);
   for (char& c : shown)
     if (c == '\n' || c == '\r') c = ' ';
   err << "spacedyn: error: unknown command '" << shown
-      << "' (commands: eval, reproduce, teleop; see spacedyn --help)\n";
+      << "' (commands: eval, reproduce, teleop, info, convert; see spacedyn --help)\n";
   return 2;
 }
 

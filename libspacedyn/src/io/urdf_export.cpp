@@ -99,7 +99,10 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
   }
   for (int k = 0; k < model.num_endpoints(); ++k) {
     const int i = model.endpoints()[k].link;
-    end_name[i] = options.end_point_names.empty() ? link[i] + "_end_point" : options.end_point_names[k];
+    // an end point named after its own link (a leaf link's frame) gets a frame of its own
+    end_name[i] = options.end_point_names.empty() || options.end_point_names[k] == link[i]
+                      ? link[i] + "_end_point"
+                      : options.end_point_names[k];
   }
   std::set<std::string> links, joints;
   for (int i = 0; i <= n; ++i)

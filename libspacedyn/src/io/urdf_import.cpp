@@ -43,6 +43,13 @@ std::string shown(const std::string& name) {
   return name.size() > 80 ? s + "..." : s;
 }
 
+std::string mass_text(double m) {
+  std::ostringstream os;
+  os.precision(10);
+  os << m;
+  return os.str();
+}
+
 std::string named(const std::string& name) { return "'" + shown(name) + "'"; }
 
 std::string vec_text(const Vector3d& v) {
@@ -661,7 +668,7 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
                         named(floating.name) + " dropped: " + named(floating.child) + " is the base");
   }
 
-  // bodies in depth-first order (children in file order), so BB[i] < i
+  // bodies: each moving link with the links fixed to it (depth-first from the base)
   std::vector<Body> bodies(1);
   bodies[0].link = base_link;
   std::vector<int> body_of(num_links, -1);
@@ -700,6 +707,29 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     bodies[body_of[l]].members.push_back(l);
     for (auto it = link.child_joints.rbegin(); it != link.child_joints.rend(); ++it)
       stack.push_back(robot.joints[*it].child_link);
+  }
+
+  // number the links in the file order of their joints, parents first (so BB[i] < i)
+  {
+    const int count = static_cast<int>(bodies.size());
+    std::vector<std::vector<int>> kids(count);
+    for (int b = 1; b < count; ++b) kids[bodies[b].parent].push_back(b);
+    std::vector<int> order = {0}, renumber(count, 0);
+    std::set<std::pair<int, int>> ready;  // (joint index in the file, body)
+    for (int b : kids[0]) ready.insert({bodies[b].joint, b});
+    while (!ready.empty()) {
+      const int b = ready.begin()->second;
+      ready.erase(ready.begin());
+      renumber[b] = static_cast<int>(order.size());
+      order.push_back(b);
+      for (int c : kids[b]) ready.insert({bodies[c].joint, c});
+    }
+    std::vector<Body> sorted;
+    for (int b : order) sorted.push_back(bodies[b]);
+    for (std::size_t b = 1; b < sorted.size(); ++b) sorted[b].parent = renumber[sorted[b].parent];
+    for (int& b : body_of)
+      if (b >= 0) b = renumber[b];
+    bodies = std::move(sorted);
   }
 
   // mass properties of each body: sum, centroid, rotated and shifted inertias
@@ -910,7 +940,7 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     out.notes.push_back("fixed base: the base " + named(p.base_name) + " is held where the dropped root was");
   out.notes.insert(out.notes.begin(),
                    std::string(fixed ? "fixed" : "free-floating") + " base " + named(p.base_name) + " (" +
-                       std::to_string(p.m0) + " kg)");
+                       mass_text(p.m0) + " kg)");
   return out;
 }
 

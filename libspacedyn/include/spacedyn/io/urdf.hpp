@@ -71,7 +71,8 @@ UrdfImport import_urdf_string(const std::string& xml, const std::string& source_
 struct UrdfExportOptions {
   std::string robot_name;                    ///< default: parameters.name, else "robot"
   std::vector<UrdfJoint> joints;             ///< per joint: name, type, limits; empty: "joint<i>", continuous / prismatic
-  std::vector<std::string> end_point_names;  ///< per end point: frame link name; default "<link>_end_point"
+  /// per end point: frame link name; default (or when it is the carrying link's own name) "<link>_end_point"
+  std::vector<std::string> end_point_names;
 };
 
 /// Export options that keep an import's joint names, types, limits and end-point names.

@@ -1,0 +1,229 @@
+// `spacedyn info`: prints the link tree, joints, masses, centroid, end points
+// and the loader's notes of a model (text or one JSON object).
+#include "info.hpp"
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "spacedyn/data.hpp"
+#include "spacedyn/errors.hpp"
+#include "spacedyn/io/model_json.hpp"
+#include "spacedyn/models/rrc7.hpp"
+#include "spacedyn/momentum.hpp"
+#include "spacedyn/state.hpp"
+
+namespace spacedyn::cli {
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// One line: message lines joined by "; ".
+std::string one_line(const std::string& text) {
+  std::string s;
+  for (char c : text) {
+    if (c == '\n') s += "; ";
+    else if (c != '\r') s += c;
+  }
+  return s;
+}
+
+std::string number(double v) {
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+std::string vec(const Eigen::Vector3d& v) {
+  return "(" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + ")";
+}
+
+// System centroid at q = 0, base at the origin with identity attitude: in the
+// base frame, measured from the base centroid [m].
+Eigen::Vector3d centroid_at_zero(const Model& model) {
+  Data data(model);
+  const State state(model);
+  return momentum(model, data, state).p_WG;
+}
+
+}  // namespace
+
+UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
+  if (ends_with(spec, ".urdf") || ends_with(spec, ".URDF")) return import_urdf_file(spec, options);
+  if (!options.end_points.empty())
+    throw InputError("--end-point applies to URDF models only ('" + spec + "' is not a .urdf file)");
+  UrdfImport m;
+  m.source = spec;
+  m.parameters = spec == "rrc7" ? rrc7_parameters() : read_link_parameters(spec);
+  if (options.fixed_base) m.parameters.base = BaseType::Fixed;
+  const Model model = [&] {
+    try {
+      return Model(m.parameters);
+    } catch (const ModelError& e) {
+      throw ModelError(spec + ": invalid model: " + e.what());
+    }
+  }();
+  m.robot_name = m.parameters.name;
+  m.frames.push_back({model.body_name(0), 0, false, model.mass(0), Eigen::Matrix3d::Identity(),
+                      Eigen::Vector3d::Zero(), 0});
+  for (int i = 1; i <= model.num_links(); ++i) {
+    UrdfJoint j;
+    j.name = "joint" + std::to_string(i);
+    j.type = model.joint_type(i) == JointType::Prismatic ? "prismatic" : "revolute";
+    j.parent = model.body_name(model.parent(i));
+    j.child = model.body_name(i);
+    m.joints.push_back(j);
+    m.frames.push_back({model.body_name(i), i, false, model.mass(i), Eigen::Matrix3d::Identity(),
+                        Eigen::Vector3d::Zero(), 0});
+  }
+  for (const EndPoint& e : model.endpoints()) m.end_points.push_back(model.body_name(e.link));
+  return m;
+}
+
+bool parse_model_option(const std::vector<std::string>& args, std::size_t& k, UrdfOptions& options) {
+  const std::string& arg = args[k];
+  if (arg == "--fixed-base") {
+    options.fixed_base = true;
+    return true;
+  }
+  if (arg == "--end-point" || arg.rfind("--end-point=", 0) == 0) {
+    std::string name;
+    if (arg == "--end-point") {
+      if (k + 1 >= args.size()) throw std::invalid_argument("--end-point needs a link name");
+      name = args[++k];
+    } else {
+      name = arg.substr(12);
+    }
+    if (name.empty()) throw std::invalid_argument("--end-point needs a link name");
+    options.end_points.push_back(name);
+    return true;
+  }
+  return false;
+}
+
+std::string info_usage() {
+  return "usage: spacedyn info MODEL [--json] [--fixed-base] [--end-point NAME]...\n"
+         "  Prints the link tree of MODEL (\"rrc7\", a .urdf file or a JSON model file):\n"
+         "  joint types and axes, masses, total mass, centroid, end points, and the\n"
+         "  merges and assumptions the URDF loader made (docs/urdf.md).\n"
+         "  --json            one JSON object: name, source, base (\"free\"/\"fixed\"),\n"
+         "                    base_link, total_mass [kg], num_q, num_v, centroid [m],\n"
+         "                    links[] (name, parent, joint, joint_type, axis, mass,\n"
+         "                    frames), end_points, notes\n"
+         "  --fixed-base      load the base as fixed (default: free-floating)\n"
+         "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
+         "                    every leaf link)\n";
+}
+
+int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const auto usage_error = [&](const std::string& problem) {
+    err << "spacedyn info: error: " << one_line(problem) << " (usage: spacedyn info MODEL [--json] "
+        << "[--fixed-base] [--end-point NAME]...)\n";
+    return 2;
+  };
+  std::string spec;
+  bool json = false;
+  UrdfOptions options;
+  try {
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      const std::string& arg = args[k];
+      if (arg == "--help" || arg == "-h") {
+        out << info_usage();
+        return 0;
+      }
+      if (arg == "--json") json = true;
+      else if (parse_model_option(args, k, options)) continue;
+      else if (arg.size() > 1 && arg[0] == '-') return usage_error("unknown option '" + arg.substr(0, 80) + "'");
+      else if (!spec.empty()) return usage_error("unexpected argument '" + arg.substr(0, 80) + "'");
+      else spec = arg;
+    }
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  }
+  if (spec.empty()) return usage_error("missing MODEL");
+
+  std::string text;
+  try {
+    const UrdfImport m = load_any_model(spec, options);
+    const Model model(m.parameters);
+    const int n = model.num_links();
+    const Eigen::Vector3d centroid = centroid_at_zero(model);
+    // frames merged into each body
+    std::vector<std::vector<std::string>> merged(n + 1);
+    for (const UrdfFrame& f : m.frames)
+      if (f.merged) merged[f.body].push_back(f.name);
+    if (json) {
+      nlohmann::ordered_json j;
+      j["name"] = m.robot_name;
+      j["source"] = spec;
+      j["base"] = model.free_base() ? "free" : "fixed";
+      j["base_link"] = {{"name", model.body_name(0)}, {"mass", model.mass(0)}, {"frames", merged[0]}};
+      j["total_mass"] = model.total_mass();
+      j["num_q"] = model.num_q();
+      j["num_v"] = model.num_v();
+      j["centroid"] = {centroid.x(), centroid.y(), centroid.z()};
+      j["links"] = nlohmann::ordered_json::array();
+      for (int i = 1; i <= n; ++i) {
+        const UrdfJoint& jt = m.joints[i - 1];
+        j["links"].push_back({{"name", model.body_name(i)},
+                              {"parent", model.body_name(model.parent(i))},
+                              {"joint", jt.name},
+                              {"joint_type", jt.type},
+                              {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
+                              {"mass", model.mass(i)},
+                              {"frames", merged[i]}});
+      }
+      j["end_points"] = m.end_points;
+      j["notes"] = m.notes;
+      text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+    } else {
+      std::ostringstream os;
+      os << "model: " << (m.robot_name.empty() ? "(unnamed)" : m.robot_name) << " (" << spec << ")\n"
+         << "base: " << (model.free_base() ? "free-floating" : "fixed") << ", '" << model.body_name(0) << "', "
+         << number(model.mass(0)) << " kg\n"
+         << "joints: " << model.num_q() << " (generalized velocities: " << model.num_v() << ")\n"
+         << "tree (joint, type, axis in the child link's frame, mass; + frames merged by fixed joints):\n";
+      std::vector<std::vector<int>> children(n + 1);
+      for (int i = 1; i <= n; ++i) children[model.parent(i)].push_back(i);
+      std::vector<std::pair<int, int>> stack = {{0, 0}};  // (body, depth)
+      while (!stack.empty()) {
+        const auto [b, depth] = stack.back();
+        stack.pop_back();
+        os << std::string(2 + 2 * depth, ' ') << model.body_name(b);
+        if (b == 0) {
+          os << "  [base]";
+        } else {
+          const UrdfJoint& jt = m.joints[b - 1];
+          os << "  <- " << jt.name << " (" << jt.type << ", axis " << vec(jt.axis) << ")";
+        }
+        os << "  " << number(model.mass(b)) << " kg";
+        for (const std::string& f : merged[b]) os << "  +" << f;
+        os << "\n";
+        for (auto it = children[b].rbegin(); it != children[b].rend(); ++it) stack.push_back({*it, depth + 1});
+      }
+      os << "total mass: " << number(model.total_mass()) << " kg\n"
+         << "centroid at q = 0: " << vec(centroid) << " m (base frame, from the base centroid)\n"
+         << "end points:";
+      for (int k = 0; k < model.num_endpoints(); ++k)
+        os << (k ? ", " : " ") << m.end_points[k] << " (on " << model.body_name(model.endpoints()[k].link) << ")";
+      os << (model.num_endpoints() == 0 ? " none\n" : "\n");
+      if (!m.notes.empty()) {
+        os << "loader notes:\n";
+        for (const std::string& note : m.notes) os << "  - " << note << "\n";
+      }
+      text = os.str();
+    }
+  } catch (const std::exception& e) {
+    err << "spacedyn info: error: " << one_line(e.what()) << "\n";
+    return 2;
+  }
+  out << text;
+  return 0;
+}
+
+}  // namespace spacedyn::cli
