@@ -12,3 +12,13 @@ foreach(src ${SPACEDYN_TEST_SOURCES})
     SPACEDYN_CLI_PATH="$<TARGET_FILE:spacedyn_app>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# test_urdf_oracles: Orocos KDL (kdl_parser) and MuJoCo read the same URDF files independently.
+if(TARGET test_urdf_oracles)
+  find_package(orocos_kdl REQUIRED)
+  # the library itself: Debian's mujoco::mujoco target names a missing qhull include directory
+  find_library(SPACEDYN_MUJOCO mujoco REQUIRED)
+  find_library(SPACEDYN_KDL_PARSER kdl_parser REQUIRED)
+  target_include_directories(test_urdf_oracles PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_urdf_oracles PRIVATE ${SPACEDYN_KDL_PARSER} ${orocos_kdl_LIBRARIES} ${SPACEDYN_MUJOCO})
+endif()
