@@ -146,7 +146,7 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfTheTwoArmSatellite) {
     MatrixXd M(m->nv, m->nv);
     mj_fullM(m, M.data(), d->qM);  // symmetric, so row- or column-major does not matter
     const MatrixXd HH_mj = T.transpose() * M * T;
-    EXPECT_TRUE(near(inertia_matrix(model, data, s), HH_mj, 1e-9)) << "seed " << seed;
+    EXPECT_TRUE(near(inertia_matrix(model, data, s), HH_mj, 1e-12)) << "seed " << seed;
   }
   mj_deleteData(d);
   mj_deleteModel(m);
