@@ -22,3 +22,7 @@ target_include_directories(spacedyn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+if(SPACEDYN_EIGEN_NO_MALLOC_CHECK)
+  # PUBLIC: the library and every consumer must agree on Eigen's malloc check
+  target_compile_definitions(spacedyn PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+endif()

@@ -1,0 +1,310 @@
+// The hot path allocates nothing: every kinematics, Jacobian, HH, RNE, forward
+// dynamics, J_GJ, controller and teleop-tick call is run once (warm-up), then
+// again between two marks while this executable counts every global operator
+// new and every malloc/calloc/realloc/aligned allocation. The count must be 0.
+// With -DSPACEDYN_EIGEN_NO_MALLOC_CHECK=ON (Debug) the library and this test
+// are built with EIGEN_RUNTIME_NO_MALLOC and the measured call also runs under
+// Eigen::internal::set_is_malloc_allowed(false), so Eigen asserts at the
+// allocating expression itself.
+#include <execinfo.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "spacedyn/controllers/controller.hpp"
+#include "spacedyn/forward_dynamics.hpp"
+#include "spacedyn/generalized_jacobian.hpp"
+#include "spacedyn/inertia_matrix.hpp"
+#include "spacedyn/integrator.hpp"
+#include "spacedyn/inverse_dynamics.hpp"
+#include "spacedyn/jacobians.hpp"
+#include "spacedyn/kinematics.hpp"
+#include "spacedyn/momentum.hpp"
+#include "spacedyn/reaction.hpp"
+#include "spacedyn/teleop/simulation.hpp"
+#include "test_support.hpp"
+
+// Sanitizers own malloc: count through their allocator hooks instead of
+// replacing malloc (operator new of the sanitizer runtime calls its allocator,
+// so the hooks see it too).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SPACEDYN_SANITIZER_MALLOC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define SPACEDYN_SANITIZER_MALLOC 1
+#endif
+#endif
+
+namespace {
+
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_news{0};
+std::atomic<long> g_mallocs{0};
+// backtrace of the first allocation while armed
+void* g_first_trace[48];
+int g_first_trace_size = 0;
+
+void note_allocation(std::atomic<long>& counter) {
+  if (!g_armed.load(std::memory_order_relaxed)) return;
+  if (counter.fetch_add(1, std::memory_order_relaxed) == 0 && g_news + g_mallocs == 1) {
+    g_armed = false;  // backtrace() must not count itself
+    g_first_trace_size = backtrace(g_first_trace, 48);
+    g_armed = true;
+  }
+}
+
+}  // namespace
+
+#if defined(SPACEDYN_SANITIZER_MALLOC)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void malloc_hook(const volatile void*, std::size_t) { note_allocation(g_mallocs); }
+void free_hook(const volatile void*) {}
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(malloc_hook, free_hook);
+}  // namespace
+#else
+// glibc's own entry points behind malloc & co.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t size) {
+  note_allocation(g_mallocs);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  note_allocation(g_mallocs);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  note_allocation(g_mallocs);
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note_allocation(g_mallocs);
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  note_allocation(g_mallocs);
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  note_allocation(g_mallocs);
+  void* p = __libc_memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) { __libc_free(p); }
+}  // extern "C"
+
+// Every replaceable global operator new / delete.
+namespace {
+void* counted_new(std::size_t size, std::size_t alignment) {
+  note_allocation(g_news);
+  if (size == 0) size = 1;
+  void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size) : __libc_malloc(size);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void* counted_new_nothrow(std::size_t size, std::size_t alignment) noexcept {
+  try {
+    return counted_new(size, alignment);
+  } catch (...) {
+    return nullptr;
+  }
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_new(n, 0); }
+void* operator new[](std::size_t n) { return counted_new(n, 0); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_new_nothrow(n, 0); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_new_nothrow(n, 0); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_new(n, static_cast<std::size_t>(a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_new(n, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_new_nothrow(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted_new_nothrow(n, static_cast<std::size_t>(a));
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { __libc_free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
+#endif
+
+namespace spacedyn {
+namespace {
+
+struct Allocations {
+  long news = 0, mallocs = 0;
+  std::string where;  // symbolised backtrace of the first one
+};
+
+// Runs f once to warm up, then once more counting allocations.
+template <class F>
+Allocations allocations_of(F&& f) {
+  f();
+  g_news = 0;
+  g_mallocs = 0;
+  g_first_trace_size = 0;
+#if defined(EIGEN_RUNTIME_NO_MALLOC)
+  Eigen::internal::set_is_malloc_allowed(false);
+#endif
+  g_armed = true;
+  f();
+  g_armed = false;
+#if defined(EIGEN_RUNTIME_NO_MALLOC)
+  Eigen::internal::set_is_malloc_allowed(true);
+#endif
+  Allocations a{g_news.load(), g_mallocs.load(), {}};
+  if (g_first_trace_size > 0) {
+    char** names = backtrace_symbols(g_first_trace, g_first_trace_size);
+    for (int i = 0; names && i < g_first_trace_size; ++i) a.where += std::string("\n  ") + names[i];
+    std::free(names);
+  }
+  return a;
+}
+
+::testing::AssertionResult allocates_nothing(const char* what, const Allocations& a) {
+  if (a.news == 0 && a.mallocs == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << what << ": " << a.news << " operator new, " << a.mallocs
+                                       << " malloc; first at:" << a.where;
+}
+
+#define EXPECT_NO_ALLOCATION(call) EXPECT_TRUE(allocates_nothing(#call, allocations_of([&] { call; })))
+
+TEST(NoAllocation, CountersSeeAllocations) {
+  // the counters are live: a heap vector and an Eigen temporary are seen
+  const Allocations a = allocations_of([] {
+    std::vector<double>* v = new std::vector<double>(100);
+    delete v;
+  });
+  EXPECT_GE(a.news, 1);
+#if !defined(EIGEN_RUNTIME_NO_MALLOC)
+  const Allocations b = allocations_of([] {
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(50);
+    EXPECT_EQ(x.sum(), 50.0);
+  });
+  EXPECT_GE(b.mallocs, 1);
+#endif
+}
+
+// Every dynamics algorithm on one model.
+void check_algorithms(const Model& model, unsigned seed) {
+  Data data(model);
+  const State s = test::random_state(model, seed);
+  const Loads loads = test::random_loads(model, seed + 1);
+  const Eigen::VectorXd acc = test::random_vector(model.num_v(), seed + 2);
+  Matrix6Xd J_m(6, model.num_q());
+  Matrix3Xd J_T(3, model.num_q()), J_R(3, model.num_q());
+  Eigen::VectorXd u(model.num_v());
+  Vector6d PL = test::random_vector(6, seed + 3);
+  State x = s;
+  const int b = model.num_links();
+
+  EXPECT_NO_ALLOCATION(forward_kinematics(model, data, s));
+  EXPECT_NO_ALLOCATION(forward_velocities(model, data, s));
+  EXPECT_NO_ALLOCATION(forward_accelerations(model, data, s, acc));
+  EXPECT_NO_ALLOCATION(s.generalized_velocity(model, u));
+  for (int k = 0; k < model.num_endpoints(); ++k) {
+    EXPECT_NO_ALLOCATION(endpoint_jacobian(model, data, s, k, J_m));
+    EXPECT_NO_ALLOCATION(generalized_jacobian(model, data, s, k));
+    EXPECT_NO_ALLOCATION(generalized_jacobian_drift(model, data, s, k, PL));
+  }
+  EXPECT_NO_ALLOCATION(link_jacobian(model, data, s, b, J_T, J_R));
+  EXPECT_NO_ALLOCATION(base_jacobian(s.p_WB, data.p_WL[static_cast<std::size_t>(b)]));
+  EXPECT_NO_ALLOCATION(inertia_matrix(model, data, s));
+  EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc));
+  EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc, loads.wrench_E));
+  EXPECT_NO_ALLOCATION(forward_dynamics(model, data, s, loads));
+  EXPECT_NO_ALLOCATION(forward_dynamics_crba(model, data, s, loads));
+  EXPECT_NO_ALLOCATION(momentum(model, data, s));
+  EXPECT_NO_ALLOCATION(reaction_inertia(model, data, s));
+  EXPECT_NO_ALLOCATION(rk4_step(model, data, x, loads, 1e-3));
+}
+
+TEST(NoAllocation, AlgorithmsOnRrc7) { check_algorithms(Model(rrc7_parameters()), 11); }
+
+TEST(NoAllocation, AlgorithmsOnRandomFreeTree) {
+  check_algorithms(Model(test::random_parameters(12, {})), 12);
+}
+
+TEST(NoAllocation, AlgorithmsOnFixedBaseTree) {
+  check_algorithms(Model(test::two_arm_parameters(13, BaseType::Fixed)), 13);
+}
+
+constexpr ControlLaw kAllLaws[] = {ControlLaw::Pseudoinverse, ControlLaw::NullSpace,
+                                   ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace,
+                                   ControlLaw::DampedLeastSquares};
+
+TEST(NoAllocation, EveryControllerRegularSingularAndBadCommand) {
+  const Model model(rrc7_parameters());
+  Data data(model);
+  ControllerData cdata(model);
+  Eigen::VectorXd qd(7);
+  Vector6d S = Vector6d::Zero();
+  S(0) = S(2) = -1.0 / std::sqrt(2.0);
+  State regular(model), stretched(model);
+  regular.q = rrc7_q_init1();  // stretched: q = 0, every joint aligned
+  const Command bad{Vector6d::Constant(std::nan("")), 1.0};
+  for (const State* s : {&regular, &stretched})
+    for (ControlLaw law : kAllLaws)
+      for (NullVectorRule nr : {NullVectorRule::UnitContinuous, NullVectorRule::Cofactor})
+        for (SigmaRule sr : {SigmaRule::InverseClamped, SigmaRule::Literal})
+          for (const Command& c : {Command{S, 3.0}, bad}) {
+            ControllerOptions o;
+            o.law = law;
+            o.null_vector = nr;
+            o.sigma_rule = sr;
+            o.d_ref = s == &regular ? 0.0 : 2.0;
+            SCOPED_TRACE(::testing::Message() << "law " << static_cast<int>(law) << " null " << static_cast<int>(nr)
+                                              << " sigma " << static_cast<int>(sr)
+                                              << (s == &regular ? " regular" : " stretched")
+                                              << (c.l == 3.0 ? "" : " bad command"));
+            EXPECT_NO_ALLOCATION(joint_rates(model, data, cdata, *s, c, o, qd));
+          }
+  // the building blocks on their own
+  generalized_jacobian(model, data, regular, 0);
+  const Matrix6Xd J = data.J_GJ;
+  EXPECT_NO_ALLOCATION(cdata.svd.compute(J));
+  EXPECT_NO_ALLOCATION(adjugate_product(cdata.svd, S, 0.0, qd));
+}
+
+TEST(NoAllocation, OneTeleopTickEveryModeAndLaw) {
+  const Model model(rrc7_parameters());
+  State s(model);
+  s.q = rrc7_q_init1();
+  for (TeleopMode mode : {TeleopMode::Kinematic, TeleopMode::Dynamic})
+    for (ControlLaw law : kAllLaws) {
+      TeleopOptions o;
+      o.controller.law = law;
+      o.mode = mode;
+      o.command.S(0) = o.command.S(2) = -1.0 / std::sqrt(2.0);
+      o.command.l = 0.1;
+      o.max_joint_step = mode == TeleopMode::Kinematic ? 1e-2 : 0.0;
+      o.momentum(4) = 0.5;  // a nonzero angular momentum
+      TeleopSimulation sim(model, o, s);
+      SCOPED_TRACE(::testing::Message() << "law " << static_cast<int>(law) << " mode " << static_cast<int>(mode));
+      EXPECT_NO_ALLOCATION(sim.step());
+      EXPECT_TRUE(sim.state().q.allFinite());
+    }
+}
+
+}  // namespace
+}  // namespace spacedyn
