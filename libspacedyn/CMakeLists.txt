@@ -32,3 +32,7 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
+if(SPACEDYN_EIGEN_NO_MALLOC_CHECK)
+  # PUBLIC: the library and every consumer must agree on Eigen's malloc check
+  target_compile_definitions(spacedyn PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+endif()
