@@ -6,9 +6,9 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -55,20 +55,38 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
+// True if `word` is a non-empty run of letters, digits, '_' and '-'.
+bool is_name(const std::string& word) {
+  return !word.empty() && std::all_of(word.begin(), word.end(), [](unsigned char c) {
+    return std::isalnum(c) != 0 || c == '_' || c == '-';
+  });
+}
+
+// The X of a heading "### `spacedyn X --help`", or "" for any other line.
+std::string section_command(const std::string& line) {
+  const std::string head = "### `spacedyn ", tail = " --help`";
+  if (line.size() <= head.size() + tail.size() || line.rfind(head, 0) != 0 ||
+      line.compare(line.size() - tail.size(), tail.size(), tail) != 0)
+    return "";
+  const std::string name = line.substr(head.size(), line.size() - head.size() - tail.size());
+  return is_name(name) ? name : "";
+}
+
 // Command names of the "commands:" section of `spacedyn --help`: the first word of each
 // indented line up to the next blank line.
 std::vector<std::string> listed_commands(const std::string& help) {
   std::vector<std::string> commands;
   bool in_section = false;
-  const std::regex entry("^  ([A-Za-z0-9_-]+)(\\s.*)?$");
   for (const std::string& line : lines_of(help)) {
     if (!in_section) {
       in_section = line == "commands:";
       continue;
     }
-    std::smatch m;
     if (line.empty()) break;
-    if (std::regex_match(line, m, entry)) commands.push_back(m[1]);
+    // "  NAME  description": two spaces, then the name up to the next space
+    if (line.rfind("  ", 0) != 0) continue;
+    const std::string name = line.substr(2, line.find(' ', 2) - 2);
+    if (is_name(name)) commands.push_back(name);
   }
   return commands;
 }
@@ -135,20 +153,22 @@ TEST(CliDocs, EveryCommandHelpIsDocumentedVerbatim) {
 TEST(CliDocs, NoSectionForAMissingCommand) {
   const std::vector<std::string> commands = listed_commands(run_cli({"--help"}).out);
   const std::set<std::string> known(commands.begin(), commands.end());
-  const std::regex section("^### `spacedyn ([^ `]+) --help`$");
   int sections = 0;
   for (const std::string& heading : read_cli_doc().headings) {
-    std::smatch m;
-    if (!std::regex_match(heading, m, section)) continue;
+    const std::string command = section_command(heading);
+    if (command.empty()) continue;
     ++sections;
-    EXPECT_EQ(known.count(m[1]), 1u) << heading << ": not a command of spacedyn --help" << kUpdate;
+    EXPECT_EQ(known.count(command), 1u) << heading << ": not a command of spacedyn --help" << kUpdate;
   }
   EXPECT_EQ(sections, static_cast<int>(commands.size()));
 }
 
 TEST(CliDocs, VersionPrintsTheProjectVersion) {
   const std::string expected = std::string("spacedyn ") + SPACEDYN_VERSION_STRING + "\n";
-  EXPECT_TRUE(std::regex_match(std::string(SPACEDYN_VERSION_STRING), std::regex("[0-9]+\\.[0-9]+\\.[0-9]+")));
+  // MAJOR.MINOR.PATCH, as configured from the CMake project version
+  EXPECT_EQ(std::string(SPACEDYN_VERSION_STRING), std::to_string(SPACEDYN_VERSION_MAJOR) + "." +
+                                                      std::to_string(SPACEDYN_VERSION_MINOR) + "." +
+                                                      std::to_string(SPACEDYN_VERSION_PATCH));
   for (const char* option : {"--version", "-V"}) {
     const Outcome in_process = run_cli({option});
     EXPECT_EQ(in_process.status, 0) << option;
