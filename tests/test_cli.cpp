@@ -216,11 +216,11 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(none.out, "");
   EXPECT_NE(none.err.find("usage:"), std::string::npos);
   // Unknown command: one line, status 2.
-  const RunResult unknown = run({"convert", "rrc7"});
+  const RunResult unknown = run({"frobnicate", "rrc7"});
   EXPECT_EQ(unknown.status, 2);
   EXPECT_EQ(unknown.out, "");
   EXPECT_EQ(count_lines(unknown.err), 1) << unknown.err;
-  EXPECT_NE(unknown.err.find("unknown command 'convert'"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("unknown command 'frobnicate'"), std::string::npos) << unknown.err;
 }
 
 TEST_F(Cli, WrongUsage) {

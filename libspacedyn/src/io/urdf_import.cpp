@@ -658,6 +658,20 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   const int num_links = static_cast<int>(robot.links.size());
   const auto link_label = [&](int l) { return "link " + named(robot.links[l].name); };
 
+  // urdfdom (TinyXML 1) must have read the same links and joints as the TinyXML2 pass
+  bool missing = false;
+  for (const XLink& l : robot.links)
+    if (!um.getLink(l.name)) {
+      problems.add(l.line, "link " + named(l.name), "urdfdom did not read this link");
+      missing = true;
+    }
+  for (const XJoint& j : robot.joints)
+    if (!um.getJoint(j.name)) {
+      problems.add(j.line, "joint " + named(j.name), "urdfdom did not read this joint");
+      missing = true;
+    }
+  if (missing || problems.any_hard()) problems.throw_if_any();
+
   // base: the root, or the child of a massless root's floating joint
   int base_link = robot.root;
   const XLink& root = robot.links[robot.root];
