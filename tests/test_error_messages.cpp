@@ -159,7 +159,8 @@ TEST(ErrorMessages, CaseFileErrorsNameFileCaseFieldValueAndRule) {
     std::vector<std::string> parts = c.parts;
     parts.push_back(path.string());
     EXPECT_TRUE(test::contains_all(err.str(), parts)) << c.label;
-    EXPECT_EQ(std::count(err.str().begin(), err.str().end(), '\n'), 1) << c.label;
+    const std::string message = err.str();
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << c.label;
   }
 }
 

@@ -195,7 +195,7 @@ TEST(NoAllocation, CountersSeeAllocations) {
     std::vector<double>* v = new std::vector<double>(100);
     delete v;
   });
-  EXPECT_GE(a.news, 1);
+  EXPECT_GE(a.news + a.mallocs, 1);  // sanitizer builds see operator new as malloc
 #if !defined(EIGEN_RUNTIME_NO_MALLOC)
   const Allocations b = allocations_of([] {
     Eigen::VectorXd x = Eigen::VectorXd::Ones(50);
@@ -204,6 +204,19 @@ TEST(NoAllocation, CountersSeeAllocations) {
   EXPECT_GE(b.mallocs, 1);
 #endif
 }
+
+#if defined(EIGEN_RUNTIME_NO_MALLOC) && !defined(NDEBUG)
+TEST(NoAllocation, EigenMallocCheckIsLive) {
+  // the build option really arms Eigen's check: a forbidden allocation asserts
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Eigen::VectorXd x = Eigen::VectorXd::Ones(50);
+        std::printf("%g\n", x.sum());
+      },
+      "heap allocation is forbidden");
+}
+#endif
 
 // Every dynamics algorithm on one model.
 void check_algorithms(const Model& model, unsigned seed) {
