@@ -24,8 +24,8 @@ Data::Data(const Model& model)
   A.assign(nb, Vector6d::Zero());
   f.assign(nb, Vector6d::Zero());
   c.assign(nb, Vector6d::Zero());
-  I.assign(nb, Matrix6d::Zero());
-  Ic.assign(nb, Matrix6d::Zero());
+  I.assign(nb, RigidInertia{});
+  Ic.assign(nb, RigidInertia{});
   IA.assign(nb, Matrix6d::Zero());
   pA.assign(nb, Vector6d::Zero());
   U.assign(nb, Vector6d::Zero());

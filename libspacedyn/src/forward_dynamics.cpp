@@ -9,14 +9,17 @@ namespace spacedyn {
 const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State& s,
                                         const Loads& loads) {
   detail::kinematics_pass(model, d, s);
+  detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   const int n = model.num_links();
   const int nb = model.base_dofs();
   const Eigen::Vector3d& g = model.gravity();
-  // articulated quantities start as the rigid bodies: IA = I, pA = V x* I V - f_ext
+  // articulated quantities start as the rigid bodies: IA = I, pA = V x* I V - f_ext;
+  // c = V x S qd
   for (int b = 0; b <= n; ++b) {
-    d.IA[b] = d.I[b];
-    d.pA[b] = detail::cross_force(d.V[b], d.I[b] * d.V[b]);
+    d.IA[b] = detail::to_matrix(d.I[b]);
+    d.pA[b] = detail::cross_force(d.V[b], detail::apply(d.I[b], d.V[b]));
   }
   for (int b = 1; b <= n; ++b) d.c[b] = detail::cross_motion(d.V[b], d.S[b]) * s.qd(b - 1);
   d.pA[0] -= detail::wrench_at(Eigen::Vector3d::Zero(), loads.F_B, loads.T_B);
@@ -25,24 +28,29 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
     const Vector6d w = loads.wrench_E.col(static_cast<Eigen::Index>(k));
     d.pA[eps[k].link] -= detail::wrench_at(d.p_WE[k] - s.p_WB, w.head<3>(), w.tail<3>());
   }
-  // inward pass: articulated inertias and bias forces, added into the parent
+  // inward pass (RBDA 7.3), with Ia = IA - U U'/D never formed:
+  //   IA_p += IA - U U'/D,  pA_p += pA + IA c + U (u - U'c)/D
   for (int b = n; b >= 1; --b) {
-    d.U[b] = d.IA[b] * d.S[b];
-    d.D[b] = d.S[b].dot(d.U[b]);
-    d.u[b] = loads.tau(b - 1) - d.S[b].dot(d.pA[b]);
-    const Matrix6d Ia = d.IA[b] - d.U[b] * d.U[b].transpose() / d.D[b];
+    const Vector6d& Sb = d.S[b];
+    Vector6d& U = d.U[b];
+    U.noalias() = d.IA[b] * Sb;
+    d.D[b] = Sb.dot(U);
+    d.u[b] = loads.tau(b - 1) - Sb.dot(d.pA[b]);
     const int p = model.parent(b);
-    d.IA[p] += Ia;
-    d.pA[p] += d.pA[b] + Ia * d.c[b] + d.U[b] * (d.u[b] / d.D[b]);
+    const Vector6d Ud = U / d.D[b];
+    d.pA[p] += d.pA[b] + Ud * (d.u[b] - U.dot(d.c[b]));
+    d.pA[p].noalias() += d.IA[b] * d.c[b];
+    d.IA[p] += d.IA[b];
+    d.IA[p].noalias() -= Ud * U.transpose();
   }
   // base: IA_0 A_0 + pA_0 = 0 (A_0 carries the fictitious -g); a fixed base has A_0 = (0; -g)
   if (nb == 6) {
     const Eigen::LLT<Matrix6d> llt(d.IA[0]);
     d.A[0] = -llt.solve(d.pA[0]);
   } else {
-    d.A[0] << Eigen::Vector3d::Zero(), -g;
+    d.A[0] = detail::stack(Eigen::Vector3d::Zero(), -g);
   }
-  // outward pass: joint accelerations
+  // outward pass: qdd_b = (u_b - U_b'(A_p + c_b)) / D_b,  A_b = A_p + c_b + S_b qdd_b
   for (int b = 1; b <= n; ++b) {
     const Vector6d a = d.A[model.parent(b)] + d.c[b];
     const double qdd = (d.u[b] - d.U[b].dot(a)) / d.D[b];
@@ -51,8 +59,8 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
   }
   // base accelerations back to (vd0, wd0): vd0 = A_lin + w0 x v0 + g
   if (nb == 6) {
-    d.acc.head<3>() = detail::lin(d.A[0]) + s.w_WB.cross(s.v_WB) + g;
-    d.acc.segment<3>(3) = detail::ang(d.A[0]);
+    d.acc.head<3>() = d.A[0].tail<3>() + s.w_WB.cross(s.v_WB) + g;
+    d.acc.segment<3>(3) = d.A[0].head<3>();
   }
   return d.acc;
 }
@@ -60,13 +68,17 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
 const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const State& s,
                                              const Loads& loads) {
   inertia_matrix(model, d, s);
+  detail::velocity_pass(model, d, s);
   const int nb = model.base_dofs();
   // bias = r_ne at zero acceleration with the end-point wrenches (kinematics are current)
   d.acc.setZero();
   detail::rnea_pass(model, d, s, d.acc, loads.wrench_E);
   // HH acc = applied - bias
-  if (nb == 6) d.rhs << loads.F_B, loads.T_B, loads.tau;
-  else d.rhs = loads.tau;
+  if (nb == 6) {
+    d.rhs.head<3>() = loads.F_B;
+    d.rhs.segment<3>(3) = loads.T_B;
+  }
+  d.rhs.tail(model.num_q()) = loads.tau;
   d.rhs -= d.tau;
   d.HH_llt.compute(d.HH);
   d.acc = d.rhs;

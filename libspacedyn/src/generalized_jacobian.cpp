@@ -10,14 +10,14 @@ namespace detail {
 void base_coupling_pass(const Model& model, Data& d) {
   composite_pass(model, d);
   // H_b (v0, w0 ordering) from the total composite inertia about R0, and its Cholesky
-  const Matrix6d& Ic0 = d.Ic[0];
-  d.H_b.topLeftCorner<3, 3>() = Ic0.bottomRightCorner<3, 3>();
-  d.H_b.topRightCorner<3, 3>() = Ic0.bottomLeftCorner<3, 3>();
-  d.H_b.bottomLeftCorner<3, 3>() = Ic0.topRightCorner<3, 3>();
-  d.H_b.bottomRightCorner<3, 3>() = Ic0.topLeftCorner<3, 3>();
+  base_block(d.Ic[0], d.H_b);
   d.H_b_llt.compute(d.H_b);
-  // inertia coupling H_bm: column j = swap(Ic_j S_j)
-  for (int b = 1; b <= model.num_links(); ++b) d.H_bm.col(b - 1) = swap_halves(d.Ic[b] * d.S[b]);
+  // inertia coupling H_bm: column j = swap(Ic_j S_j), the base rows of HH
+  for (int b = 1; b <= model.num_links(); ++b) {
+    const Vector6d F = apply(d.Ic[b], d.S[b]);
+    d.H_bm.col(b - 1).head<3>() = F.tail<3>();
+    d.H_bm.col(b - 1).tail<3>() = F.head<3>();
+  }
 }
 
 }  // namespace detail
@@ -42,7 +42,8 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
   detail::kinematics_pass(model, d, s);
   detail::endpoint_jacobian_pass(model, d, k, d.J_GJ);
   if (!model.free_base()) return d.J_GJ;
-  detail::velocity_pass(model, d, s);
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
   // J_GJ = J_m - J_b (H_b^-1 H_bm)
   d.X_bm = d.H_bm;
@@ -55,7 +56,8 @@ Vector6d generalized_jacobian_drift(const Model& model, Data& d, const State& s,
                                     const Vector6d& PL) {
   if (!model.free_base()) return Vector6d::Zero();
   detail::kinematics_pass(model, d, s);
-  detail::velocity_pass(model, d, s);
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
   // J_b H_b^-1 (P; L)
   const Vector6d x = d.H_b_llt.solve(PL);

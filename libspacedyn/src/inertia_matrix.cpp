@@ -7,42 +7,38 @@ namespace spacedyn {
 namespace detail {
 
 void composite_pass(const Model& model, Data& d) {
-  // composite inertias add without transforms: all are about O in inertial axes
+  // Ic_p += Ic_b: all inertias are about O in inertial axes, so they add without transforms
   for (int b = 0; b <= model.num_links(); ++b) d.Ic[b] = d.I[b];
-  for (int b = model.num_links(); b >= 1; --b) d.Ic[model.parent(b)] += d.Ic[b];
+  for (int b = model.num_links(); b >= 1; --b) add_to(d.Ic[model.parent(b)], d.Ic[b]);
 }
 
 }  // namespace detail
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
   detail::kinematics_pass(model, d, s);
-  detail::velocity_pass(model, d, s);
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   detail::composite_pass(model, d);
   const int nb = model.base_dofs();
-  d.HH.setZero();
   for (int b = model.num_links(); b >= 1; --b) {
-    // F = Ic_b S_b, projected on the joint itself and on every ancestor joint
-    const Vector6d F = d.Ic[b] * d.S[b];
+    // F = Ic_b S_b, projected on the joint itself and on every ancestor joint (RBDA 6.2)
+    const Vector6d F = detail::apply(d.Ic[b], d.S[b]);
     const int jb = nb + b - 1;
     d.HH(jb, jb) = d.S[b].dot(F);
-    for (int a = model.parent(b); a != 0; a = model.parent(a)) {
-      const int ja = nb + a - 1;
-      d.HH(ja, jb) = d.HH(jb, ja) = d.S[a].dot(F);
-    }
+    // joints off the path from b to the base couple with b through zero
+    for (int j = nb; j < jb; ++j) d.HH(j, jb) = 0.0;
+    for (int a = model.parent(b); a != 0; a = model.parent(a)) d.HH(nb + a - 1, jb) = d.S[a].dot(F);
     // base rows (P; L about R0) = swap of the spatial force (n_O; f)
     if (nb == 6) {
-      d.HH.block<6, 1>(0, jb) = detail::swap_halves(F);
-      d.HH.block<1, 6>(jb, 0) = d.HH.block<6, 1>(0, jb).transpose();
+      d.HH.block<3, 1>(0, jb) = F.tail<3>();
+      d.HH.block<3, 1>(3, jb) = F.head<3>();
     }
   }
   // base block: (v0, w0) ordering of the total composite inertia
-  if (nb == 6) {
-    const Matrix6d& Ic0 = d.Ic[0];
-    d.HH.topLeftCorner<3, 3>() = Ic0.bottomRightCorner<3, 3>();
-    d.HH.block<3, 3>(0, 3) = Ic0.bottomLeftCorner<3, 3>();
-    d.HH.block<3, 3>(3, 0) = Ic0.topRightCorner<3, 3>();
-    d.HH.block<3, 3>(3, 3) = Ic0.topLeftCorner<3, 3>();
-  }
+  if (nb == 6) detail::base_block(d.Ic[0], d.HH.topLeftCorner<6, 6>());
+  // HH is symmetric: mirror the upper triangle
+  for (Eigen::Index j = 0; j < d.HH.cols(); ++j)
+    for (Eigen::Index i = 0; i < j; ++i) d.HH(j, i) = d.HH(i, j);
   return d.HH;
 }
 

@@ -12,51 +12,65 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
   // base pose
   d.R_WL[0] = s.q_WB.toRotationMatrix();
   d.p_WL[0] = s.p_WB;
-  for (int b = 1; b <= model.num_links(); ++b) {
+  const int n = model.num_links();
+  for (int b = 1; b <= n; ++b) {
     const int p = model.parent(b);
     const Eigen::Matrix3d& R_WP = d.R_WL[p];
     const double qb = s.q(b - 1);
-    // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute], computed column-wise
-    const Eigen::Matrix3d M = R_WP * model.R_PJ(b);
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute]: Rz(q) mixes columns 0 and 1
     Eigen::Matrix3d& R = d.R_WL[b];
-    if (model.joint_type(b) == JointType::Revolute) {
-      const double cq = std::cos(qb), sq = std::sin(qb);
-      R.col(0) = cq * M.col(0) + sq * M.col(1);
-      R.col(1) = cq * M.col(1) - sq * M.col(0);
-      R.col(2) = M.col(2);
-    } else {
-      R = M;
+    R.noalias() = R_WP * model.R_PJ(b);
+    if (revolute) {
+      double sq, cq;
+      sin_cos(qb, sq, cq);
+      const Eigen::Vector3d x = R.col(0);
+      R.col(0) = cq * x + sq * R.col(1);
+      R.col(1) = cq * R.col(1) - sq * x;
     }
     // joint point fixed on the parent, axis, and the link centroid
-    d.p_WJ[b] = d.p_WL[p] + R_WP * model.p_PJ(b);
+    d.p_WJ[b] = d.p_WL[p];
+    d.p_WJ[b].noalias() += R_WP * model.p_PJ(b);
     d.z_WJ[b] = R.col(2);
-    d.p_WL[b] = d.p_WJ[b] - R * model.p_LJ(b);
-    if (model.joint_type(b) == JointType::Prismatic) d.p_WL[b] += d.z_WJ[b] * qb;
+    d.p_WL[b] = d.p_WJ[b];
+    d.p_WL[b].noalias() -= R * model.p_LJ(b);
+    if (!revolute) d.p_WL[b] += d.z_WJ[b] * qb;
   }
   // end-point poses
   const auto& eps = model.endpoints();
   for (std::size_t k = 0; k < eps.size(); ++k) {
     const int b = eps[k].link;
-    d.p_WE[k] = d.p_WL[b] + d.R_WL[b] * eps[k].p_LE;
-    d.R_WE[k] = d.R_WL[b] * eps[k].R_LE;
+    d.p_WE[k] = d.p_WL[b];
+    d.p_WE[k].noalias() += d.R_WL[b] * eps[k].p_LE;
+    d.R_WE[k].noalias() = d.R_WL[b] * eps[k].R_LE;
+  }
+}
+
+void axes_pass(const Model& model, Data& d, const State& s) {
+  // joint axis as a spatial motion vector about O: (z; (p_J - O) x z) or (0; z)
+  for (int b = 1; b <= model.num_links(); ++b) {
+    const Eigen::Vector3d& z = d.z_WJ[b];
+    if (model.joint_type(b) == JointType::Revolute) {
+      d.S[b].head<3>() = z;
+      d.S[b].tail<3>() = (d.p_WJ[b] - s.p_WB).cross(z);
+    } else {
+      d.S[b].head<3>().setZero();
+      d.S[b].tail<3>() = z;
+    }
   }
 }
 
 void velocity_pass(const Model& model, Data& d, const State& s) {
-  const Eigen::Vector3d& O = s.p_WB;
-  // base velocity and inertia about O = R0
+  // V_b = V_p + S_b qd_b (RBDA 5.7)
   d.V[0] = base_velocity(model, s);
-  d.I[0] = spatial_inertia(model.mass(0), Eigen::Vector3d::Zero(),
-                           d.R_WL[0] * model.inertia(0) * d.R_WL[0].transpose());
-  for (int b = 1; b <= model.num_links(); ++b) {
-    // joint axis as a spatial motion vector about O
-    const Eigen::Vector3d& z = d.z_WJ[b];
-    if (model.joint_type(b) == JointType::Revolute) d.S[b] << z, (d.p_WJ[b] - O).cross(z);
-    else d.S[b] << Eigen::Vector3d::Zero(), z;
+  for (int b = 1; b <= model.num_links(); ++b)
     d.V[b] = d.V[model.parent(b)] + d.S[b] * s.qd(b - 1);
-    d.I[b] = spatial_inertia(model.mass(b), d.p_WL[b] - O,
-                             d.R_WL[b] * model.inertia(b) * d.R_WL[b].transpose());
-  }
+}
+
+void inertia_pass(const Model& model, Data& d, const State& s) {
+  // I_b about O from mass, centroid offset and R I_c R'
+  for (int b = 0; b <= model.num_links(); ++b)
+    d.I[b] = rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b));
 }
 
 }  // namespace detail
@@ -67,11 +81,12 @@ void forward_kinematics(const Model& model, Data& data, const State& state) {
 
 void forward_velocities(const Model& model, Data& d, const State& s) {
   detail::kinematics_pass(model, d, s);
+  detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
   // centroid velocities from the spatial velocities about O
   for (int b = 0; b <= model.num_links(); ++b) {
-    d.w_WL[b] = detail::ang(d.V[b]);
-    d.v_WL[b] = detail::lin(d.V[b]) + d.w_WL[b].cross(d.p_WL[b] - s.p_WB);
+    d.w_WL[b] = d.V[b].head<3>();
+    d.v_WL[b] = d.V[b].tail<3>() + d.w_WL[b].cross(d.p_WL[b] - s.p_WB);
   }
 }
 
@@ -81,7 +96,8 @@ void forward_accelerations(const Model& model, Data& d, const State& s,
   const int nb = model.base_dofs();
   // base spatial acceleration about the fixed point O: (wd0; vd0 - w0 x v0)
   d.A[0].setZero();
-  if (nb == 6) d.A[0] << acc.segment<3>(3), acc.head<3>() - s.w_WB.cross(s.v_WB);
+  if (nb == 6) d.A[0] = detail::stack(acc.segment<3>(3), acc.head<3>() - s.w_WB.cross(s.v_WB));
+  // A_b = A_p + S_b qdd_b + V_b x S_b qd_b (RBDA 5.8)
   for (int b = 1; b <= model.num_links(); ++b) {
     const double qd = s.qd(b - 1);
     d.A[b] = d.A[model.parent(b)] + d.S[b] * acc(nb + b - 1) +
@@ -89,8 +105,8 @@ void forward_accelerations(const Model& model, Data& d, const State& s,
   }
   // classical centroid accelerations: a = A_lin + wd x c + w x v
   for (int b = 0; b <= model.num_links(); ++b) {
-    d.wd_WL[b] = detail::ang(d.A[b]);
-    d.vd_WL[b] = detail::lin(d.A[b]) + d.wd_WL[b].cross(d.p_WL[b] - s.p_WB) +
+    d.wd_WL[b] = d.A[b].head<3>();
+    d.vd_WL[b] = d.A[b].tail<3>() + d.wd_WL[b].cross(d.p_WL[b] - s.p_WB) +
                  d.w_WL[b].cross(d.v_WL[b]);
   }
 }

@@ -7,13 +7,15 @@ namespace spacedyn {
 
 Momentum momentum(const Model& model, Data& d, const State& s) {
   detail::kinematics_pass(model, d, s);
+  detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   // spatial momentum about O = R0: (L_B; P), and the mass-weighted centroid
   Vector6d h = Vector6d::Zero();
   Eigen::Vector3d mr = Eigen::Vector3d::Zero();
   double twice_T = 0.0;
   for (int b = 0; b <= model.num_links(); ++b) {
-    const Vector6d hb = d.I[b] * d.V[b];
+    const Vector6d hb = detail::apply(d.I[b], d.V[b]);
     h += hb;
     twice_T += d.V[b].dot(hb);
     mr += model.mass(b) * d.p_WL[b];

@@ -24,7 +24,8 @@ void reaction_inertia(const Model& model, Data& d, const State& s) {
   d.Ht_wphi.setZero();
   if (!model.free_base()) return;
   detail::kinematics_pass(model, d, s);
-  detail::velocity_pass(model, d, s);
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
   detail::reaction_pass(d);
 }

@@ -1,90 +1,170 @@
 #pragma once
 // Internal: spatial-vector operators (Featherstone, RBDA ch. 2) on (angular;
 // linear) 6-vectors in inertial axes about the point O = R0, and the shared
-// kinematic passes the public algorithms build on.
+// kinematic passes the public algorithms build on. Everything is fixed-size
+// and written with head/tail blocks (no comma initialisers) for speed.
+#include <cmath>
+
 #include "spacedyn/data.hpp"
 #include "spacedyn/rotation.hpp"
 
 namespace spacedyn::detail {
 
+/// sin and cos of x at once, within an ulp or two of libm and about three times
+/// cheaper than glibc's sincos: Cody-Waite reduction by pi/2 (fdlibm's two-part
+/// pi/2) and fdlibm's minimax kernels __kernel_sin / __kernel_cos on
+/// [-pi/4, pi/4]. Falls back to std::sin/std::cos for |x| > 1e5 or non-finite x.
+inline void sin_cos(double x, double& s, double& c) {
+  if (!(std::abs(x) <= 1e5)) {
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  // x = k pi/2 + r, |r| <= pi/4 (round to nearest by adding 1.5 * 2^52)
+  constexpr double kRound = 6755399441055744.0;
+  const double kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
+  const double r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
+  const double z = r * r;
+  const double sr = r + r * z * (-1.66666666666666324348e-01 +
+                    z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
+                    z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
+                    z * 1.58969099521155010221e-10)))));
+  const double hz = 0.5 * z, w = 1.0 - hz;
+  const double cr = w + (((1.0 - w) - hz) + z * z * (4.16666666666666019037e-02 +
+                    z * (-1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 +
+                    z * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 +
+                    z * -1.13596475577881948265e-11))))));
+  // quadrant k mod 4 rotates (sin r, cos r) by k quarter turns
+  switch (static_cast<long>(kf) & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
+}
+
 inline Eigen::Vector3d ang(const Vector6d& x) { return x.head<3>(); }
 inline Eigen::Vector3d lin(const Vector6d& x) { return x.tail<3>(); }
 
-/// Motion cross product V x m.
+/// (a; b) as one 6-vector.
+inline Vector6d stack(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  Vector6d r;
+  r.head<3>() = a;
+  r.tail<3>() = b;
+  return r;
+}
+
+/// Motion cross product V x m (RBDA 2.31).
 inline Vector6d cross_motion(const Vector6d& V, const Vector6d& m) {
-  Vector6d r;
-  r << ang(V).cross(ang(m)), ang(V).cross(lin(m)) + lin(V).cross(ang(m));
-  return r;
+  const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
+  return stack(w.cross(m.head<3>()), w.cross(m.tail<3>()) + v.cross(m.head<3>()));
 }
 
-/// Force cross product V x* f.
+/// Force cross product V x* f (RBDA 2.32).
 inline Vector6d cross_force(const Vector6d& V, const Vector6d& f) {
+  const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
+  return stack(w.cross(f.head<3>()) + v.cross(f.tail<3>()), w.cross(f.tail<3>()));
+}
+
+/// Rigid-body inertia about O of a body of mass m, centroid c (relative to O)
+/// and rotational inertia Ic_L about its centroid in body axes R_WL:
+/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'.
+inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
+                                  const Eigen::Matrix3d& Ic_L) {
+  RigidInertia I;
+  I.m = m;
+  I.h = m * c;
+  const Eigen::Matrix3d RI = R_WL * Ic_L;
+  I.Ibar.noalias() = RI * R_WL.transpose();
+  I.Ibar.noalias() -= I.h * c.transpose();
+  I.Ibar.diagonal().array() += I.h.dot(c);
+  return I;
+}
+
+/// Spatial inertia times a motion vector: I (w; v) = (Ibar w + h x v; m v - h x w).
+inline Vector6d apply(const RigidInertia& I, const Vector6d& x) {
+  const Eigen::Vector3d w = x.head<3>(), v = x.tail<3>();
   Vector6d r;
-  r << ang(V).cross(ang(f)) + lin(V).cross(lin(f)), ang(V).cross(lin(f));
+  r.head<3>().noalias() = I.Ibar * w;
+  r.head<3>() += I.h.cross(v);
+  r.tail<3>() = I.m * v - I.h.cross(w);
   return r;
 }
 
-/// Spatial inertia about O of a body of mass m, centroid c (relative to O) and
-/// rotational inertia Ic about its centroid, all in inertial axes:
-/// [[Ic - m S(c)^2, m S(c)], [-m S(c), m 1]].
-inline Matrix6d spatial_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& Ic) {
-  const Eigen::Matrix3d Sc = skew(c);
-  Matrix6d I;
-  I.topLeftCorner<3, 3>() = Ic - m * Sc * Sc;
-  I.topRightCorner<3, 3>() = m * Sc;
-  I.bottomLeftCorner<3, 3>() = -m * Sc;
-  I.bottomRightCorner<3, 3>() = m * Eigen::Matrix3d::Identity();
-  return I;
+/// Sum of two inertias about the same point (composites add without transforms).
+inline void add_to(RigidInertia& a, const RigidInertia& b) {
+  a.m += b.m;
+  a.h += b.h;
+  a.Ibar += b.Ibar;
+}
+
+/// The 6x6 (angular; linear) matrix [[Ibar, S(h)], [-S(h), m 1]].
+inline Matrix6d to_matrix(const RigidInertia& I) {
+  const Eigen::Matrix3d Sh = skew(I.h);
+  Matrix6d M;
+  M.topLeftCorner<3, 3>() = I.Ibar;
+  M.topRightCorner<3, 3>() = Sh;
+  M.bottomLeftCorner<3, 3>() = -Sh;
+  M.bottomRightCorner<3, 3>() = I.m * Eigen::Matrix3d::Identity();
+  return M;
+}
+
+/// The base-velocity ordering (v0, w0) of a composite inertia about R0: the
+/// 6x6 block [[m 1, -S(h)], [S(h), Ibar]] of HH (H_b).
+inline void base_block(const RigidInertia& I, Eigen::Ref<Matrix6d> H) {
+  const Eigen::Matrix3d Sh = skew(I.h);
+  H.topLeftCorner<3, 3>() = I.m * Eigen::Matrix3d::Identity();
+  H.topRightCorner<3, 3>() = -Sh;
+  H.bottomLeftCorner<3, 3>() = Sh;
+  H.bottomRightCorner<3, 3>() = I.Ibar;
 }
 
 /// Spatial force at O of a force F acting at point p (relative to O) plus a
 /// pure torque T.
 inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
                           const Eigen::Vector3d& T) {
-  Vector6d f;
-  f << p.cross(F) + T, F;
-  return f;
+  return stack(p.cross(F) + T, F);
 }
 
 /// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
-inline Vector6d swap_halves(const Vector6d& x) {
-  Vector6d r;
-  r << x.tail<3>(), x.head<3>();
-  return r;
-}
+inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
 
 /// Link poses, joint axes and end-point poses (the body of forward_kinematics).
 void kinematics_pass(const Model& model, Data& data, const State& state);
 
-/// After kinematics_pass: joint motion axes S_b, body velocities V_b, and the
-/// body spatial inertias I_b about O.
+/// After kinematics_pass: joint motion axes S_b about O.
+void axes_pass(const Model& model, Data& data, const State& state);
+
+/// After axes_pass: body spatial velocities V_b.
 void velocity_pass(const Model& model, Data& data, const State& state);
+
+/// After kinematics_pass: body inertias I_b about O.
+void inertia_pass(const Model& model, Data& data, const State& state);
 
 /// After kinematics_pass: end-point Jacobian J_m of end point k into J.
 void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::Ref<Matrix6Xd> J);
 
-/// After velocity_pass: composite inertias Ic_b (subtree of b) about O.
+/// After inertia_pass: composite inertias Ic_b (subtree of b) about O.
 void composite_pass(const Model& model, Data& data);
 
-/// After velocity_pass: data.H_b, its Cholesky data.H_b_llt, and data.H_bm
-/// (the base rows of HH) in O(n).
+/// After axes_pass and inertia_pass: data.H_b, its Cholesky data.H_b_llt, and
+/// data.H_bm (the base rows of HH) in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
 /// After base_coupling_pass: data.Ht_w, data.Ht_wphi (Eq. 2).
 void reaction_pass(Data& data);
 
-/// After velocity_pass: Newton-Euler for the generalized acceleration acc
-/// into data.tau and data.f_base (see inverse_dynamics). wrench_E has one
-/// column per end point, or none for no end-point loads.
+/// After velocity_pass and inertia_pass: Newton-Euler for the generalized
+/// acceleration acc into data.tau and data.f_base (see inverse_dynamics).
+/// wrench_E has one column per end point, or none for no end-point loads.
 void rnea_pass(const Model& model, Data& data, const State& state,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
                const Eigen::Ref<const Matrix6Xd>& wrench_E);
 
 /// Spatial velocity of the base about O: (w0; v0), zero for a fixed base.
 inline Vector6d base_velocity(const Model& model, const State& state) {
-  Vector6d V0 = Vector6d::Zero();
-  if (model.free_base()) V0 << state.w_WB, state.v_WB;
-  return V0;
+  if (!model.free_base()) return Vector6d::Zero();
+  return stack(state.w_WB, state.v_WB);
 }
 
 }  // namespace spacedyn::detail

@@ -15,6 +15,16 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 using Matrix3Xd = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 
+/// Rigid-body spatial inertia about O in inertial axes, stored compactly
+/// (Featherstone RBDA 2.13): mass m, first moment h = m c (c: centroid
+/// relative to O) and rotational inertia about O, Ibar = I_c - m S(c)^2. As a
+/// 6x6 (angular; linear) matrix it is [[Ibar, S(h)], [-S(h), m 1]].
+struct RigidInertia {
+  double m = 0.0;
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d Ibar = Eigen::Matrix3d::Zero();
+};
+
 /// Workspace for one model. Per-body arrays are indexed 0..n (0 = base).
 /// Spatial vectors are (angular; linear), expressed in the inertial frame about
 /// the point O that coincides with the base centroid R0 at the current instant.
@@ -41,8 +51,8 @@ struct Data {
   std::vector<Vector6d> A;    ///< body spatial acceleration (gravity as a fictitious base acceleration)
   std::vector<Vector6d> f;    ///< body / subtree spatial force
   std::vector<Vector6d> c;    ///< velocity-product acceleration V x S qd
-  std::vector<Matrix6d> I;    ///< body spatial inertia about O
-  std::vector<Matrix6d> Ic;   ///< composite (subtree) inertia about O
+  std::vector<RigidInertia> I;   ///< body spatial inertia about O
+  std::vector<RigidInertia> Ic;  ///< composite (subtree) inertia about O
   std::vector<Matrix6d> IA;   ///< articulated inertia about O
   std::vector<Vector6d> pA;   ///< articulated bias force
   std::vector<Vector6d> U;    ///< IA S
