@@ -45,9 +45,11 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
   detail::axes_pass(model, d, s);
   detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
-  // J_GJ = J_m - J_b (H_b^-1 H_bm)
-  d.X_bm = d.H_bm;
-  d.H_b_llt.solveInPlace(d.X_bm);
+  // J_GJ = J_m - J_b (H_b^-1 H_bm), one fixed-size 6x6 solve per column
+  for (int j = 0; j < model.num_q(); ++j) {
+    const Vector6d h = d.H_bm.col(j);
+    d.X_bm.col(j) = d.H_b_llt.solve(h);
+  }
   subtract_base_jacobian_times(d.p_WE[k] - s.p_WB, d.X_bm, d.J_GJ);
   return d.J_GJ;
 }

@@ -20,25 +20,27 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
   detail::inertia_pass(model, d, s);
   detail::composite_pass(model, d);
   const int nb = model.base_dofs();
+  // joints off each other's path couple through zero
+  d.HH.setZero();
   for (int b = model.num_links(); b >= 1; --b) {
     // F = Ic_b S_b, projected on the joint itself and on every ancestor joint (RBDA 6.2)
     const Vector6d F = detail::apply(d.Ic[b], d.S[b]);
     const int jb = nb + b - 1;
     d.HH(jb, jb) = d.S[b].dot(F);
-    // joints off the path from b to the base couple with b through zero
-    for (int j = nb; j < jb; ++j) d.HH(j, jb) = 0.0;
-    for (int a = model.parent(b); a != 0; a = model.parent(a)) d.HH(nb + a - 1, jb) = d.S[a].dot(F);
-    // base rows (P; L about R0) = swap of the spatial force (n_O; f)
+    for (int a = model.parent(b); a != 0; a = model.parent(a)) {
+      const int ja = nb + a - 1;
+      d.HH(ja, jb) = d.HH(jb, ja) = d.S[a].dot(F);
+    }
+    // base rows (P; L about R0) = swap of the spatial force (n_O; f), and their mirror
     if (nb == 6) {
-      d.HH.block<3, 1>(0, jb) = F.tail<3>();
-      d.HH.block<3, 1>(3, jb) = F.head<3>();
+      for (int r = 0; r < 3; ++r) {
+        d.HH(r, jb) = d.HH(jb, r) = F(3 + r);
+        d.HH(3 + r, jb) = d.HH(jb, 3 + r) = F(r);
+      }
     }
   }
   // base block: (v0, w0) ordering of the total composite inertia
   if (nb == 6) detail::base_block(d.Ic[0], d.HH.topLeftCorner<6, 6>());
-  // HH is symmetric: mirror the upper triangle
-  for (Eigen::Index j = 0; j < d.HH.cols(); ++j)
-    for (Eigen::Index i = 0; i < j; ++i) d.HH(j, i) = d.HH(i, j);
   return d.HH;
 }
 

@@ -74,10 +74,12 @@ inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eige
   RigidInertia I;
   I.m = m;
   I.h = m * c;
+  // symmetric: the six entries on and above the diagonal, then mirror
   const Eigen::Matrix3d RI = R_WL * Ic_L;
-  I.Ibar.noalias() = RI * R_WL.transpose();
-  I.Ibar.noalias() -= I.h * c.transpose();
-  I.Ibar.diagonal().array() += I.h.dot(c);
+  const double hc = I.h.dot(c);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      I.Ibar(i, j) = I.Ibar(j, i) = RI.row(i).dot(R_WL.row(j)) - I.h(i) * c(j) + (i == j ? hc : 0.0);
   return I;
 }
 
