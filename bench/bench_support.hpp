@@ -97,10 +97,10 @@ inline LinkParameters synthetic_parameters(int n, bool tree, unsigned seed = 7) 
     const Eigen::Matrix3d I = R * (m / 12.0 * diag).asDiagonal() * R.transpose();
     p.inertia.push_back(0.5 * (I + I.transpose()));
     p.Qi.push_back(uniform_vector(rng, -kPi, kPi));
-    p.c0.push_back(p.BB.back() == 0 ? uniform_vector(rng, -0.5, 0.5) : Eigen::Vector3d::Zero());
+    p.c0.push_back(p.BB[static_cast<std::size_t>(i - 1)] == 0 ? uniform_vector(rng, -0.5, 0.5) : Eigen::Vector3d::Zero());
     p.cc[{i, i}] = uniform_vector(rng, -0.3, 0.3);
-    if (p.BB.back() != 0) p.cc[{p.BB.back(), i}] = uniform_vector(rng, -0.3, 0.3);
-    p.ce.push_back(uniform_vector(rng, -0.2, 0.2));
+    if (p.BB[static_cast<std::size_t>(i - 1)] != 0) p.cc[{p.BB[static_cast<std::size_t>(i - 1)], i}] = uniform_vector(rng, -0.3, 0.3);
+    p.ce.push_back(p.SE.back() ? uniform_vector(rng, -0.2, 0.2) : Eigen::Vector3d::Zero());
     p.Qe.push_back(Eigen::Vector3d::Zero());
   }
   return p;
