@@ -45,8 +45,7 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
   }
   // base: IA_0 A_0 + pA_0 = 0 (A_0 carries the fictitious -g); a fixed base has A_0 = (0; -g)
   if (nb == 6) {
-    const Eigen::LLT<Matrix6d> llt(d.IA[0]);
-    d.A[0] = -llt.solve(d.pA[0]);
+    d.A[0] = -detail::solve_spd6(d.IA[0], d.pA[0]);
   } else {
     d.A[0] = detail::stack(Eigen::Vector3d::Zero(), -g);
   }
