@@ -4,49 +4,89 @@
 // 1/(sigma_i^2 + lambda^2) (DLS) or prod_{j != i} sigma_j^2 (adjugate).
 #include "spacedyn/controllers/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "spacedyn/generalized_jacobian.hpp"
 #include "../spatial.hpp"
 
 namespace spacedyn {
 
-JacobianSvd::JacobianSvd(int n) : G(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6)) {}
+JacobianSvd::JacobianSvd(int n)
+    : G(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6)),
+      GU(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n + 6, 6)) {}
 
-void JacobianSvd::compute(const Matrix6Xd& J) {
-  // start from the eigenvectors of J J' ...
-  M.noalias() = J * J.transpose();
-  eig.compute(M);
-  U = eig.eigenvectors();
-  G.noalias() = J.transpose() * U;
-  // ... and rotate pairs of columns of G (and U) until they are orthogonal
-  for (sweeps = 0; sweeps < 30; ++sweeps) {
+namespace {
+
+// One-sided Jacobi (Golub & Van Loan 8.6.3) on the columns of GU = [G; U]
+// ((n + 6) x 6): pairs of columns of G are rotated until orthogonal to 1e-15
+// relative, the same rotations applied to U. Column norms of G are
+// recomputed per sweep and updated per rotation. Returns the sweeps done.
+template <int N>
+int jacobi_sweeps(double* GU, int n) {
+  using Column = Eigen::Matrix<double, N < 0 ? Eigen::Dynamic : N + 6, 1>;  // fixed: no allocation
+  using GColumn = Eigen::Matrix<double, N, 1>;
+  const int g_rows = N > 0 ? N : n, rows = g_rows + 6;
+  auto col = [&](int i) { return Eigen::Map<Column>(GU + i * rows, rows); };
+  auto gcol = [&](int i) { return Eigen::Map<GColumn>(GU + i * rows, g_rows); };
+  for (int sweep = 1; sweep <= 30; ++sweep) {
+    double norm2[6];
+    for (int i = 0; i < 6; ++i) norm2[i] = gcol(i).squaredNorm();
     bool rotated = false;
+    double largest = 0.0;  // largest |g| / sqrt(a b) rotated away in this sweep
     for (int i = 0; i < 5; ++i) {
       for (int j = i + 1; j < 6; ++j) {
-        const double a = G.col(i).squaredNorm(), b = G.col(j).squaredNorm();
-        const double g = G.col(i).dot(G.col(j));
-        if (!(std::abs(g) > 1e-15 * std::sqrt(a * b))) continue;
+        const double g = gcol(i).dot(gcol(j));
+        const double a = norm2[i], b = norm2[j];
+        const double ab = std::sqrt(a * b);
+        if (!(std::abs(g) > 1e-15 * ab)) continue;
         rotated = true;
-        // Jacobi rotation zeroing g (Golub & Van Loan 8.5.2)
+        largest = std::max(largest, std::abs(g) / ab);
+        // the rotation zeroing g
         const double zeta = (b - a) / (2.0 * g);
         const double t = (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
         const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
-        for (Eigen::Index r = 0; r < G.rows(); ++r) {
-          const double gi = G(r, i), gj = G(r, j);
-          G(r, i) = c * gi - s * gj;
-          G(r, j) = s * gi + c * gj;
+        if constexpr (N > 0) {
+          const Column x = col(i), y = col(j);
+          col(i) = c * x - s * y;
+          col(j) = s * x + c * y;
+        } else {
+          for (int r = 0; r < rows; ++r) {
+            const double x = GU[i * rows + r], y = GU[j * rows + r];
+            GU[i * rows + r] = c * x - s * y;
+            GU[j * rows + r] = s * x + c * y;
+          }
         }
-        for (int r = 0; r < 6; ++r) {
-          const double ui = U(r, i), uj = U(r, j);
-          U(r, i) = c * ui - s * uj;
-          U(r, j) = s * ui + c * uj;
-        }
+        norm2[i] = a - t * g;
+        norm2[j] = b + t * g;
       }
     }
-    if (!rotated) break;
+    // done; or converged quadratically: after rotations below 1e-9 the pairs
+    // are orthogonal to ~1e-18, no checking sweep needed
+    if (!rotated || largest < 1e-9) return sweep;
   }
+  return 30;
+}
+
+}  // namespace
+
+void JacobianSvd::compute(const Matrix6Xd& J) {
+  // start from the previous U (warm) or the eigenvectors of J J' (cold) ...
+  if (!(warm && warm_start)) {
+    M.noalias() = J * J.transpose();
+    eig.compute(M);
+    U = eig.eigenvectors();
+  }
+  const int n = static_cast<int>(G.rows());
+  GU.topRows(n).noalias() = J.transpose() * U;
+  GU.bottomRows<6>() = U;
+  // ... and rotate pairs of columns of G (and U) until they are orthogonal
+  sweeps = n == 7 ? jacobi_sweeps<7>(GU.data(), n) : jacobi_sweeps<Eigen::Dynamic>(GU.data(), n);
+  G = GU.topRows(n);
+  U = GU.bottomRows<6>();
   sigma2 = G.colwise().squaredNorm().transpose();
+  warm = true;
 }
 
 ControllerData::ControllerData(const Model& model)
@@ -84,6 +124,28 @@ void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen:
   }
 }
 
+// the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: Gram-
+// Schmidt, twice, of the unit vector e_k least in their span
+void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n) {
+  const Vector6d& lambda = svd.sigma2;
+  Vector6d inv = Vector6d::Zero();
+  for (int j = 0; j < 6; ++j)
+    if (lambda(j) > 0.0) inv(j) = 1.0 / lambda(j);
+  Eigen::Index k = 0;
+  double least = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n.size(); ++i) {
+    const double in_span = svd.G.row(i).cwiseAbs2().dot(inv.transpose());
+    if (in_span < least) least = in_span, k = i;
+  }
+  n.setZero();
+  n(k) = 1.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
+    n.noalias() -= svd.G * proj;
+  }
+  n.normalize();
+}
+
 bool command_ok(const Command& c) {
   return c.S.allFinite() && std::isfinite(c.l) && c.l >= 0.0 &&
          std::abs(c.S.norm() - 1.0) <= 1e-9;
@@ -104,23 +166,53 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
   spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
 }
 
+namespace {
+
+// the laws after the checks, from data.J_GJ and the base coupling in data
+ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
+                              const Command& command, const ControllerOptions& opt,
+                              Eigen::Ref<Eigen::VectorXd> qd);
+
+// bad command or law undefined for the model: the status, else Ok
+ControlCode check(const Model& model, const Command& command, const ControllerOptions& opt) {
+  if (!command_ok(command)) return ControlCode::BadCommand;
+  const int n = model.num_q();
+  const bool null_space_law = opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
+  if (n < 6 || (null_space_law && n != 7)) return ControlCode::NotRedundant;
+  return ControlCode::Ok;
+}
+
+}  // namespace
+
 ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, const State& state,
                           const Command& command, const ControllerOptions& opt,
                           Eigen::Ref<Eigen::VectorXd> qd) {
   ControlStatus st;
   qd.setZero();
-  if (!command_ok(command)) {
-    st.code = ControlCode::BadCommand;
-    return st;
-  }
-  const int n = model.num_q();
-  const bool null_space_law = opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
-  if (n < 6 || (null_space_law && n != 7)) {
-    st.code = ControlCode::NotRedundant;
-    return st;
-  }
-  // J_GJ and its SVD; det = prod sigma^2 formed from sigma^2 / sigma_max^2
-  const Matrix6Xd& J = generalized_jacobian(model, data, state, opt.endpoint);
+  st.code = check(model, command, opt);
+  if (!st.ok()) return st;
+  generalized_jacobian(model, data, state, opt.endpoint);
+  return controller_step(model, data, cd, command, opt, qd);
+}
+
+ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cd,
+                                        const Command& command, const ControllerOptions& opt,
+                                        Eigen::Ref<Eigen::VectorXd> qd) {
+  ControlStatus st;
+  qd.setZero();
+  st.code = check(model, command, opt);
+  if (!st.ok()) return st;
+  return controller_step(model, data, cd, command, opt, qd);
+}
+
+namespace {
+
+ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
+                              const Command& command, const ControllerOptions& opt,
+                              Eigen::Ref<Eigen::VectorXd> qd) {
+  ControlStatus st;
+  // the SVD of J_GJ; det = prod sigma^2 formed from sigma^2 / sigma_max^2
+  const Matrix6Xd& J = data.J_GJ;
   cd.svd.compute(J);
   const Vector6d& lambda = cd.svd.sigma2;
   const double lmax = lambda.maxCoeff();
@@ -154,23 +246,15 @@ ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, co
     return st;
   }
 
-  // null vector of J_GJ: cofactors, normalised for the unit rule (at rank < 6,
-  // the unit vector orthogonal to the six right singular vectors G_i)
-  cofactor_null_vector(J, cd.minor, cd.n);
+  // null vector of J_GJ: cofactors, normalised for the unit rule; along a
+  // trajectory, or at rank < 6, the unit vector orthogonal to the six right
+  // singular vectors G_i (sign continuity makes the two the same)
+  if (opt.null_vector == NullVectorRule::Cofactor || !cd.has_previous_n)
+    cofactor_null_vector(J, cd.minor, cd.n);
   if (opt.null_vector == NullVectorRule::UnitContinuous) {
     const double norm = cd.n.norm();
-    if (norm > 1e-150 && !singular) {
-      cd.n /= norm;
-    } else {
-      cd.n.setZero();
-      for (int i = 0; i < 7 && cd.n.norm() < 0.5; ++i) {
-        cd.n.setZero();
-        cd.n(i) = 1.0;
-        for (int j = 0; j < 6; ++j)
-          if (lambda(j) > 0.0) cd.n -= cd.svd.G.col(j) * (cd.svd.G.col(j).dot(cd.n) / lambda(j));
-      }
-      cd.n.normalize();
-    }
+    if (!cd.has_previous_n && norm > 1e-150 && !singular) cd.n /= norm;
+    else orthogonal_complement(cd.svd, cd.n);
     if (cd.has_previous_n && cd.n.dot(cd.n_previous) < 0.0) cd.n = -cd.n;
     cd.n_previous = cd.n;
     cd.has_previous_n = true;
@@ -215,5 +299,7 @@ ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, co
   qd = cd.y - (sigma_c * cd.c.dot(data.Ht_wphi * cd.y)) * cd.n;
   return st;
 }
+
+}  // namespace
 
 }  // namespace spacedyn

@@ -70,29 +70,39 @@ struct ControlStatus {
 };
 
 /// SVD of a 6 x n Jacobian, J = U diag(sigma) V', stored as U (6 x 6) and
-/// G = J' U = V diag(sigma) (n x 6) with sigma_i^2 = |G_i|^2. Computed from the
-/// eigenvectors of J J' (fixed-size, fast) polished by one-sided Jacobi
-/// rotations of G until its columns are orthogonal to round-off, so that the
-/// small singular values keep the accuracy of an SVD of J (an eigen-
-/// decomposition of J J' alone loses them as cond(J)^2). No allocation.
+/// G = J' U = V diag(sigma) (n x 6) with sigma_i^2 = |G_i|^2. One-sided Jacobi
+/// rotations of G (and U) until its columns are orthogonal to round-off, so that
+/// the small singular values keep the accuracy of an SVD of J (an eigen-
+/// decomposition of J J' alone loses them as cond(J)^2). Cold start: the
+/// eigenvectors of J J' (fixed-size); warm start (the default after a first
+/// compute): the previous U, which along a trajectory leaves one or two sweeps.
+/// No allocation.
 struct JacobianSvd {
   explicit JacobianSvd(int n);
   void compute(const Matrix6Xd& J);
+  /// Make the next compute start cold (from the eigenvectors of J J').
+  void reset() { warm = false; }
 
   Matrix6d U = Matrix6d::Identity();
   Eigen::Matrix<double, Eigen::Dynamic, 6> G;
   Vector6d sigma2 = Vector6d::Zero();  ///< squared singular values (unsorted)
-  int sweeps = 0;                      ///< Jacobi sweeps the last compute needed
+  int sweeps = 0;                      ///< Jacobi sweeps the last compute needed (incl. the checking one)
+  bool warm = false;                   ///< the next compute starts from U
+  bool warm_start = true;              ///< false: always start cold
   Matrix6d M = Matrix6d::Zero();
   Eigen::SelfAdjointEigenSolver<Matrix6d> eig;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> GU;  ///< scratch [G; U], (n + 6) x 6
 };
 
 /// Per-model controller workspace (one per thread): the SVD of J_GJ and the
 /// previous null vector for sign continuity.
 struct ControllerData {
   explicit ControllerData(const Model& model);
-  /// Forget the previous null vector (start of a new trajectory).
-  void reset() { has_previous_n = false; }
+  /// Forget the previous null vector and SVD (start of a new trajectory).
+  void reset() {
+    has_previous_n = false;
+    svd.reset();
+  }
 
   JacobianSvd svd;            ///< of J_GJ
   Eigen::VectorXd n;          ///< null vector used (null-space laws)
@@ -111,6 +121,14 @@ struct ControllerData {
 /// arms of any scale. x is 6, out is n.
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out);
+
+/// The controller alone: as joint_rates, from the J_GJ and base coupling that
+/// the last generalized_jacobian(model, data, state, options.endpoint) left in
+/// `data` (the caller guarantees it is that of the wanted state). For loops
+/// that need J_GJ anyway.
+ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cdata,
+                                        const Command& command, const ControllerOptions& options,
+                                        Eigen::Ref<Eigen::VectorXd> qd);
 
 /// Evaluates the controller at `state` (only the configuration is used) for
 /// `command`; writes the joint rates into qd (size n) and returns the status.
