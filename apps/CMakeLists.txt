@@ -4,9 +4,12 @@ add_library(spacedyn_cli STATIC
   cli.cpp
   eval.cpp
   teleop_commands.cpp
+  rt.cpp
+  rt_loop.cpp
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(spacedyn_app main.cpp)
 set_target_properties(spacedyn_app PROPERTIES OUTPUT_NAME spacedyn)

@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "eval.hpp"
+#include "rt.hpp"
 #include "teleop_commands.hpp"
 
 namespace spacedyn::cli {
@@ -25,8 +26,9 @@ std::string usage() {
          "  eval       SpaceDyn quantities of the cases of a reference-format JSON file\n"
          "  reproduce  the paper's teleoperation scenarios: CSV, plots, summary\n"
          "  teleop     one teleoperation simulation, trajectory as CSV\n"
+         "  rt         the teleoperation loop in real time (fixed rate, latency report)\n"
          "\n" +
-         eval_usage() + "\n" + reproduce_usage() + "\n" + teleop_usage() +
+         eval_usage() + "\n" + reproduce_usage() + "\n" + teleop_usage() + "\n" + rt_usage() +
          "\nExit status: 0 on success, 2 on wrong usage or bad input (one line on stderr).\n";
 }
 
@@ -44,11 +46,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "eval") return run_eval(rest, out, err);
   if (command == "reproduce") return run_reproduce(rest, out, err);
   if (command == "teleop") return run_teleop_command(rest, out, err);
+  if (command == "rt") return run_rt_command(rest, out, err);
   std::string shown = command.substr(0, 80);
   for (char& c : shown)
     if (c == '\n' || c == '\r') c = ' ';
   err << "spacedyn: error: unknown command '" << shown
-      << "' (commands: eval, reproduce, teleop; see spacedyn --help)\n";
+      << "' (commands: eval, reproduce, teleop, rt; see spacedyn --help)\n";
   return 2;
 }
 

@@ -120,6 +120,31 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.momentum_error = model_.free_base() ? (PL - opt_.momentum).norm() : 0.0;
 }
 
+void TeleopSimulation::set_command(const Command& command) {
+  opt_.command = command;
+  const Eigen::Vector3d Sv = command.S.head<3>();
+  direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();
+  p_WE0_ = sample_.p_WE;
+  refresh_rates();
+}
+
+void TeleopSimulation::set_law(ControlLaw law) {
+  opt_.controller.law = law;
+  cdata_.reset();
+  refresh_rates();
+}
+
+void TeleopSimulation::refresh_rates() {
+  // the rates the next step starts from, under the new command or law
+  ControlStatus status;
+  if (opt_.mode == TeleopMode::Kinematic) {
+    evaluate(state_, state_.qd, state_.v_WB, state_.w_WB, status);
+  } else {
+    Eigen::Vector3d v0, w0;
+    evaluate(state_, qd_cmd_, v0, w0, status);
+  }
+}
+
 StopReason TeleopSimulation::kinematic_step(double h) {
   const int n = model_.num_q();
   ControlStatus status;

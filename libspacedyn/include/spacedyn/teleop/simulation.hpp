@@ -73,6 +73,13 @@ class TeleopSimulation {
 
   /// Advances one step; returns the stop reason (None while running).
   StopReason step();
+  /// Changes the command from the next step on (teleoperation): travel and
+  /// path deviation are then measured along the new S from the current end
+  /// point. No allocation.
+  void set_command(const Command& command);
+  /// Changes the law from the next step on (starts a new null-vector trajectory).
+  void set_law(ControlLaw law);
+  const TeleopOptions& options() const { return opt_; }
   /// The current instant, with all diagnostics.
   const TeleopSample& sample() const { return sample_; }
   const State& state() const { return state_; }
@@ -81,6 +88,7 @@ class TeleopSimulation {
   void evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
                 Eigen::Vector3d& w0, ControlStatus& status);
   void update_sample(const ControlStatus& status);
+  void refresh_rates();
   StopReason kinematic_step(double h);
   StopReason dynamic_step(double h);
 

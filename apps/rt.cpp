@@ -1,0 +1,391 @@
+// `spacedyn rt`: the teleoperation controller and the free-floating simulation
+// at a fixed rate with absolute deadlines (docs/realtime.md).
+#include "rt.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "rt_loop.hpp"
+#include "spacedyn/errors.hpp"
+
+namespace spacedyn::cli {
+namespace {
+
+using rt::Message;
+
+struct RtArgs {
+  double rate = 1000.0;
+  double duration = std::numeric_limits<double>::infinity();
+  std::string law = "sc_pinv";
+  std::string input = "stdin";
+  std::string telemetry;
+  int telemetry_every = 1;
+  int configuration = 2;
+  double max_joint_speed = 10.0;
+  int priority = 80;
+  bool realtime = true;
+};
+
+std::int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(ns / 1000000000);
+  ts.tv_nsec = static_cast<long>(ns % 1000000000);
+  return ts;
+}
+
+double parse_double(const std::string& key, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || std::isnan(x))
+    throw InputError(key + ": '" + v + "' is not a number");
+  return x;
+}
+
+// shared between the threads: the input thread's error, and the end of the run
+struct Shared {
+  std::atomic<bool> done{false};
+  std::atomic<bool> input_closed{false};
+  std::string error;  // written by the input thread before it pushes an Error message
+};
+
+// input thread: protocol lines from a stream (stdin) into the loop's inbox
+void read_lines(std::istream& in, rt::Loop& loop, Shared& shared) {
+  std::string line;
+  int number = 0;
+  while (!shared.done.load() && std::getline(in, line)) {
+    ++number;
+    Message m;
+    try {
+      if (!rt::parse_line(line, m)) continue;
+    } catch (const std::exception& e) {
+      shared.error = "line " + std::to_string(number) + ": " + e.what();
+      m.kind = Message::Error;
+    }
+    while (!loop.inbox.push(m) && !shared.done.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (m.kind == Message::Error || m.kind == Message::Stop) return;
+  }
+  shared.input_closed.store(true);
+}
+
+// input thread: one protocol line per UDP datagram on 127.0.0.1:port
+void read_udp(int fd, rt::Loop& loop, Shared& shared) {
+  char buf[512];
+  int number = 0;
+  while (!shared.done.load()) {
+    const ssize_t got = recv(fd, buf, sizeof buf - 1, 0);
+    if (got < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
+      break;
+    }
+    ++number;
+    std::string line(buf, static_cast<std::size_t>(got));
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    Message m;
+    try {
+      if (!rt::parse_line(line, m)) continue;
+    } catch (const std::exception& e) {
+      shared.error = "datagram " + std::to_string(number) + ": " + e.what();
+      m.kind = Message::Error;
+    }
+    while (!loop.inbox.push(m) && !shared.done.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (m.kind == Message::Error || m.kind == Message::Stop) return;
+  }
+}
+
+// drain thread: telemetry rows to CSV (or discarded), outside the tick
+void drain(rt::Loop& loop, std::ostream* csv, Shared& shared) {
+  char buf[64];
+  for (;;) {
+    const double* row = loop.front_row();
+    if (!row) {
+      if (shared.done.load() && !loop.front_row()) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      continue;
+    }
+    if (csv) {
+      std::string line;
+      for (int i = 0; i < loop.width(); ++i) {
+        if (i) line += ',';
+        if (i == 2) {
+          line += rt::law_name(static_cast<ControlLaw>(static_cast<int>(row[i])));
+        } else if (i == 0 || i >= loop.width() - 3) {
+          std::snprintf(buf, sizeof buf, "%.0f", row[i]);
+          line += buf;
+        } else {
+          std::snprintf(buf, sizeof buf, "%.17g", row[i]);
+          line += buf;
+        }
+      }
+      line += '\n';
+      *csv << line;
+    }
+    loop.pop_row();
+  }
+}
+
+std::string us(std::int64_t ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", static_cast<double>(ns) * 1e-3);
+  return buf;
+}
+
+std::string distribution(const rt::Histogram& h) {
+  return "p50=" + us(h.quantile(0.5)) + " p99=" + us(h.quantile(0.99)) + " p99.9=" +
+         us(h.quantile(0.999)) + " max=" + us(h.max());
+}
+
+}  // namespace
+
+std::string rt_usage() {
+  return "usage: spacedyn rt [--rate HZ] [--duration S] [--law LAW] [--input SOURCE]\n"
+         "                   [--telemetry FILE.csv] [--telemetry-every K] [--config 1|2]\n"
+         "                   [--max-joint-speed W] [--priority P] [--no-realtime]\n"
+         "  Runs the teleoperation controller and the free-floating rrc7 simulation at a\n"
+         "  fixed rate (absolute deadlines on CLOCK_MONOTONIC; mlockall and SCHED_FIFO\n"
+         "  where permitted) and prints the tick-cost and wake-up latency distribution.\n"
+         "  --rate HZ            ticks per second, 1..100000 (default 1000); dt = 1/HZ\n"
+         "  --duration S         stop after S seconds of ticks (default: until stop or EOF)\n"
+         "  --law LAW            pinv, nsm, sc_pinv, sc_nsm, dls (default sc_pinv)\n"
+         "  --input SOURCE       stdin (default), udp:PORT (127.0.0.1), or a profile FILE\n"
+         "                       of lines '<t> <protocol line>' (t: simulation time [s])\n"
+         "  --telemetry FILE     telemetry CSV (docs/realtime.md); none if omitted\n"
+         "  --telemetry-every K  one row every K ticks (default 1)\n"
+         "  --config 1|2         initial configuration (the paper's; default 2)\n"
+         "  --max-joint-speed W  stop when a joint rate exceeds W [rad/s] (default 10)\n"
+         "  --priority P         SCHED_FIFO priority 1..99 (default 80)\n"
+         "  --no-realtime        skip mlockall and SCHED_FIFO\n"
+         "  Protocol (one per line): cmd sx sy sz wx wy wz speed | hold | law LAW | stop\n"
+         "  A bad line stops the run: one line on stderr, exit 2.\n";
+}
+
+int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  RtArgs a;
+  // options
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& k = args[i];
+      if (k == "--help" || k == "-h") {
+        out << rt_usage();
+        return 0;
+      }
+      if (k == "--no-realtime") {
+        a.realtime = false;
+        continue;
+      }
+      static const char* valued[] = {"--rate", "--duration", "--law", "--input", "--telemetry",
+                                     "--telemetry-every", "--config", "--max-joint-speed", "--priority"};
+      if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
+        throw InputError("unknown option '" + k.substr(0, 40) + "' (see spacedyn rt --help)");
+      if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
+      const std::string& v = args[++i];
+      if (k == "--rate") a.rate = parse_double(k, v);
+      else if (k == "--duration") a.duration = parse_double(k, v);
+      else if (k == "--law") a.law = v;
+      else if (k == "--input") a.input = v;
+      else if (k == "--telemetry") a.telemetry = v;
+      else if (k == "--telemetry-every") a.telemetry_every = static_cast<int>(parse_double(k, v));
+      else if (k == "--config") a.configuration = static_cast<int>(parse_double(k, v));
+      else if (k == "--max-joint-speed") a.max_joint_speed = parse_double(k, v);
+      else if (k == "--priority") a.priority = static_cast<int>(parse_double(k, v));
+      else throw InputError("unknown option '" + k.substr(0, 40) + "'");
+    }
+    if (!(a.rate >= 1.0 && a.rate <= 100000.0)) throw InputError("--rate must be in 1..100000");
+    if (!(a.duration > 0.0)) throw InputError("--duration must be positive");
+    if (a.telemetry_every < 1) throw InputError("--telemetry-every must be >= 1");
+    if (a.configuration != 1 && a.configuration != 2) throw InputError("--config must be 1 or 2");
+    if (!(a.max_joint_speed > 0.0)) throw InputError("--max-joint-speed must be positive");
+    if (a.priority < 1 || a.priority > 99) throw InputError("--priority must be in 1..99");
+    rt::parse_law_name(a.law);
+  } catch (const std::exception& e) {
+    err << "spacedyn rt: error: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    // the simulation: the paper's command direction held at zero speed until told
+    const Model model(rrc7_parameters());
+    State initial(model);
+    initial.q = a.configuration == 1 ? rrc7_q_init1() : rrc7_q_init2();
+    rt::LoopOptions lo;
+    lo.teleop.controller.law = rt::parse_law_name(a.law);
+    lo.teleop.command.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;
+    lo.teleop.command.l = 0.0;
+    lo.teleop.dt = 1.0 / a.rate;
+    lo.teleop.t_max = 1e300;
+    lo.teleop.blowup_joint_speed = a.max_joint_speed;
+    lo.telemetry_every = a.telemetry_every;
+    rt::Loop loop(model, lo, initial);
+    Shared shared;
+
+    // command source
+    std::vector<Message> profile;
+    int udp_fd = -1;
+    if (a.input.rfind("udp:", 0) == 0) {
+      const double port = parse_double("--input udp:PORT", a.input.substr(4));
+      if (!(port >= 1 && port <= 65535 && port == std::floor(port))) throw InputError("udp port must be 1..65535");
+      udp_fd = socket(AF_INET, SOCK_DGRAM, 0);
+      sockaddr_in addr{};
+      addr.sin_family = AF_INET;
+      addr.sin_port = htons(static_cast<uint16_t>(port));
+      addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      if (udp_fd < 0 || bind(udp_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
+        throw InputError("cannot bind UDP 127.0.0.1:" + a.input.substr(4) + ": " + std::strerror(errno));
+      timeval tv{0, 100000};  // recv wakes every 0.1 s to see the end of the run
+      setsockopt(udp_fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    } else if (a.input != "stdin") {
+      std::ifstream f(a.input);
+      if (!f) throw InputError("cannot open profile '" + a.input + "'");
+      std::string line;
+      double last = 0.0;
+      for (int number = 1; std::getline(f, line); ++number) {
+        std::istringstream in(line);
+        std::string t;
+        if (!(in >> t) || t[0] == '#') continue;
+        Message m;
+        std::string rest;
+        std::getline(in, rest);
+        try {
+          m.at = parse_double("time", t);
+          if (!(m.at >= last)) throw InputError("times must be nondecreasing and >= 0");
+          if (!rt::parse_line(rest, m)) throw InputError("no command after the time");
+        } catch (const std::exception& e) {
+          throw InputError(a.input + ": line " + std::to_string(number) + ": " + e.what());
+        }
+        last = m.at;
+        profile.push_back(m);
+      }
+    }
+
+    // telemetry file and drain thread (created before raising our priority: SCHED_OTHER)
+    std::unique_ptr<std::ofstream> csv;
+    if (!a.telemetry.empty()) {
+      csv = std::make_unique<std::ofstream>(a.telemetry);
+      if (!*csv) throw InputError("cannot write telemetry '" + a.telemetry + "'");
+      *csv << rt::telemetry_header(model.num_q()) << "\n";
+    }
+    std::thread drainer(drain, std::ref(loop), csv.get(), std::ref(shared));
+    std::thread reader;
+    if (udp_fd >= 0) reader = std::thread(read_udp, udp_fd, std::ref(loop), std::ref(shared));
+    else if (a.input == "stdin") reader = std::thread(read_lines, std::ref(std::cin), std::ref(loop), std::ref(shared));
+
+    // real-time set-up where permitted
+    std::string sched = "SCHED_OTHER", locked = "no";
+    if (a.realtime) {
+      if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) locked = "yes";
+      else err << "spacedyn rt: note: mlockall not permitted (" << std::strerror(errno) << "): memory not locked\n";
+      sched_param sp{};
+      sp.sched_priority = a.priority;
+      const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+      if (e == 0) sched = "SCHED_FIFO:" + std::to_string(a.priority);
+      else err << "spacedyn rt: note: SCHED_FIFO not permitted (" << (e == EPERM ? "EPERM" : std::strerror(e))
+               << "): running SCHED_OTHER\n";
+    }
+
+    // the fixed-rate loop: sleep to the absolute deadline, tick, account
+    const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / a.rate));
+    const std::uint64_t max_ticks = std::isinf(a.duration)
+                                        ? std::numeric_limits<std::uint64_t>::max()
+                                        : static_cast<std::uint64_t>(std::llround(a.duration * a.rate));
+    rt::Histogram cost, latency;
+    std::uint64_t misses = 0;
+    std::int64_t previous_cost = 0;
+    std::size_t next_event = 0;
+    std::string reason = "duration";
+    bool error = false;
+    std::int64_t deadline = now_ns() + period;
+    for (std::uint64_t tick = 0; tick < max_ticks; ++tick) {
+      const timespec ts = to_timespec(deadline);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      }
+      const std::int64_t woke = now_ns();
+      // scripted profile: messages due at this tick's simulation time
+      const double t = loop.simulation().sample().t;
+      for (; next_event < profile.size() && profile[next_event].at <= t + 0.5 / a.rate; ++next_event)
+        if (!loop.inbox.push(profile[next_event])) break;
+      const rt::LoopStop stop = loop.tick(woke - deadline, previous_cost);
+      const std::int64_t done = now_ns();
+      if (stop == rt::LoopStop::StopCommand) { reason = "stop"; break; }
+      if (stop == rt::LoopStop::InputError) { reason = "error"; error = true; break; }
+      // statistics of the ticks that stepped the simulation
+      previous_cost = done - woke;
+      cost.add(previous_cost);
+      latency.add(woke - deadline);
+      if (stop == rt::LoopStop::BlowUp) { reason = "blow_up"; break; }
+      if (stop == rt::LoopStop::ControllerError) { reason = "controller_error"; break; }
+      if (shared.input_closed.load() && !loop.inbox.front()) { reason = "eof"; break; }
+      // next absolute deadline; a tick that ended past it is a miss, late periods are skipped
+      deadline += period;
+      if (done > deadline) {
+        const std::int64_t late = (done - deadline) / period + 1;
+        misses += static_cast<std::uint64_t>(late);
+        deadline += late * period;
+      }
+    }
+
+    // wind down: stop the threads, flush the telemetry
+    shared.done.store(true);
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    if (udp_fd >= 0) shutdown(udp_fd, SHUT_RDWR);
+    if (reader.joinable()) {
+      if (a.input == "stdin" && !shared.input_closed.load() && !error && reason != "stop") {
+        // stdin still open (duration ended): do not wait for the writer
+        reader.detach();
+      } else {
+        reader.join();
+      }
+    }
+    drainer.join();
+    if (udp_fd >= 0) close(udp_fd);
+    if (csv) {
+      csv->flush();
+      if (!*csv) throw InputError("cannot write telemetry '" + a.telemetry + "'");
+    }
+    if (error) {
+      err << "spacedyn rt: error: " << shared.error << "\n";
+      return 2;
+    }
+    // report
+    out << "ticks " << latency.count() << "\n"
+        << "rate_hz " << a.rate << "\n"
+        << "period_us " << us(period) << "\n"
+        << "law " << rt::law_name(loop.simulation().options().controller.law) << "\n"
+        << "scheduler " << sched << "\n"
+        << "mlockall " << locked << "\n"
+        << "tick_cost_us " << distribution(cost) << "\n"
+        << "wake_latency_us " << distribution(latency) << "\n"
+        << "deadline_misses " << misses << "\n"
+        << "telemetry_dropped " << loop.dropped_rows() << "\n"
+        << "momentum_error " << loop.simulation().sample().momentum_error << "\n"
+        << "stop_reason " << reason << "\n";
+    return reason == "blow_up" || reason == "controller_error" ? 1 : 0;
+  } catch (const std::exception& e) {
+    err << "spacedyn rt: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace spacedyn::cli

@@ -1,0 +1,134 @@
+#pragma once
+// The core of `spacedyn rt` (docs/realtime.md): lock-free single-producer /
+// single-consumer rings, a latency histogram, the line protocol and one timed
+// tick. Nothing here allocates, locks or does I/O after construction, except
+// the parser (called by the input thread, outside the tick).
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "spacedyn/models/rrc7.hpp"
+#include "spacedyn/teleop/simulation.hpp"
+
+namespace spacedyn::rt {
+
+/// Single-producer / single-consumer ring of trivially copyable T, capacity a
+/// power of two; push and pop are wait-free (acquire/release indices).
+template <typename T>
+class SpscRing {
+ public:
+  explicit SpscRing(std::size_t capacity_pow2) : slots_(capacity_pow2), mask_(capacity_pow2 - 1) {}
+  /// The slot to fill, or nullptr when full (then nothing is pushed).
+  T* begin_push() {
+    const std::size_t head = head_.load(std::memory_order_relaxed);
+    if (head - tail_.load(std::memory_order_acquire) > mask_) return nullptr;
+    return &slots_[head & mask_];
+  }
+  void commit_push() { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+  bool push(const T& x) {
+    T* slot = begin_push();
+    if (!slot) return false;
+    *slot = x;
+    commit_push();
+    return true;
+  }
+  /// The oldest element, or nullptr when empty.
+  const T* front() const {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_.load(std::memory_order_acquire)) return nullptr;
+    return &slots_[tail & mask_];
+  }
+  void pop() { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
+ private:
+  std::vector<T> slots_;
+  std::size_t mask_;
+  alignas(64) std::atomic<std::size_t> head_{0};
+  alignas(64) std::atomic<std::size_t> tail_{0};
+};
+
+/// Durations [ns] in 50 ns bins up to 10 ms (and an overflow bin); exact max.
+class Histogram {
+ public:
+  static constexpr std::int64_t kBinNs = 50;
+  static constexpr std::size_t kBins = 200000;
+  Histogram() : counts_(kBins + 1, 0) {}
+  void add(std::int64_t ns) {
+    if (ns < 0) ns = 0;
+    const std::size_t bin = static_cast<std::size_t>(ns / kBinNs);
+    ++counts_[bin < kBins ? bin : kBins];
+    if (ns > max_) max_ = ns;
+    ++count_;
+  }
+  /// Upper edge of the bin holding quantile p (0..1) [ns]; max for p = 1.
+  std::int64_t quantile(double p) const;
+  std::int64_t max() const { return max_; }
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::vector<std::uint64_t> counts_;
+  std::int64_t max_ = 0;
+  std::uint64_t count_ = 0;
+};
+
+/// One protocol message (input thread -> tick).
+struct Message {
+  enum Kind { Command, Law, Stop, Error } kind = Stop;
+  spacedyn::Command command;
+  ControlLaw law = ControlLaw::ScPseudoinverse;
+  double at = 0.0;  ///< scripted profiles: simulation time to apply it [s]
+};
+
+/// Parses one protocol line (docs/realtime.md): "cmd sx sy sz wx wy wz speed",
+/// "hold", "law NAME", "stop". Returns false for a blank or comment line;
+/// throws InputError naming the problem for a bad one.
+bool parse_line(const std::string& line, Message& message);
+
+/// Law names of the protocol and the CLI.
+ControlLaw parse_law_name(const std::string& name);
+const char* law_name(ControlLaw law);
+
+/// Columns of a telemetry row (see telemetry_header).
+int telemetry_width(int n);
+/// The CSV header line (no newline).
+std::string telemetry_header(int n);
+
+struct LoopOptions {
+  TeleopOptions teleop;                ///< dt = the period; command and law at start
+  int telemetry_every = 1;             ///< push every k-th tick's row
+  std::size_t telemetry_capacity = 1 << 16;  ///< rows in the ring
+};
+
+enum class LoopStop { None, StopCommand, InputError, BlowUp, ControllerError };
+
+/// The simulation, its command inbox and telemetry outbox. tick() is the
+/// timed work: apply queued messages, one simulation step, one telemetry row.
+class Loop {
+ public:
+  Loop(const Model& model, const LoopOptions& options, const State& initial);
+  /// One tick; wake_latency_ns and the previous tick's cost go into the row.
+  /// A Stop or Error message ends the run before the step (an Error stays queued).
+  LoopStop tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns);
+
+  SpscRing<Message> inbox{256};
+  const TeleopSimulation& simulation() const { return sim_; }
+  std::uint64_t ticks() const { return ticks_; }
+  std::uint64_t dropped_rows() const { return dropped_; }
+  /// Telemetry rows of width() doubles (drain thread): the oldest, or nullptr.
+  const double* front_row() const;
+  void pop_row();
+  int width() const { return width_; }
+
+ private:
+  TeleopSimulation sim_;
+  LoopOptions opt_;
+  int n_, width_;
+  std::vector<double> rows_;
+  std::size_t capacity_;
+  alignas(64) std::atomic<std::size_t> head_{0};
+  alignas(64) std::atomic<std::size_t> tail_{0};
+  std::uint64_t ticks_ = 0, dropped_ = 0;
+};
+
+}  // namespace spacedyn::rt

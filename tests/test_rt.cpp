@@ -1,0 +1,291 @@
+// `spacedyn rt` (apps/rt*.cpp, docs/realtime.md): the line protocol end to end
+// through the built binary (commanded end-point motion against the commands
+// recorded in the telemetry, momentum from the inertia matrix of each row's
+// state, exit status), scripted profiles, option errors, and the ring buffer
+// and latency histogram against direct computations.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "rt_loop.hpp"
+#include "spacedyn/inertia_matrix.hpp"
+#include "test_support.hpp"
+
+namespace spacedyn {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Csv {
+  std::map<std::string, int> column;
+  std::vector<std::vector<std::string>> rows;
+  double at(std::size_t row, const std::string& name) const {
+    return std::stod(rows[row][static_cast<std::size_t>(column.at(name))]);
+  }
+};
+
+Csv read_csv(const fs::path& path) {
+  Csv csv;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::stringstream h(line);
+  int i = 0;
+  for (std::string name; std::getline(h, name, ',');) csv.column[name] = i++;
+  while (std::getline(f, line)) {
+    std::vector<std::string> row;
+    std::stringstream r(line);
+    for (std::string cell; std::getline(r, cell, ',');) row.push_back(cell);
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("spacedyn_test_rt_" + name + "_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+// runs `spacedyn rt ARGS` with `lines` written to its stdin, waiting `pause_ms`
+// after each; returns the exit status, stdout and stderr in files of dir
+int run_rt(const fs::path& dir, const std::string& args, const std::vector<std::string>& lines,
+           int pause_ms) {
+  const std::string cmd = std::string("'") + SPACEDYN_CLI_PATH + "' rt " + args + " > '" +
+                          (dir / "out.txt").string() + "' 2> '" + (dir / "err.txt").string() + "'";
+  FILE* p = popen(cmd.c_str(), "w");
+  if (!p) return -1;
+  for (const std::string& l : lines) {
+    std::fputs((l + "\n").c_str(), p);
+    std::fflush(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+  }
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// (P; L about the inertial origin) of a telemetry row's state, from HH (not momentum())
+double momentum_norm(const Model& model, const Csv& csv, std::size_t r) {
+  State s(model);
+  s.p_WB = {csv.at(r, "p0_x"), csv.at(r, "p0_y"), csv.at(r, "p0_z")};
+  s.q_WB = Eigen::Quaterniond(csv.at(r, "q0_w"), csv.at(r, "q0_x"), csv.at(r, "q0_y"), csv.at(r, "q0_z"));
+  s.v_WB = {csv.at(r, "v0_x"), csv.at(r, "v0_y"), csv.at(r, "v0_z")};
+  s.w_WB = {csv.at(r, "w0_x"), csv.at(r, "w0_y"), csv.at(r, "w0_z")};
+  for (int i = 0; i < model.num_q(); ++i) {
+    s.q(i) = csv.at(r, "q" + std::to_string(i + 1));
+    s.qd(i) = csv.at(r, "dq" + std::to_string(i + 1));
+  }
+  Data d(model);
+  const Eigen::MatrixXd& HH = inertia_matrix(model, d, s);
+  Eigen::VectorXd u(model.num_v());
+  s.generalized_velocity(model, u);
+  const Vector6d PL = HH.topRows(6) * u;
+  return (Vector6d() << PL.head<3>(), PL.tail<3>() + s.p_WB.cross(PL.head<3>())).finished().norm();
+}
+
+// every step between consecutive rows moved the end point by dt l S_v (pinv: J qd = l S)
+void expect_commanded_motion(const Csv& csv, double tol, int& steps_checked) {
+  for (std::size_t r = 1; r < csv.rows.size(); ++r) {
+    const double dt = csv.at(r, "t") - csv.at(r - 1, "t");
+    const double l = csv.at(r, "l");
+    for (const char* axis : {"x", "y", "z"}) {
+      const double v = (csv.at(r, std::string("pe_") + axis) - csv.at(r - 1, std::string("pe_") + axis)) / dt;
+      EXPECT_NEAR(v, l * csv.at(r, std::string("S_v") + axis), tol) << "row " << r << " axis " << axis;
+    }
+    ++steps_checked;
+  }
+}
+
+TEST(RtCommand, LineProtocolEndToEnd) {
+  const fs::path dir = temp_dir("protocol");
+  const fs::path tel = dir / "telemetry.csv";
+  const int status = run_rt(dir, "--rate 1000 --law sc_nsm --no-realtime --telemetry '" + tel.string() + "'",
+                            {"# teleoperation session", "law pinv", "cmd 1 0 0 0 0 0 0.05", "",
+                             "cmd 0 0 2 0 0 0 0.05", "stop"},
+                            150);
+  EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
+  const std::string report = slurp(dir / "out.txt");
+  EXPECT_NE(report.find("stop_reason stop"), std::string::npos) << report;
+  EXPECT_NE(report.find("telemetry_dropped 0"), std::string::npos) << report;
+  const Csv csv = read_csv(tel);
+  ASSERT_GT(csv.rows.size(), 300u);
+  // one row per tick, in order; the report counts them
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) EXPECT_EQ(csv.at(r, "tick"), static_cast<double>(r + 1));
+  EXPECT_NE(report.find("ticks " + std::to_string(csv.rows.size()) + "\n"), std::string::npos) << report;
+  // both commands were applied (the screw normalised), for ~150 ticks each
+  int along_x = 0, along_z = 0;
+  // the law line switched from the --law of the command line
+  const auto law = [&](std::size_t r) { return csv.rows[r][static_cast<std::size_t>(csv.column.at("law"))]; };
+  EXPECT_EQ(law(0), "sc_nsm");
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    if (csv.at(r, "l") > 0.0) {
+      EXPECT_EQ(law(r), "pinv");
+    }
+    if (csv.at(r, "l") == 0.05 && csv.at(r, "S_vx") == 1.0) ++along_x;
+    if (csv.at(r, "l") == 0.05 && csv.at(r, "S_vz") == 1.0) ++along_z;
+  }
+  EXPECT_GT(along_x, 50);
+  EXPECT_GT(along_z, 50);
+  // the end point moved as commanded, tick by tick, and the momentum stayed zero
+  int steps = 0;
+  expect_commanded_motion(csv, 1e-9, steps);
+  EXPECT_GT(steps, 300);
+  const Model model(rrc7_parameters());
+  for (std::size_t r = 0; r < csv.rows.size(); r += 25) EXPECT_LT(momentum_norm(model, csv, r), 1e-9) << r;
+  fs::remove_all(dir);
+}
+
+TEST(RtCommand, ScriptedProfile) {
+  const fs::path dir = temp_dir("profile");
+  const fs::path tel = dir / "telemetry.csv";
+  std::ofstream(dir / "profile.txt") << "# t [s], protocol line\n0 law pinv\n0 cmd 1 0 0 0 0 0 0.1\n"
+                                        "0.05 cmd 0 1 0 0 0 0 0.1\n0.1 stop\n";
+  const int status = run_rt(dir, "--rate 2000 --no-realtime --input '" + (dir / "profile.txt").string() +
+                                     "' --telemetry '" + tel.string() + "'", {}, 0);
+  EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
+  const Csv csv = read_csv(tel);
+  // 0.1 s at 2 kHz, the commands switching at their scripted simulation times
+  ASSERT_NEAR(static_cast<double>(csv.rows.size()), 200.0, 1.0);
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const double t = csv.at(r, "t");
+    if (t < 0.0495) {
+      EXPECT_EQ(csv.at(r, "S_vx"), 1.0) << t;
+    }
+    if (t > 0.0505) {
+      EXPECT_EQ(csv.at(r, "S_vy"), 1.0) << t;
+    }
+  }
+  int steps = 0;
+  expect_commanded_motion(csv, 1e-9, steps);
+  fs::remove_all(dir);
+}
+
+TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"cmd 1 2", "line 2: 'cmd' needs 7 numbers"},
+      {"law fast", "line 2: law 'fast' is not one of"},
+      {"cmd 1 0 0 0 0 0 -1", "line 2: cmd speed must be >= 0"},
+      {"cmd 0 0 0 0 0 0 1", "line 2: cmd screw must be nonzero"},
+      {"cmd 1 0 0 0 0 nan 1", "line 2: cmd screw: 'nan' is not a finite number"},
+      {"jump", "line 2: unknown command 'jump'"}};
+  for (const auto& [line, message] : cases) {
+    const fs::path dir = temp_dir("bad");
+    EXPECT_EQ(run_rt(dir, "--no-realtime", {"hold", line}, 20), 2) << line;
+    const std::string err = slurp(dir / "err.txt");
+    EXPECT_NE(err.find("spacedyn rt: error: " + message), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    fs::remove_all(dir);
+  }
+}
+
+TEST(RtCommand, HelpAndBadOptions) {
+  const fs::path dir = temp_dir("options");
+  EXPECT_EQ(run_rt(dir, "--help", {}, 0), 0);
+  EXPECT_EQ(slurp(dir / "out.txt").rfind("usage: spacedyn rt", 0), 0u);
+  for (const std::string args : {"--rate 0", "--rate 1e6", "--law fast", "--bogus", "--rate",
+                                 "--config 3", "--duration -1", "--input /nonexistent/profile"}) {
+    EXPECT_EQ(run_rt(dir, args, {}, 0), 2) << args;
+    const std::string err = slurp(dir / "err.txt");
+    EXPECT_EQ(err.rfind("spacedyn rt: error: ", 0), 0u) << args << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RtLoop, RingIsFifoAndBounded) {
+  rt::SpscRing<int> ring(8);
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(ring.push(i));
+  EXPECT_FALSE(ring.push(8));  // full
+  for (int round = 0; round < 100; ++round) {
+    ASSERT_NE(ring.front(), nullptr);
+    EXPECT_EQ(*ring.front(), round);
+    ring.pop();
+    EXPECT_TRUE(ring.push(round + 8));
+  }
+  // a producer and a consumer thread: every element once, in order
+  rt::SpscRing<int> shared(64);
+  const int count = 10000;
+  std::thread producer([&] {
+    for (int i = 0; i < count;)
+      if (shared.push(i)) ++i;
+  });
+  int expected = 0;
+  while (expected < count) {
+    if (const int* x = shared.front()) {
+      ASSERT_EQ(*x, expected);
+      shared.pop();
+      ++expected;
+    }
+  }
+  producer.join();
+  EXPECT_EQ(shared.front(), nullptr);
+}
+
+TEST(RtLoop, HistogramQuantilesMatchSortedSamples) {
+  std::mt19937 gen(7);
+  std::lognormal_distribution<double> dist(9.0, 1.0);  // ~8 us median, long tail
+  std::vector<std::int64_t> x;
+  rt::Histogram h;
+  for (int i = 0; i < 20000; ++i) {
+    x.push_back(static_cast<std::int64_t>(dist(gen)));
+    h.add(x.back());
+  }
+  std::sort(x.begin(), x.end());
+  for (double p : {0.5, 0.99, 0.999}) {
+    const std::int64_t exact = x[static_cast<std::size_t>(std::ceil(p * x.size())) - 1];
+    // the upper edge of the bin holding the exact quantile
+    EXPECT_GE(h.quantile(p), exact) << p;
+    EXPECT_LE(h.quantile(p), exact + rt::Histogram::kBinNs) << p;
+  }
+  EXPECT_EQ(h.max(), x.back());
+  EXPECT_EQ(h.quantile(1.0), x.back());
+  EXPECT_EQ(h.count(), x.size());
+}
+
+TEST(RtLoop, TickAppliesMessagesAndWritesRows) {
+  const Model model(rrc7_parameters());
+  rt::LoopOptions o;
+  o.teleop.controller.law = ControlLaw::Pseudoinverse;
+  o.teleop.t_max = 1e300;
+  o.telemetry_capacity = 4;
+  State s(model);
+  s.q = rrc7_q_init2();
+  rt::Loop loop(model, o, s);
+  rt::Message m;
+  ASSERT_TRUE(rt::parse_line("cmd 0 3 0 0 0 0 0.2", m));
+  loop.inbox.push(m);
+  EXPECT_EQ(loop.tick(0, 0), rt::LoopStop::None);
+  const double* row = loop.front_row();
+  ASSERT_NE(row, nullptr);
+  EXPECT_EQ(row[0], 1.0);                          // tick
+  EXPECT_DOUBLE_EQ(row[1], o.teleop.dt);           // t
+  EXPECT_EQ(row[3], 0.2);                          // l
+  EXPECT_EQ(row[5], 1.0);                          // S_vy, normalised
+  const std::string header = rt::telemetry_header(7);
+  EXPECT_EQ(header.substr(0, 12), "tick,t,law,l");
+  EXPECT_EQ(std::count(header.begin(), header.end(), ',') + 1, rt::telemetry_width(7));
+  // the ring holds 4 rows: further rows are dropped and counted, not blocking
+  for (int i = 0; i < 5; ++i) loop.tick(0, 0);
+  EXPECT_EQ(loop.dropped_rows(), 2u);
+  ASSERT_TRUE(rt::parse_line("stop", m));
+  loop.inbox.push(m);
+  EXPECT_EQ(loop.tick(0, 0), rt::LoopStop::StopCommand);
+  EXPECT_EQ(loop.ticks(), 6u);
+}
+
+}  // namespace
+}  // namespace spacedyn
