@@ -113,11 +113,17 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   const Eigen::Vector3d dp = s.p_WE - p_WE0_;
   s.travel = dp.dot(direction_);
   s.path_deviation = (dp - s.travel * direction_).norm();
-  // conserved momentum check (P; L about the inertial origin)
-  const Momentum m = momentum(model_, data_, state_);
-  Vector6d PL;
-  PL << m.P_W, m.L_WB + state_.p_WB.cross(m.P_W);
-  s.momentum_error = model_.free_base() ? (PL - opt_.momentum).norm() : 0.0;
+  // conserved momentum check (P; L about the inertial origin): sum of I_b V_b
+  // about O = R0 as momentum() forms it, on the kinematics already in data_
+  s.momentum_error = 0.0;
+  if (model_.free_base()) {
+    detail::velocity_pass(model_, data_, state_);
+    Vector6d h = Vector6d::Zero();
+    for (int b = 0; b <= model_.num_links(); ++b) h.noalias() += data_.I[b] * data_.V[b];
+    Vector6d PL;
+    PL << detail::lin(h), detail::ang(h) + state_.p_WB.cross(detail::lin(h));
+    s.momentum_error = (PL - opt_.momentum).norm();
+  }
 }
 
 void TeleopSimulation::set_command(const Command& command) {
