@@ -3,11 +3,15 @@
 // recorded in the telemetry, momentum from the inertia matrix of each row's
 // state, exit status), scripted profiles, option errors, and the ring buffer
 // and latency histogram against direct computations.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -174,6 +178,50 @@ TEST(RtCommand, ScriptedProfile) {
   fs::remove_all(dir);
 }
 
+// a free UDP port on 127.0.0.1 (bound once, then released)
+int free_udp_port() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+TEST(RtCommand, UdpDatagramsOnLoopback) {
+  const fs::path dir = temp_dir("udp");
+  const fs::path tel = dir / "telemetry.csv";
+  const int port = free_udp_port();
+  std::thread sender([port] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the loop binds first
+    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    for (const char* m : {"law pinv", "cmd 0 1 0 0 0 0 0.05\n", "stop"}) {
+      sendto(fd, m, std::strlen(m), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    }
+    close(fd);
+  });
+  const int status = run_rt(dir, "--no-realtime --duration 5 --input udp:" + std::to_string(port) +
+                                     " --telemetry '" + tel.string() + "'", {}, 0);
+  sender.join();
+  EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
+  EXPECT_NE(slurp(dir / "out.txt").find("stop_reason stop"), std::string::npos);
+  const Csv csv = read_csv(tel);
+  int along_y = 0;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) along_y += csv.at(r, "S_vy") == 1.0;
+  EXPECT_GT(along_y, 50);
+  int steps = 0;
+  expect_commanded_motion(csv, 1e-9, steps);
+  fs::remove_all(dir);
+}
+
 TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"cmd 1 2", "line 2: 'cmd' needs 7 numbers"},
@@ -220,8 +268,10 @@ TEST(RtLoop, RingIsFifoAndBounded) {
   rt::SpscRing<int> shared(64);
   const int count = 10000;
   std::thread producer([&] {
-    for (int i = 0; i < count;)
+    for (int i = 0; i < count;) {
       if (shared.push(i)) ++i;
+      else std::this_thread::yield();
+    }
   });
   int expected = 0;
   while (expected < count) {
@@ -229,6 +279,8 @@ TEST(RtLoop, RingIsFifoAndBounded) {
       ASSERT_EQ(*x, expected);
       shared.pop();
       ++expected;
+    } else {
+      std::this_thread::yield();
     }
   }
   producer.join();
