@@ -226,7 +226,9 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
 
   try {
     // the simulation: the paper's command direction held at zero speed until told
-    const Model model(rrc7_parameters());
+    // heap-held: a reader thread still blocked on stdin at the end keeps them (see below)
+    auto model_owner = std::make_unique<const Model>(rrc7_parameters());
+    const Model& model = *model_owner;
     State initial(model);
     initial.q = a.configuration == 1 ? rrc7_q_init1() : rrc7_q_init2();
     rt::LoopOptions lo;
@@ -237,8 +239,10 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     lo.teleop.t_max = 1e300;
     lo.teleop.blowup_joint_speed = a.max_joint_speed;
     lo.telemetry_every = a.telemetry_every;
-    rt::Loop loop(model, lo, initial);
-    Shared shared;
+    auto loop_owner = std::make_unique<rt::Loop>(model, lo, initial);
+    auto shared_owner = std::make_unique<Shared>();
+    rt::Loop& loop = *loop_owner;
+    Shared& shared = *shared_owner;
 
     // command source
     std::vector<Message> profile;
@@ -352,8 +356,12 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     if (udp_fd >= 0) shutdown(udp_fd, SHUT_RDWR);
     if (reader.joinable()) {
       if (a.input == "stdin" && !shared.input_closed.load() && !error && reason != "stop") {
-        // stdin still open (duration ended): do not wait for the writer
+        // stdin still open (duration ended): do not wait for the writer; the
+        // thread may still touch the loop, so it is left alive until exit
         reader.detach();
+        model_owner.release();
+        loop_owner.release();
+        shared_owner.release();
       } else {
         reader.join();
       }
