@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <chrono>
 #include <cstring>
 #include <cstdio>
@@ -23,6 +26,19 @@
 #include "rt_loop.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "test_support.hpp"
+
+// allocation counter for this executable: the tick must not allocate
+// (malloc/free behind noinline helpers: GCC 12 otherwise flags new/free pairs)
+static std::atomic<long> g_allocations{0};
+__attribute__((noinline)) static void* acquire(std::size_t size) { return std::malloc(size ? size : 1); }
+__attribute__((noinline)) static void release(void* p) { std::free(p); }
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = acquire(size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { release(p); }
+void operator delete(void* p, std::size_t) noexcept { release(p); }
 
 namespace spacedyn {
 namespace {
@@ -337,6 +353,35 @@ TEST(RtLoop, TickAppliesMessagesAndWritesRows) {
   loop.inbox.push(m);
   EXPECT_EQ(loop.tick(0, 0), rt::LoopStop::StopCommand);
   EXPECT_EQ(loop.ticks(), 6u);
+}
+
+TEST(RtLoop, TickAllocatesNothing) {
+  const Model model(rrc7_parameters());
+  for (ControlLaw law : {ControlLaw::Pseudoinverse, ControlLaw::NullSpace, ControlLaw::ScPseudoinverse,
+                         ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares}) {
+    rt::LoopOptions o;
+    o.teleop.controller.law = law;
+    o.teleop.t_max = 1e300;
+    o.telemetry_capacity = 64;
+    State s(model);
+    s.q = rrc7_q_init2();
+    rt::Loop loop(model, o, s);
+    rt::Message cmd, other_law;
+    ASSERT_TRUE(rt::parse_line("cmd -1 0 -1 0 0 0 0.1", cmd));
+    ASSERT_TRUE(rt::parse_line("law sc_nsm", other_law));
+    loop.inbox.push(cmd);
+    loop.tick(0, 0);
+    // ticks with messages, a law switch and telemetry rows (popped and dropped)
+    const long before = g_allocations.load();
+    for (int i = 0; i < 200; ++i) {
+      if (i % 50 == 0) loop.inbox.push(cmd);
+      if (i == 100) loop.inbox.push(other_law);
+      EXPECT_EQ(loop.tick(1000, 2000), rt::LoopStop::None);
+      if (i % 2 == 0 && loop.front_row()) loop.pop_row();
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << rt::law_name(law);
+    EXPECT_GT(loop.dropped_rows(), 0u);  // the ring filled up: the drop path ran too
+  }
 }
 
 }  // namespace
