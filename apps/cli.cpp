@@ -6,6 +6,7 @@
 #include "convert.hpp"
 #include "eval.hpp"
 #include "info.hpp"
+#include "rt.hpp"
 #include "spacedyn/version.hpp"
 #include "teleop_commands.hpp"
 
@@ -32,9 +33,7 @@ std::string usage() {
          "  teleop     one teleoperation simulation, trajectory as CSV\n"
          "  info       the link tree, masses and end points of a model (URDF, JSON, rrc7)\n"
          "  convert    a model between URDF, JSON link parameters and the built-in model\n"
-         "\n" +
-         eval_usage() + "\n" + reproduce_usage() + "\n" + teleop_usage() + "\n" + info_usage() + "\n" +
-         convert_usage() +
+         "  rt         the teleoperation loop in real time (fixed rate, latency report)\n"
          "\nExit status: 0 on success, 2 on wrong usage or bad input (one line on stderr).\n";
 }
 
@@ -58,11 +57,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "teleop") return run_teleop_command(rest, out, err);
   if (command == "info") return run_info(rest, out, err);
   if (command == "convert") return run_convert(rest, out, err);
+  if (command == "rt") return run_rt_command(rest, out, err);
   std::string shown = command.substr(0, 80);
   for (char& c : shown)
     if (c == '\n' || c == '\r') c = ' ';
   err << "spacedyn: error: unknown command '" << shown
-      << "' (commands: eval, reproduce, teleop, info, convert; see spacedyn --help)\n";
+      << "' (commands: eval, reproduce, teleop, info, convert, rt; see spacedyn --help)\n";
   return 2;
 }
 

@@ -204,12 +204,15 @@ TEST_F(Cli, DTimeExtension) {
 }
 
 TEST_F(Cli, HelpAndUsage) {
-  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"}, std::vector<std::string>{"eval", "--help"}}) {
-    const RunResult r = run(args);
-    EXPECT_EQ(r.status, 0);
-    EXPECT_NE(r.out.find("usage: spacedyn eval FILE.json [--model MODEL]"), std::string::npos) << r.out;
-    EXPECT_EQ(r.err, "");
-  }
+  const RunResult top = run({"--help"});
+  EXPECT_EQ(top.status, 0);
+  EXPECT_NE(top.out.find("usage: spacedyn COMMAND"), std::string::npos) << top.out;
+  EXPECT_NE(top.out.find("  eval "), std::string::npos) << top.out;
+  EXPECT_EQ(top.err, "");
+  const RunResult sub = run({"eval", "--help"});
+  EXPECT_EQ(sub.status, 0);
+  EXPECT_NE(sub.out.find("usage: spacedyn eval FILE.json [--model MODEL]"), std::string::npos) << sub.out;
+  EXPECT_EQ(sub.err, "");
   // No command: usage on stderr, status 2.
   const RunResult none = run({});
   EXPECT_EQ(none.status, 2);

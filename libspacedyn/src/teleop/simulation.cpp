@@ -113,11 +113,42 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   const Eigen::Vector3d dp = s.p_WE - p_WE0_;
   s.travel = dp.dot(direction_);
   s.path_deviation = (dp - s.travel * direction_).norm();
-  // conserved momentum check (P; L about the inertial origin)
-  const Momentum m = momentum(model_, data_, state_);
-  Vector6d PL;
-  PL << m.P_W, m.L_WB + state_.p_WB.cross(m.P_W);
-  s.momentum_error = model_.free_base() ? (PL - opt_.momentum).norm() : 0.0;
+  // conserved momentum check (P; L about the inertial origin): sum of I_b V_b
+  // about O = R0 as momentum() forms it, on the kinematics already in data_
+  s.momentum_error = 0.0;
+  if (model_.free_base()) {
+    detail::velocity_pass(model_, data_, state_);
+    Vector6d h = Vector6d::Zero();
+    for (int b = 0; b <= model_.num_links(); ++b) h.noalias() += data_.I[b] * data_.V[b];
+    Vector6d PL;
+    PL << detail::lin(h), detail::ang(h) + state_.p_WB.cross(detail::lin(h));
+    s.momentum_error = (PL - opt_.momentum).norm();
+  }
+}
+
+void TeleopSimulation::set_command(const Command& command) {
+  opt_.command = command;
+  const Eigen::Vector3d Sv = command.S.head<3>();
+  direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();
+  p_WE0_ = sample_.p_WE;
+  refresh_rates();
+}
+
+void TeleopSimulation::set_law(ControlLaw law) {
+  opt_.controller.law = law;
+  cdata_.reset();
+  refresh_rates();
+}
+
+void TeleopSimulation::refresh_rates() {
+  // the rates the next step starts from, under the new command or law
+  ControlStatus status;
+  if (opt_.mode == TeleopMode::Kinematic) {
+    evaluate(state_, state_.qd, state_.v_WB, state_.w_WB, status);
+  } else {
+    Eigen::Vector3d v0, w0;
+    evaluate(state_, qd_cmd_, v0, w0, status);
+  }
 }
 
 StopReason TeleopSimulation::kinematic_step(double h) {
