@@ -356,7 +356,11 @@ OrderedJson evaluate_case(const Model& model, Data& data, const CaseInput& c) {
 // A positive, finite time step.
 double read_time_step(const InputReader& in, const Json& j, const std::string& field) {
   const double dt = in.number(j, field);
-  if (dt <= 0.0) in.fail(field, "must be positive");
+  if (dt <= 0.0) {
+    std::ostringstream os;
+    os << "must be positive (got " << dt << ")";
+    in.fail(field, os.str());
+  }
   return dt;
 }
 

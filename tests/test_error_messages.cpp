@@ -96,10 +96,6 @@ TEST(ErrorMessages, ModelRulesNameElementValueAndRule) {
 }
 
 TEST(ErrorMessages, ModelRulesNameTheOffendingValue) {
-  GTEST_SKIP() << "fails until src/model.cpp puts the value into these messages (core owner): "
-                  "\"link i: mass must be positive\", \"base: mass m0 is negative\", \"base: mass m0 must be "
-                  "positive for a free-floating base\", \"link i: SE must be 0 or 1\", \"link i: inertia is not "
-                  "symmetric\", \"link i: ce or Qe is nonzero but the link has no end point (SE = 0)\" print no value";
   check_rules(rules_missing_values());
 }
 
@@ -146,8 +142,7 @@ TEST(ErrorMessages, CaseFileErrorsNameFileCaseFieldValueAndRule) {
       {"number type", [](nlohmann::json& f) { f["cases"][0]["input"]["qd"][1] = "fast"; }, {"qd", "string"}},
       {"not rotation", [](nlohmann::json& f) { f["cases"][0]["input"]["A0"][0][0] = 2.0; }, {"A0"}},
       {"unknown key", [](nlohmann::json& f) { f["cases"][0]["input"]["qq"] = 1.0; }, {"qq", "unknown key"}},
-      // the value is not printed on this commit (apps/eval.cpp: "d_time: must be positive")
-      {"d_time", [](nlohmann::json& f) { f["d_time"] = -0.5; }, {"d_time", "must be positive"}},
+      {"d_time", [](nlohmann::json& f) { f["d_time"] = -0.5; }, {"d_time", "-0.5", "must be positive"}},
       {"missing cases", [](nlohmann::json& f) { f.erase("cases"); }, {"cases", "missing"}},
   };
   for (const Case& c : cases) {

@@ -134,9 +134,6 @@ TEST(Robustness, TeleopSimulationRejectsBadStates) {
 }
 
 TEST(Robustness, ControllerGivesZeroRatesForNonFiniteConfiguration) {
-  GTEST_SKIP() << "fails until joint_rates rejects a non-finite configuration: on this commit ScPseudoinverse, "
-                  "ScNullSpace and DampedLeastSquares return NaN rates with ControlCode::Ok for a NaN or Inf in "
-                  "any q(i) (controllers owner to fix; remove this skip then)";
   const Model model(rrc7_parameters());
   Data data(model);
   ControllerData cdata(model);
@@ -156,7 +153,7 @@ TEST(Robustness, ControllerGivesZeroRatesForNonFiniteConfiguration) {
         qd.setConstant(1.0);
         const ControlStatus st = joint_rates(model, data, cdata, s, c, o, qd);
         EXPECT_TRUE(qd.allFinite()) << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
-        EXPECT_FALSE(st.ok()) << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
+        EXPECT_EQ(st.code, ControlCode::BadState) << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
       }
 }
 

@@ -20,14 +20,30 @@ bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
   throw ModelError(where + ": " + rule);
 }
 
+// a value as the message shows it (shortest round-trip-ish form, e.g. -2.5)
+std::string show(double x) {
+  std::ostringstream os;
+  os.precision(10);
+  os << x;
+  return os.str();
+}
+
+std::string show(const Eigen::Vector3d& v) {
+  return "(" + show(v(0)) + ", " + show(v(1)) + ", " + show(v(2)) + ")";
+}
+
 // a rigid body's inertia about its centroid: symmetric, positive definite,
 // principal moments obeying the triangle inequality (relative tolerance 1e-9)
 void check_inertia(const std::string& where, const Eigen::Matrix3d& I) {
   if (!finite(I)) fail(where, "inertia has a NaN or infinite entry");
   const double scale = I.cwiseAbs().maxCoeff();
   if (scale == 0.0) fail(where, "inertia is zero (not positive definite)");
-  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
-    fail(where, "inertia is not symmetric");
+  Eigen::Index r = 0, c = 0;
+  if ((I - I.transpose()).cwiseAbs().maxCoeff(&r, &c) > 1e-9 * scale)
+    fail(where, "inertia is not symmetric (I(" + std::to_string(r) + "," + std::to_string(c) +
+                    ") = " + show(I(r, c)) + " but I(" + std::to_string(c) + "," +
+                    std::to_string(r) + ") = " + show(I(c, r)) + ", they differ by " +
+                    show(std::abs(I(r, c) - I(c, r))) + ")");
   const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
   if (ev(0) <= 1e-12 * scale) {
     std::ostringstream os;
@@ -76,11 +92,11 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   const bool fixed = base_ == BaseType::Fixed;
   if (!std::isfinite(lp.m0)) fail("base", "mass m0 is NaN or infinite");
   if (fixed) {
-    if (lp.m0 < 0.0) fail("base", "mass m0 is negative");
+    if (lp.m0 < 0.0) fail("base", "mass m0 is negative (m0 = " + show(lp.m0) + ")");
     if (!finite(lp.inertia0)) fail("base", "inertia0 has a NaN or infinite entry");
     if (lp.m0 > 0.0) check_inertia("base", lp.inertia0);
   } else {
-    if (!(lp.m0 > 0.0)) fail("base", "mass m0 must be positive for a free-floating base");
+    if (!(lp.m0 > 0.0)) fail("base", "mass m0 must be positive for a free-floating base (m0 = " + show(lp.m0) + ")");
     check_inertia("base", lp.inertia0);
   }
 
@@ -132,18 +148,19 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
     else if (jt == 'P') joint_type_[i] = JointType::Prismatic;
     else fail(where, std::string("joint type '") + jt + "' is not R or P");
     if (!std::isfinite(lp.m[k])) fail(where, "mass is NaN or infinite");
-    if (!(lp.m[k] > 0.0)) fail(where, "mass must be positive");
+    if (!(lp.m[k] > 0.0)) fail(where, "mass must be positive (m = " + show(lp.m[k]) + ")");
     check_inertia(where, lp.inertia[k]);
     check_finite(where, "c0", lp.c0[k]);
     check_finite(where, "ce", lp.ce[k]);
     check_finite(where, "Qi", lp.Qi[k]);
     check_finite(where, "Qe", lp.Qe[k]);
-    if (lp.SE[k] != 0 && lp.SE[k] != 1) fail(where, "SE must be 0 or 1");
+    if (lp.SE[k] != 0 && lp.SE[k] != 1) fail(where, "SE must be 0 or 1 (SE = " + std::to_string(lp.SE[k]) + ")");
     if (bb != 0 && !lp.c0[k].isZero(0.0))
       fail(where, "c0 is nonzero but the link is not attached to the base (BB = " +
                       std::to_string(bb) + ")");
     if (lp.SE[k] == 0 && (!lp.ce[k].isZero(0.0) || !lp.Qe[k].isZero(0.0)))
-      fail(where, "ce or Qe is nonzero but the link has no end point (SE = 0)");
+      fail(where, "ce or Qe is nonzero but the link has no end point (SE = 0; ce = " +
+                      show(lp.ce[k]) + ", Qe = " + show(lp.Qe[k]) + ")");
 
     mass_[i] = lp.m[k];
     inertia_[i] = lp.inertia[k];

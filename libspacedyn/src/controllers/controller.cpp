@@ -127,10 +127,13 @@ void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen:
 // the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: Gram-
 // Schmidt, twice, of the unit vector e_k least in their span
 void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n) {
+  // directions with sigma_j < 1e-15 sigma_max are round-off, i.e. null directions
+  // (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
   const Vector6d& lambda = svd.sigma2;
+  const double floor = 1e-30 * lambda.maxCoeff();
   Vector6d inv = Vector6d::Zero();
   for (int j = 0; j < 6; ++j)
-    if (lambda(j) > 0.0) inv(j) = 1.0 / lambda(j);
+    if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
   Eigen::Index k = 0;
   double least = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < n.size(); ++i) {
@@ -211,8 +214,14 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
                               const Command& command, const ControllerOptions& opt,
                               Eigen::Ref<Eigen::VectorXd> qd) {
   ControlStatus st;
-  // the SVD of J_GJ; det = prod sigma^2 formed from sigma^2 / sigma_max^2
+  // a non-finite state (q, base pose) gives a non-finite J_GJ: refuse it before the
+  // SVD, so that neither the rates nor the warm start see a NaN
   const Matrix6Xd& J = data.J_GJ;
+  if (!J.allFinite()) {
+    st.code = ControlCode::BadState;
+    return st;
+  }
+  // the SVD of J_GJ; det = prod sigma^2 formed from sigma^2 / sigma_max^2
   cd.svd.compute(J);
   const Vector6d& lambda = cd.svd.sigma2;
   const double lmax = lambda.maxCoeff();

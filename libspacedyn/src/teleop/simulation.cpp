@@ -119,7 +119,7 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   if (model_.free_base()) {
     detail::velocity_pass(model_, data_, state_);
     Vector6d h = Vector6d::Zero();
-    for (int b = 0; b <= model_.num_links(); ++b) h.noalias() += data_.I[b] * data_.V[b];
+    for (int b = 0; b <= model_.num_links(); ++b) h += detail::apply(data_.I[b], data_.V[b]);
     Vector6d PL;
     PL << detail::lin(h), detail::ang(h) + state_.p_WB.cross(detail::lin(h));
     s.momentum_error = (PL - opt_.momentum).norm();

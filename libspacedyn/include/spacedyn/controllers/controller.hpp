@@ -56,6 +56,7 @@ enum class ControlCode {
   SingularJacobian,    ///< pseudoinverse laws at rank(J_GJ) < 6 (sigma_min <= 1e-14 sigma_max): zero rates
   VanishingC,          ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
   NotRedundant,        ///< null-space laws need n = 7 (one degree of redundancy): zero rates
+  BadState,            ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
 };
 
 /// Diagnostics of one controller evaluation.
