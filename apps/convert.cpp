@@ -19,8 +19,10 @@ bool ends_with(const std::string& s, const std::string& tail) {
 std::string one_line(const std::string& text) {
   std::string s;
   for (char c : text) {
-    if (c == '\n') s += "; ";
-    else if (c != '\r') s += c;
+    if (c == '\n')
+      s += "; ";
+    else if (c != '\r')
+      s += c;
   }
   return s;
 }
@@ -53,21 +55,25 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
         return 0;
       }
       if (parse_model_option(args, k, options)) continue;
-      if (arg.size() > 1 && arg[0] == '-') return usage_error("unknown option '" + arg.substr(0, 80) + "'");
+      if (arg.size() > 1 && arg[0] == '-')
+        return usage_error("unknown option '" + arg.substr(0, 80) + "'");
       files.push_back(arg);
     }
   } catch (const std::invalid_argument& e) {
     return usage_error(e.what());
   }
-  if (files.size() != 2) return usage_error(files.size() < 2 ? "needs IN and OUT" : "too many arguments");
+  if (files.size() != 2)
+    return usage_error(files.size() < 2 ? "needs IN and OUT" : "too many arguments");
   const std::string& output = files[1];
   const bool to_urdf = ends_with(output, ".urdf") || ends_with(output, ".URDF");
   if (!to_urdf && !ends_with(output, ".json") && !ends_with(output, ".JSON"))
     return usage_error("OUT must end in .urdf or .json");
   try {
     const UrdfImport m = load_any_model(files[0], options);
-    if (to_urdf) write_urdf_file(m.parameters, output, export_options(m));
-    else write_link_parameters(m.parameters, output);
+    if (to_urdf)
+      write_urdf_file(m.parameters, output, export_options(m));
+    else
+      write_link_parameters(m.parameters, output);
   } catch (const std::exception& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
     return 2;

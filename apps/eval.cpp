@@ -32,7 +32,7 @@ constexpr double kRotationTolerance = 1e-9;
 // Keys of the top level, a case and a case input.
 const std::set<std::string> kFileKeys = {"generator", "gravity", "model", "cases", "d_time"};
 const std::set<std::string> kCaseKeys = {"name", "input", "output", "d_time"};
-const std::set<std::string> kInputKeys = {"R0", "A0", "v0", "w0", "q",  "qd", "vd0",
+const std::set<std::string> kInputKeys = {"R0",  "A0",  "v0",  "w0", "q",  "qd", "vd0",
                                           "wd0", "qdd", "tau", "F0", "T0", "Fe", "Te"};
 
 // Replaces line breaks so that every message stays on one line.
@@ -46,15 +46,22 @@ std::string one_line(std::string text) {
 // Short description of a JSON value's type for "expected X, got Y" messages.
 std::string describe(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::array: return "an array of " + std::to_string(j.size());
-    case Json::value_t::object: return "an object";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return "a boolean";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::array:
+      return "an array of " + std::to_string(j.size());
+    case Json::value_t::object:
+      return "an object";
     case Json::value_t::number_integer:
     case Json::value_t::number_unsigned:
-    case Json::value_t::number_float: return "a number";
-    default: return "an unsupported value";
+    case Json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unsupported value";
   }
 }
 
@@ -70,7 +77,8 @@ class InputReader {
   }
 
   // Rejects keys of `obj` outside `known` (comment keys "_comment..." allowed).
-  void check_keys(const Json& obj, const std::set<std::string>& known, const std::string& field) const {
+  void check_keys(const Json& obj, const std::set<std::string>& known,
+                  const std::string& field) const {
     for (const auto& item : obj.items()) {
       if (known.count(item.key()) == 0 && item.key().rfind("_comment", 0) != 0) {
         std::string list;
@@ -108,7 +116,8 @@ class InputReader {
   }
 
   // An array of exactly `size` elements; `what` describes the elements.
-  const Json& array(const Json& j, const std::string& field, int size, const std::string& what) const {
+  const Json& array(const Json& j, const std::string& field, int size,
+                    const std::string& what) const {
     const std::string expected = std::to_string(size) + " " + what;
     if (!j.is_array()) fail(field, "expected an array of " + expected + ", got " + describe(j));
     if (j.size() != static_cast<std::size_t>(size)) {
@@ -126,18 +135,24 @@ class InputReader {
   }
 
   // A 3-vector of finite numbers.
-  Eigen::Vector3d vector3(const Json& j, const std::string& field) const { return vector(j, field, 3); }
+  Eigen::Vector3d vector3(const Json& j, const std::string& field) const {
+    return vector(j, field, 3);
+  }
 
   // `rows` x 3 finite numbers, as arrays of rows.
-  Eigen::MatrixX3d rows3(const Json& j, const std::string& field, int rows, const std::string& what) const {
+  Eigen::MatrixX3d rows3(const Json& j, const std::string& field, int rows,
+                         const std::string& what) const {
     array(j, field, rows, what);
     Eigen::MatrixX3d M(rows, 3);
-    for (int r = 0; r < rows; ++r) M.row(r) = vector3(j[static_cast<std::size_t>(r)], index(field, r)).transpose();
+    for (int r = 0; r < rows; ++r)
+      M.row(r) = vector3(j[static_cast<std::size_t>(r)], index(field, r)).transpose();
     return M;
   }
 
   // "field[k]".
-  static std::string index(const std::string& field, int k) { return field + "[" + std::to_string(k) + "]"; }
+  static std::string index(const std::string& field, int k) {
+    return field + "[" + std::to_string(k) + "]";
+  }
 
  private:
   std::string source_;
@@ -146,7 +161,8 @@ class InputReader {
 // nlohmann's message without its "[json.exception.parse_error.101] " prefix.
 std::string strip_prefix(std::string what) {
   const std::size_t close = what.find("] ");
-  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) what.erase(0, close + 2);
+  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
+    what.erase(0, close + 2);
   return what;
 }
 
@@ -169,7 +185,8 @@ Json parse_json(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text, reject_duplicates);
   } catch (const Json::parse_error& e) {
-    throw InputError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + strip_prefix(e.what())));
+    throw InputError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " +
+                              strip_prefix(e.what())));
   } catch (const Json::exception& e) {
     throw InputError(one_line(source + ": invalid JSON: " + strip_prefix(e.what())));
   }
@@ -205,7 +222,8 @@ struct CaseInput {
 };
 
 // Reads a case input (field names start with `prefix`, e.g. "cases[0].input.").
-CaseInput read_case_input(const InputReader& in, const Model& model, const Json& input, const std::string& prefix) {
+CaseInput read_case_input(const InputReader& in, const Model& model, const Json& input,
+                          const std::string& prefix) {
   in.check_keys(input, kInputKeys, prefix);
   const int n = model.num_q();
   const auto field = [&](const std::string& key) -> std::pair<const Json&, std::string> {
@@ -228,7 +246,8 @@ CaseInput read_case_input(const InputReader& in, const Model& model, const Json&
   c.state.p_WB = vector3("R0");
   const auto [a0_json, a0_name] = field("A0");
   const Eigen::Matrix3d A0 = in.rows3(a0_json, a0_name, 3, "rows (a 3x3 matrix)");
-  const double orthogonality = (A0.transpose() * A0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthogonality =
+      (A0.transpose() * A0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = A0.determinant();
   if (orthogonality > kRotationTolerance || std::abs(det - 1.0) > kRotationTolerance) {
     std::ostringstream rule;
@@ -259,10 +278,12 @@ CaseInput read_case_input(const InputReader& in, const Model& model, const Json&
     const int k = model.endpoint_of_link(b);
     if (k < 0) {
       if (!Fe.row(b - 1).isZero(0.0)) {
-        in.fail(InputReader::index(fe_name, b - 1), "nonzero force on link " + std::to_string(b) + ", which carries no end point");
+        in.fail(InputReader::index(fe_name, b - 1),
+                "nonzero force on link " + std::to_string(b) + ", which carries no end point");
       }
       if (!Te.row(b - 1).isZero(0.0)) {
-        in.fail(InputReader::index(te_name, b - 1), "nonzero torque on link " + std::to_string(b) + ", which carries no end point");
+        in.fail(InputReader::index(te_name, b - 1),
+                "nonzero torque on link " + std::to_string(b) + ", which carries no end point");
       }
       continue;
     }
@@ -275,7 +296,8 @@ CaseInput read_case_input(const InputReader& in, const Model& model, const Json&
     c.acc << vd0, wd0, qdd;
   } else {
     const std::pair<const char*, Eigen::Vector3d> base_terms[] = {
-        {"v0", c.state.v_WB}, {"w0", c.state.w_WB}, {"vd0", vd0}, {"wd0", wd0}, {"F0", c.loads.F_B}, {"T0", c.loads.T_B}};
+        {"v0", c.state.v_WB}, {"w0", c.state.w_WB}, {"vd0", vd0},
+        {"wd0", wd0},         {"F0", c.loads.F_B},  {"T0", c.loads.T_B}};
     for (const auto& [key, value] : base_terms) {
       if (!value.isZero(0.0)) in.fail(prefix + key, "must be zero for a fixed-base model");
     }
@@ -299,7 +321,8 @@ OrderedJson evaluate_case(const Model& model, Data& data, const CaseInput& c) {
   // Kinematics, velocities and accelerations (no gravity) of every link.
   forward_accelerations(model, data, c.state, c.acc);
   OrderedJson AA = OrderedJson::array();
-  for (int b = 1; b <= model.num_links(); ++b) AA.push_back(matrix_to_json(data.R_WL[static_cast<std::size_t>(b)]));
+  for (int b = 1; b <= model.num_links(); ++b)
+    AA.push_back(matrix_to_json(data.R_WL[static_cast<std::size_t>(b)]));
   out["AA"] = AA;
   out["RR"] = links_to_json(data.p_WL);
   out["vv"] = links_to_json(data.v_WL);
@@ -398,19 +421,20 @@ void format_into(const OrderedJson& value, int indent, std::string& text) {
   }
 }
 
-
 }  // namespace
 
 LinkParameters load_model_spec(const std::string& spec) {
   // Built-in models by name, a URDF file (default options), else a JSON model file.
   if (spec == "rrc7") return rrc7_parameters();
-  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0) return import_urdf_file(spec).parameters;
+  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0)
+    return import_urdf_file(spec).parameters;
   return read_link_parameters(spec);
 }
 
 Json read_json_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError("cannot open '" + path + "': is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("cannot open '" + path + "': is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open '" + path + "': " + std::strerror(errno));
   std::ostringstream text;
@@ -419,7 +443,8 @@ Json read_json_file(const std::string& path) {
   return parse_json(text.str(), path);
 }
 
-OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec, const std::string& source) {
+OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,
+                     const std::string& source) {
   const InputReader in(source);
   in.object(file, "top level");
   in.check_keys(file, kFileKeys, "");
@@ -459,7 +484,8 @@ OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_s
     const std::string name = in.string(in.require(c, "name", prefix + "."), prefix + ".name");
     const Json& input = in.object(in.require(c, "input", prefix + "."), prefix + ".input");
     CaseInput case_input = read_case_input(in, model, input, prefix + ".input.");
-    case_input.d_time = c.contains("d_time") ? read_time_step(in, c["d_time"], prefix + ".d_time") : file_d_time;
+    case_input.d_time =
+        c.contains("d_time") ? read_time_step(in, c["d_time"], prefix + ".d_time") : file_d_time;
     OrderedJson result = OrderedJson::object();
     result["name"] = name;
     result["output"] = evaluate_case(model, data, case_input);
@@ -479,7 +505,8 @@ std::string format_json(const OrderedJson& value) {
 // Runs `spacedyn eval` with its arguments (after "eval").
 int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
-    err << "spacedyn eval: error: " << problem << " (usage: spacedyn eval FILE.json [--model MODEL])\n";
+    err << "spacedyn eval: error: " << problem
+        << " (usage: spacedyn eval FILE.json [--model MODEL])\n";
     return 2;
   };
   std::optional<std::string> file;
@@ -521,6 +548,5 @@ int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
   return 0;
 }
-
 
 }  // namespace spacedyn::cli

@@ -2,11 +2,10 @@
 // The `spacedyn` command line: `spacedyn eval` evaluates the cases of a
 // SpaceDyn reference file (tests/data/golden format) with this library.
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "spacedyn/model.hpp"
 
@@ -30,7 +29,8 @@ nlohmann::json read_json_file(const std::string& path);
 /// (AA, RR, vv, ww, vd, wd, HH, endpoints, r_ne_bias, r_ne, f_dyn,
 /// rk4_10_steps). Throws InputError or ModelError, with `source` and the
 /// field in the message, on any malformed input.
-nlohmann::ordered_json evaluate(const nlohmann::json& file, const std::optional<std::string>& model_spec,
+nlohmann::ordered_json evaluate(const nlohmann::json& file,
+                                const std::optional<std::string>& model_spec,
                                 const std::string& source = "input");
 
 /// JSON text of `value` with full round-trip precision, one row of numbers

@@ -27,8 +27,10 @@ bool ends_with(const std::string& s, const std::string& tail) {
 std::string one_line(const std::string& text) {
   std::string s;
   for (char c : text) {
-    if (c == '\n') s += "; ";
-    else if (c != '\r') s += c;
+    if (c == '\n')
+      s += "; ";
+    else if (c != '\r')
+      s += c;
   }
   return s;
 }
@@ -56,7 +58,8 @@ Eigen::Vector3d centroid_at_zero(const Model& model) {
 UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   if (ends_with(spec, ".urdf") || ends_with(spec, ".URDF")) return import_urdf_file(spec, options);
   if (!options.end_points.empty())
-    throw InputError("--end-point applies to URDF models only ('" + spec + "' is not a .urdf file)");
+    throw InputError("--end-point applies to URDF models only ('" + spec +
+                     "' is not a .urdf file)");
   UrdfImport m;
   m.source = spec;
   m.parameters = spec == "rrc7" ? rrc7_parameters() : read_link_parameters(spec);
@@ -85,7 +88,8 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   return m;
 }
 
-bool parse_model_option(const std::vector<std::string>& args, std::size_t& k, UrdfOptions& options) {
+bool parse_model_option(const std::vector<std::string>& args, std::size_t& k,
+                        UrdfOptions& options) {
   const std::string& arg = args[k];
   if (arg == "--fixed-base") {
     options.fixed_base = true;
@@ -136,11 +140,16 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         out << info_usage();
         return 0;
       }
-      if (arg == "--json") json = true;
-      else if (parse_model_option(args, k, options)) continue;
-      else if (arg.size() > 1 && arg[0] == '-') return usage_error("unknown option '" + arg.substr(0, 80) + "'");
-      else if (!spec.empty()) return usage_error("unexpected argument '" + arg.substr(0, 80) + "'");
-      else spec = arg;
+      if (arg == "--json")
+        json = true;
+      else if (parse_model_option(args, k, options))
+        continue;
+      else if (arg.size() > 1 && arg[0] == '-')
+        return usage_error("unknown option '" + arg.substr(0, 80) + "'");
+      else if (!spec.empty())
+        return usage_error("unexpected argument '" + arg.substr(0, 80) + "'");
+      else
+        spec = arg;
     }
   } catch (const std::invalid_argument& e) {
     return usage_error(e.what());
@@ -162,7 +171,8 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       j["name"] = m.robot_name;
       j["source"] = spec;
       j["base"] = model.free_base() ? "free" : "fixed";
-      j["base_link"] = {{"name", model.body_name(0)}, {"mass", model.mass(0)}, {"frames", merged[0]}};
+      j["base_link"] = {
+          {"name", model.body_name(0)}, {"mass", model.mass(0)}, {"frames", merged[0]}};
       j["total_mass"] = model.total_mass();
       j["num_q"] = model.num_q();
       j["num_v"] = model.num_v();
@@ -183,11 +193,13 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
     } else {
       std::ostringstream os;
-      os << "model: " << (m.robot_name.empty() ? "(unnamed)" : m.robot_name) << " (" << spec << ")\n"
-         << "base: " << (model.free_base() ? "free-floating" : "fixed") << ", '" << model.body_name(0) << "', "
-         << number(model.mass(0)) << " kg\n"
+      os << "model: " << (m.robot_name.empty() ? "(unnamed)" : m.robot_name) << " (" << spec
+         << ")\n"
+         << "base: " << (model.free_base() ? "free-floating" : "fixed") << ", '"
+         << model.body_name(0) << "', " << number(model.mass(0)) << " kg\n"
          << "joints: " << model.num_q() << " (generalized velocities: " << model.num_v() << ")\n"
-         << "tree (joint, type, axis in the child link's frame, mass; + frames merged by fixed joints):\n";
+         << "tree (joint, type, axis in the child link's frame, mass; + frames merged by fixed "
+            "joints):\n";
       std::vector<std::vector<int>> children(n + 1);
       for (int i = 1; i <= n; ++i) children[model.parent(i)].push_back(i);
       std::vector<std::pair<int, int>> stack = {{0, 0}};  // (body, depth)
@@ -204,13 +216,15 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         os << "  " << number(model.mass(b)) << " kg";
         for (const std::string& f : merged[b]) os << "  +" << f;
         os << "\n";
-        for (auto it = children[b].rbegin(); it != children[b].rend(); ++it) stack.push_back({*it, depth + 1});
+        for (auto it = children[b].rbegin(); it != children[b].rend(); ++it)
+          stack.push_back({*it, depth + 1});
       }
       os << "total mass: " << number(model.total_mass()) << " kg\n"
          << "centroid at q = 0: " << vec(centroid) << " m (base frame, from the base centroid)\n"
          << "end points:";
       for (int k = 0; k < model.num_endpoints(); ++k)
-        os << (k ? ", " : " ") << m.end_points[k] << " (on " << model.body_name(model.endpoints()[k].link) << ")";
+        os << (k ? ", " : " ") << m.end_points[k] << " (on "
+           << model.body_name(model.endpoints()[k].link) << ")";
       os << (model.num_endpoints() == 0 ? " none\n" : "\n");
       if (!m.notes.empty()) {
         os << "loader notes:\n";

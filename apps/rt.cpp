@@ -84,7 +84,8 @@ void read_lines(std::istream& in, rt::Loop& loop, Shared& shared) {
       shared.error = "line " + std::to_string(number) + ": " + e.what();
       m.kind = Message::Error;
     }
-    while (!loop.inbox.push(m) && !shared.done.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    while (!loop.inbox.push(m) && !shared.done.load())
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
     if (m.kind == Message::Error || m.kind == Message::Stop) return;
   }
   shared.input_closed.store(true);
@@ -110,7 +111,8 @@ void read_udp(int fd, rt::Loop& loop, Shared& shared) {
       shared.error = "datagram " + std::to_string(number) + ": " + e.what();
       m.kind = Message::Error;
     }
-    while (!loop.inbox.push(m) && !shared.done.load()) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    while (!loop.inbox.push(m) && !shared.done.load())
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
     if (m.kind == Message::Error || m.kind == Message::Stop) return;
   }
 }
@@ -153,8 +155,8 @@ std::string us(std::int64_t ns) {
 }
 
 std::string distribution(const rt::Histogram& h) {
-  return "p50=" + us(h.quantile(0.5)) + " p99=" + us(h.quantile(0.99)) + " p99.9=" +
-         us(h.quantile(0.999)) + " max=" + us(h.max());
+  return "p50=" + us(h.quantile(0.5)) + " p99=" + us(h.quantile(0.99)) +
+         " p99.9=" + us(h.quantile(0.999)) + " max=" + us(h.max());
 }
 
 }  // namespace
@@ -195,22 +197,33 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         a.realtime = false;
         continue;
       }
-      static const char* valued[] = {"--rate", "--duration", "--law", "--input", "--telemetry",
-                                     "--telemetry-every", "--config", "--max-joint-speed", "--priority"};
+      static const char* valued[] = {"--rate",   "--duration",        "--law",
+                                     "--input",  "--telemetry",       "--telemetry-every",
+                                     "--config", "--max-joint-speed", "--priority"};
       if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
         throw InputError("unknown option '" + k.substr(0, 40) + "' (see spacedyn rt --help)");
       if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
       const std::string& v = args[++i];
-      if (k == "--rate") a.rate = parse_double(k, v);
-      else if (k == "--duration") a.duration = parse_double(k, v);
-      else if (k == "--law") a.law = v;
-      else if (k == "--input") a.input = v;
-      else if (k == "--telemetry") a.telemetry = v;
-      else if (k == "--telemetry-every") a.telemetry_every = static_cast<int>(parse_double(k, v));
-      else if (k == "--config") a.configuration = static_cast<int>(parse_double(k, v));
-      else if (k == "--max-joint-speed") a.max_joint_speed = parse_double(k, v);
-      else if (k == "--priority") a.priority = static_cast<int>(parse_double(k, v));
-      else throw InputError("unknown option '" + k.substr(0, 40) + "'");
+      if (k == "--rate")
+        a.rate = parse_double(k, v);
+      else if (k == "--duration")
+        a.duration = parse_double(k, v);
+      else if (k == "--law")
+        a.law = v;
+      else if (k == "--input")
+        a.input = v;
+      else if (k == "--telemetry")
+        a.telemetry = v;
+      else if (k == "--telemetry-every")
+        a.telemetry_every = static_cast<int>(parse_double(k, v));
+      else if (k == "--config")
+        a.configuration = static_cast<int>(parse_double(k, v));
+      else if (k == "--max-joint-speed")
+        a.max_joint_speed = parse_double(k, v);
+      else if (k == "--priority")
+        a.priority = static_cast<int>(parse_double(k, v));
+      else
+        throw InputError("unknown option '" + k.substr(0, 40) + "'");
     }
     if (!(a.rate >= 1.0 && a.rate <= 100000.0)) throw InputError("--rate must be in 1..100000");
     if (!(a.duration > 0.0)) throw InputError("--duration must be positive");
@@ -249,14 +262,16 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     int udp_fd = -1;
     if (a.input.rfind("udp:", 0) == 0) {
       const double port = parse_double("--input udp:PORT", a.input.substr(4));
-      if (!(port >= 1 && port <= 65535 && port == std::floor(port))) throw InputError("udp port must be 1..65535");
+      if (!(port >= 1 && port <= 65535 && port == std::floor(port)))
+        throw InputError("udp port must be 1..65535");
       udp_fd = socket(AF_INET, SOCK_DGRAM, 0);
       sockaddr_in addr{};
       addr.sin_family = AF_INET;
       addr.sin_port = htons(static_cast<uint16_t>(port));
       addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
       if (udp_fd < 0 || bind(udp_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-        throw InputError("cannot bind UDP 127.0.0.1:" + a.input.substr(4) + ": " + std::strerror(errno));
+        throw InputError("cannot bind UDP 127.0.0.1:" + a.input.substr(4) + ": " +
+                         std::strerror(errno));
       timeval tv{0, 100000};  // recv wakes every 0.1 s to see the end of the run
       setsockopt(udp_fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     } else if (a.input != "stdin") {
@@ -292,27 +307,34 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
     std::thread drainer(drain, std::ref(loop), csv.get(), std::ref(shared));
     std::thread reader;
-    if (udp_fd >= 0) reader = std::thread(read_udp, udp_fd, std::ref(loop), std::ref(shared));
-    else if (a.input == "stdin") reader = std::thread(read_lines, std::ref(std::cin), std::ref(loop), std::ref(shared));
+    if (udp_fd >= 0)
+      reader = std::thread(read_udp, udp_fd, std::ref(loop), std::ref(shared));
+    else if (a.input == "stdin")
+      reader = std::thread(read_lines, std::ref(std::cin), std::ref(loop), std::ref(shared));
 
     // real-time set-up where permitted
     std::string sched = "SCHED_OTHER", locked = "no";
     if (a.realtime) {
-      if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) locked = "yes";
-      else err << "spacedyn rt: note: mlockall not permitted (" << std::strerror(errno) << "): memory not locked\n";
+      if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+        locked = "yes";
+      else
+        err << "spacedyn rt: note: mlockall not permitted (" << std::strerror(errno)
+            << "): memory not locked\n";
       sched_param sp{};
       sp.sched_priority = a.priority;
       const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-      if (e == 0) sched = "SCHED_FIFO:" + std::to_string(a.priority);
-      else err << "spacedyn rt: note: SCHED_FIFO not permitted (" << (e == EPERM ? "EPERM" : std::strerror(e))
-               << "): running SCHED_OTHER\n";
+      if (e == 0)
+        sched = "SCHED_FIFO:" + std::to_string(a.priority);
+      else
+        err << "spacedyn rt: note: SCHED_FIFO not permitted ("
+            << (e == EPERM ? "EPERM" : std::strerror(e)) << "): running SCHED_OTHER\n";
     }
 
     // the fixed-rate loop: sleep to the absolute deadline, tick, account
     const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / a.rate));
-    const std::uint64_t max_ticks = std::isinf(a.duration)
-                                        ? std::numeric_limits<std::uint64_t>::max()
-                                        : static_cast<std::uint64_t>(std::llround(a.duration * a.rate));
+    const std::uint64_t max_ticks =
+        std::isinf(a.duration) ? std::numeric_limits<std::uint64_t>::max()
+                               : static_cast<std::uint64_t>(std::llround(a.duration * a.rate));
     rt::Histogram cost, latency;
     std::uint64_t misses = 0;
     std::int64_t previous_cost = 0;
@@ -327,19 +349,36 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       const std::int64_t woke = now_ns();
       // scripted profile: messages due at this tick's simulation time
       const double t = loop.simulation().sample().t;
-      for (; next_event < profile.size() && profile[next_event].at <= t + 0.5 / a.rate; ++next_event)
+      for (; next_event < profile.size() && profile[next_event].at <= t + 0.5 / a.rate;
+           ++next_event)
         if (!loop.inbox.push(profile[next_event])) break;
       const rt::LoopStop stop = loop.tick(woke - deadline, previous_cost);
       const std::int64_t done = now_ns();
-      if (stop == rt::LoopStop::StopCommand) { reason = "stop"; break; }
-      if (stop == rt::LoopStop::InputError) { reason = "error"; error = true; break; }
+      if (stop == rt::LoopStop::StopCommand) {
+        reason = "stop";
+        break;
+      }
+      if (stop == rt::LoopStop::InputError) {
+        reason = "error";
+        error = true;
+        break;
+      }
       // statistics of the ticks that stepped the simulation
       previous_cost = done - woke;
       cost.add(previous_cost);
       latency.add(woke - deadline);
-      if (stop == rt::LoopStop::BlowUp) { reason = "blow_up"; break; }
-      if (stop == rt::LoopStop::ControllerError) { reason = "controller_error"; break; }
-      if (shared.input_closed.load() && !loop.inbox.front()) { reason = "eof"; break; }
+      if (stop == rt::LoopStop::BlowUp) {
+        reason = "blow_up";
+        break;
+      }
+      if (stop == rt::LoopStop::ControllerError) {
+        reason = "controller_error";
+        break;
+      }
+      if (shared.input_closed.load() && !loop.inbox.front()) {
+        reason = "eof";
+        break;
+      }
       // next absolute deadline; a tick that ended past it is a miss, late periods are skipped
       deadline += period;
       if (done > deadline) {

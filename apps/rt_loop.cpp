@@ -32,7 +32,8 @@ std::int64_t Histogram::quantile(double p) const {
   std::uint64_t seen = 0;
   for (std::size_t b = 0; b <= kBins; ++b) {
     seen += counts_[b];
-    if (seen >= rank && seen > 0) return b < kBins ? std::min<std::int64_t>((b + 1) * kBinNs, max_) : max_;
+    if (seen >= rank && seen > 0)
+      return b < kBins ? std::min<std::int64_t>((b + 1) * kBinNs, max_) : max_;
   }
   return max_;
 }
@@ -79,14 +80,16 @@ bool parse_line(const std::string& line, Message& m) {
     if (w.size() != 1) throw InputError("'stop' takes no arguments");
     m.kind = Message::Stop;
   } else {
-    throw InputError("unknown command '" + w[0].substr(0, 40) + "' (commands: cmd, hold, law, stop)");
+    throw InputError("unknown command '" + w[0].substr(0, 40) +
+                     "' (commands: cmd, hold, law, stop)");
   }
   return true;
 }
 
 std::string telemetry_header(int n) {
-  std::string h = "tick,t,law,l,S_vx,S_vy,S_vz,S_wx,S_wy,S_wz,p0_x,p0_y,p0_z,q0_w,q0_x,q0_y,q0_z,"
-                  "v0_x,v0_y,v0_z,w0_x,w0_y,w0_z";
+  std::string h =
+      "tick,t,law,l,S_vx,S_vy,S_vz,S_wx,S_wy,S_wz,p0_x,p0_y,p0_z,q0_w,q0_x,q0_y,q0_z,"
+      "v0_x,v0_y,v0_z,w0_x,w0_y,w0_z";
   for (int i = 1; i <= n; ++i) h += ",q" + std::to_string(i);
   for (int i = 1; i <= n; ++i) h += ",dq" + std::to_string(i);
   h += ",pe_x,pe_y,pe_z,base_angle,det_JJt,sigma_min,momentum_error,code,wake_latency_ns,"
@@ -110,7 +113,9 @@ const double* Loop::front_row() const {
   return &rows_[(tail % capacity_) * static_cast<std::size_t>(width_)];
 }
 
-void Loop::pop_row() { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+void Loop::pop_row() {
+  tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+}
 
 LoopStop Loop::tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns) {
   // apply the queued messages

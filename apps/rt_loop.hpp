@@ -25,7 +25,9 @@ class SpscRing {
     if (head - tail_.load(std::memory_order_acquire) > mask_) return nullptr;
     return &slots_[head & mask_];
   }
-  void commit_push() { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+  void commit_push() {
+    head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+  }
   bool push(const T& x) {
     T* slot = begin_push();
     if (!slot) return false;
@@ -95,8 +97,8 @@ int telemetry_width(int n);
 std::string telemetry_header(int n);
 
 struct LoopOptions {
-  TeleopOptions teleop;                ///< dt = the period; command and law at start
-  int telemetry_every = 1;             ///< push every k-th tick's row
+  TeleopOptions teleop;                      ///< dt = the period; command and law at start
+  int telemetry_every = 1;                   ///< push every k-th tick's row
   std::size_t telemetry_capacity = 1 << 16;  ///< rows in the ring
 };
 

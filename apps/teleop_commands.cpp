@@ -127,10 +127,11 @@ std::string fmt(double x, int precision = 4) {
 // --- option parsing for `spacedyn teleop` -------------------------------------
 
 ControlLaw parse_law(const std::string& v) {
-  static const std::map<std::string, ControlLaw> laws = {
-      {"pinv", ControlLaw::Pseudoinverse},       {"nsm", ControlLaw::NullSpace},
-      {"sc_pinv", ControlLaw::ScPseudoinverse},  {"sc_nsm", ControlLaw::ScNullSpace},
-      {"dls", ControlLaw::DampedLeastSquares}};
+  static const std::map<std::string, ControlLaw> laws = {{"pinv", ControlLaw::Pseudoinverse},
+                                                         {"nsm", ControlLaw::NullSpace},
+                                                         {"sc_pinv", ControlLaw::ScPseudoinverse},
+                                                         {"sc_nsm", ControlLaw::ScNullSpace},
+                                                         {"dls", ControlLaw::DampedLeastSquares}};
   const auto it = laws.find(v);
   if (it == laws.end())
     throw InputError("law '" + v + "' is not one of pinv, nsm, sc_pinv, sc_nsm, dls");
@@ -145,7 +146,8 @@ double parse_number(const std::string& key, const Json& v) {
     const std::string s = v.get<std::string>();
     char* end = nullptr;
     x = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size()) throw InputError(key + ": '" + s + "' is not a number");
+    if (s.empty() || end != s.c_str() + s.size())
+      throw InputError(key + ": '" + s + "' is not a number");
   } else {
     throw InputError(key + ": expected a number");
   }
@@ -198,8 +200,8 @@ std::vector<PaperScenario> paper_scenarios() {
                ControlLaw::ScNullSpace, 2, 30.0),
           make("fig5_sc_pinv_q2", "Fig. 5: SC pseudoinverse, configuration 2",
                ControlLaw::ScPseudoinverse, 2, 30.0),
-          make("dls_q1", "Damped least squares, configuration 1", ControlLaw::DampedLeastSquares,
-               1, 1.0)};
+          make("dls_q1", "Damped least squares, configuration 1", ControlLaw::DampedLeastSquares, 1,
+               1.0)};
 }
 
 double base_angle_at_travel(const TeleopResult& r, double travel) {
@@ -227,7 +229,8 @@ OrderedJson scenario_metrics(const TeleopResult& r) {
     dev = std::max(dev, s.path_deviation);
     ori = std::max(ori, s.orientation_error);
     mom = std::max(mom, s.momentum_error);
-    if (!std::isnan(s.cTc) && (std::isnan(cTc_min) || s.cTc < cTc_min)) cTc_min = s.cTc, t_cTc_min = s.t;
+    if (!std::isnan(s.cTc) && (std::isnan(cTc_min) || s.cTc < cTc_min))
+      cTc_min = s.cTc, t_cTc_min = s.t;
   }
   m["stop_reason"] = to_string(r.reason);
   m["steps"] = r.steps;
@@ -293,8 +296,9 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
     std::map<std::string, TeleopResult> results;
     OrderedJson summary;
     summary["model"] = "rrc7";
-    summary["command"] = {{"S", std::vector<double>(paper_command().S.data(), paper_command().S.data() + 6)},
-                          {"l", paper_command().l}};
+    summary["command"] = {
+        {"S", std::vector<double>(paper_command().S.data(), paper_command().S.data() + 6)},
+        {"l", paper_command().l}};
     summary["epsilon"] = 0.01;
     // run every scenario, reporting progress
     int index = 0;
@@ -306,8 +310,8 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
       double next_report = 0.1;
       const TeleopResult r = run_teleop(model, s.options, initial, [&](const TeleopSample& x) {
         if (x.t >= next_report * s.options.t_max) {
-          err << "  t = " << fmt(x.t) << " s, travel = " << fmt(x.travel) << " m, |qd| = "
-              << fmt(x.qd.norm()) << " rad/s\n";
+          err << "  t = " << fmt(x.t) << " s, travel = " << fmt(x.travel)
+              << " m, |qd| = " << fmt(x.qd.norm()) << " rad/s\n";
           next_report += 0.1;
         }
       });
@@ -353,8 +357,10 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
       md << "| " << s.name << " | " << m["stop_reason"].get<std::string>() << " | "
          << fmt(m["t_final"]) << " | " << fmt(m["qd_norm_initial"]) << " / "
          << fmt(m["qd_norm_max"]) << " / " << fmt(m["qd_norm_final"]) << " | ";
-      if (m["blow_up"].is_null()) md << "- | ";
-      else md << fmt(m["blow_up"]["t"]) << " s, " << fmt(m["blow_up"]["travel"]) << " m | ";
+      if (m["blow_up"].is_null())
+        md << "- | ";
+      else
+        md << fmt(m["blow_up"]["t"]) << " s, " << fmt(m["blow_up"]["travel"]) << " m | ";
       md << fmt(m["travel_final"]) << " | " << fmt(m["path_deviation_max"], 3) << " | "
          << fmt(m["orientation_drift_max"], 3) << " | " << fmt(m["base_angle_final"]) << " | "
          << (m["cTc_min"].is_null() ? std::string("-") : fmt(m["cTc_min"])) << " |\n";
@@ -366,7 +372,8 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
       const OrderedJson& f = summary["fig6"][p[0]];
       md << "| (" << p[0] << ") " << p[1] << " vs " << p[2] << " | " << fmt(f["travel"]) << " | "
          << fmt(f["base_angle_sc_pinv"]) << " | " << fmt(f["base_angle_sc_nsm"]) << " | "
-         << (f["reduction"].is_null() ? std::string("-") : fmt(100.0 * f["reduction"].get<double>(), 3) + " %")
+         << (f["reduction"].is_null() ? std::string("-")
+                                      : fmt(100.0 * f["reduction"].get<double>(), 3) + " %")
          << " |\n";
     }
     write_file(dir / "summary.md", md.str());
@@ -407,7 +414,8 @@ std::string teleop_usage() {
          "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls. MODEL: rrc7 (default)\n"
          "  or a JSON model file. A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
-         "  Defaults are the paper's: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, epsilon = 0.01,\n"
+         "  Defaults are the paper's: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, epsilon = "
+         "0.01,\n"
          "  dt = 1e-3 s, max-joint-step = 1e-3 rad, t-max = 10 s, blowup = 100 rad/s.\n";
 }
 
@@ -450,8 +458,10 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     State initial(model);
     if (model_spec == "rrc7") initial.q = rrc7_q_init1();
     for (const auto& [key, v] : settings.items()) {
-      if (key == "model") continue;
-      else if (key == "law") o.controller.law = parse_law(parse_string(key, v));
+      if (key == "model")
+        continue;
+      else if (key == "law")
+        o.controller.law = parse_law(parse_string(key, v));
       else if (key == "config") {
         if (model_spec != "rrc7") throw InputError("config: only for the built-in rrc7 (use q)");
         const double c = parse_number(key, v);
@@ -467,34 +477,56 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
         const auto S = parse_list(key, v);
         if (S.size() != 6) throw InputError("S: needs 6 values");
         o.command.S = Eigen::Map<const Vector6d>(S.data());
-      } else if (key == "l") o.command.l = parse_number(key, v);
-      else if (key == "epsilon") o.controller.epsilon = parse_number(key, v);
+      } else if (key == "l")
+        o.command.l = parse_number(key, v);
+      else if (key == "epsilon")
+        o.controller.epsilon = parse_number(key, v);
       else if (key == "sigma_rule") {
         const std::string r = parse_string(key, v);
-        if (r == "clamped") o.controller.sigma_rule = SigmaRule::InverseClamped;
-        else if (r == "literal") o.controller.sigma_rule = SigmaRule::Literal;
-        else throw InputError("sigma_rule: '" + r + "' is not clamped or literal");
+        if (r == "clamped")
+          o.controller.sigma_rule = SigmaRule::InverseClamped;
+        else if (r == "literal")
+          o.controller.sigma_rule = SigmaRule::Literal;
+        else
+          throw InputError("sigma_rule: '" + r + "' is not clamped or literal");
       } else if (key == "null_vector") {
         const std::string r = parse_string(key, v);
-        if (r == "unit") o.controller.null_vector = NullVectorRule::UnitContinuous;
-        else if (r == "cofactor") o.controller.null_vector = NullVectorRule::Cofactor;
-        else throw InputError("null_vector: '" + r + "' is not unit or cofactor");
-      } else if (key == "d_ref") o.controller.d_ref = parse_number(key, v);
-      else if (key == "dls_threshold") o.controller.dls_sigma_threshold = parse_number(key, v);
-      else if (key == "dls_lambda") o.controller.dls_lambda_max = parse_number(key, v);
-      else if (key == "endpoint") o.controller.endpoint = static_cast<int>(parse_number(key, v));
+        if (r == "unit")
+          o.controller.null_vector = NullVectorRule::UnitContinuous;
+        else if (r == "cofactor")
+          o.controller.null_vector = NullVectorRule::Cofactor;
+        else
+          throw InputError("null_vector: '" + r + "' is not unit or cofactor");
+      } else if (key == "d_ref")
+        o.controller.d_ref = parse_number(key, v);
+      else if (key == "dls_threshold")
+        o.controller.dls_sigma_threshold = parse_number(key, v);
+      else if (key == "dls_lambda")
+        o.controller.dls_lambda_max = parse_number(key, v);
+      else if (key == "endpoint")
+        o.controller.endpoint = static_cast<int>(parse_number(key, v));
       else if (key == "mode") {
         const std::string r = parse_string(key, v);
-        if (r == "kinematic") o.mode = TeleopMode::Kinematic;
-        else if (r == "dynamic") o.mode = TeleopMode::Dynamic;
-        else throw InputError("mode: '" + r + "' is not kinematic or dynamic");
-      } else if (key == "dt") o.dt = parse_number(key, v);
-      else if (key == "max_joint_step") o.max_joint_step = parse_number(key, v);
-      else if (key == "t_max") o.t_max = parse_number(key, v);
-      else if (key == "max_travel") o.max_travel = parse_number(key, v);
-      else if (key == "blowup") o.blowup_joint_speed = parse_number(key, v);
-      else if (key == "servo_gain") o.servo_gain = parse_number(key, v);
-      else throw InputError("unknown option '" + key + "'");
+        if (r == "kinematic")
+          o.mode = TeleopMode::Kinematic;
+        else if (r == "dynamic")
+          o.mode = TeleopMode::Dynamic;
+        else
+          throw InputError("mode: '" + r + "' is not kinematic or dynamic");
+      } else if (key == "dt")
+        o.dt = parse_number(key, v);
+      else if (key == "max_joint_step")
+        o.max_joint_step = parse_number(key, v);
+      else if (key == "t_max")
+        o.t_max = parse_number(key, v);
+      else if (key == "max_travel")
+        o.max_travel = parse_number(key, v);
+      else if (key == "blowup")
+        o.blowup_joint_speed = parse_number(key, v);
+      else if (key == "servo_gain")
+        o.servo_gain = parse_number(key, v);
+      else
+        throw InputError("unknown option '" + key + "'");
     }
     if (!o.command.S.allFinite() || std::abs(o.command.S.norm() - 1.0) > 1e-9)
       throw InputError("S: must be a unit screw (norm 1)");

@@ -2,10 +2,9 @@
 // `spacedyn reproduce` (the paper's scenarios, CSV + plots + summary) and
 // `spacedyn teleop` (one scenario from options or a scenario file).
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "spacedyn/teleop/simulation.hpp"
 
@@ -13,11 +12,11 @@ namespace spacedyn::cli {
 
 /// One of the paper's simulations on the built-in rrc7.
 struct PaperScenario {
-  std::string name;         ///< CSV/PNG base name, e.g. "fig1_pinv"
-  std::string title;        ///< figure title
+  std::string name;   ///< CSV/PNG base name, e.g. "fig1_pinv"
+  std::string title;  ///< figure title
   ControlLaw law;
-  int configuration;        ///< 1 or 2 (rrc7_q_init1/2)
-  TeleopOptions options;    ///< S, l = 3, epsilon = 0.01, steps and stop conditions
+  int configuration;      ///< 1 or 2 (rrc7_q_init1/2)
+  TeleopOptions options;  ///< S, l = 3, epsilon = 0.01, steps and stop conditions
 };
 
 /// The six scenarios of `spacedyn reproduce`, in order: fig1_pinv,

@@ -1,6 +1,7 @@
 // Every public algorithm on the built-in rrc7 (13 DOF: free base + 7-DOF arm),
 // one fresh random state per iteration from a pre-generated pool of 1024.
-//   ./build/bench/bench_algorithms --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   ./build/bench/bench_algorithms --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cstring>

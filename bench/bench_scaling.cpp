@@ -90,9 +90,24 @@ void GJ(benchmark::State& st) {
   counters(st, n);
 }
 
-#define SPACEDYN_SCALING(fn)                                                                   \
-  BENCHMARK_TEMPLATE(fn, false)->Name(#fn "/chain")->RangeMultiplier(2)->Arg(7)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Complexity(); \
-  BENCHMARK_TEMPLATE(fn, true)->Name(#fn "/tree")->Arg(7)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Complexity();
+#define SPACEDYN_SCALING(fn)    \
+  BENCHMARK_TEMPLATE(fn, false) \
+      ->Name(#fn "/chain")      \
+      ->RangeMultiplier(2)      \
+      ->Arg(7)                  \
+      ->Arg(16)                 \
+      ->Arg(32)                 \
+      ->Arg(64)                 \
+      ->Arg(128)                \
+      ->Complexity();           \
+  BENCHMARK_TEMPLATE(fn, true)  \
+      ->Name(#fn "/tree")       \
+      ->Arg(7)                  \
+      ->Arg(16)                 \
+      ->Arg(32)                 \
+      ->Arg(64)                 \
+      ->Arg(128)                \
+      ->Complexity();
 
 SPACEDYN_SCALING(RNEA)
 SPACEDYN_SCALING(ABA)

@@ -85,7 +85,8 @@ inline LinkParameters synthetic_parameters(int n, bool tree, unsigned seed = 7) 
     p.J_type += (i % 4 == 2) ? 'P' : 'R';
   }
   p.m0 = uniform(rng, 50.0, 100.0);
-  p.inertia0 = Eigen::Vector3d(uniform(rng, 5, 10), uniform(rng, 5, 10), uniform(rng, 5, 10)).asDiagonal();
+  p.inertia0 =
+      Eigen::Vector3d(uniform(rng, 5, 10), uniform(rng, 5, 10), uniform(rng, 5, 10)).asDiagonal();
   for (int i = 1; i <= n; ++i) {
     p.SE.push_back(children[static_cast<std::size_t>(i)] == 0 ? 1 : 0);
     const double m = uniform(rng, 0.5, 3.0);
@@ -97,9 +98,11 @@ inline LinkParameters synthetic_parameters(int n, bool tree, unsigned seed = 7) 
     const Eigen::Matrix3d I = R * (m / 12.0 * diag).asDiagonal() * R.transpose();
     p.inertia.push_back(0.5 * (I + I.transpose()));
     p.Qi.push_back(uniform_vector(rng, -kPi, kPi));
-    p.c0.push_back(p.BB[static_cast<std::size_t>(i - 1)] == 0 ? uniform_vector(rng, -0.5, 0.5) : Eigen::Vector3d::Zero());
+    p.c0.push_back(p.BB[static_cast<std::size_t>(i - 1)] == 0 ? uniform_vector(rng, -0.5, 0.5)
+                                                              : Eigen::Vector3d::Zero());
     p.cc[{i, i}] = uniform_vector(rng, -0.3, 0.3);
-    if (p.BB[static_cast<std::size_t>(i - 1)] != 0) p.cc[{p.BB[static_cast<std::size_t>(i - 1)], i}] = uniform_vector(rng, -0.3, 0.3);
+    if (p.BB[static_cast<std::size_t>(i - 1)] != 0)
+      p.cc[{p.BB[static_cast<std::size_t>(i - 1)], i}] = uniform_vector(rng, -0.3, 0.3);
     p.ce.push_back(p.SE.back() ? uniform_vector(rng, -0.2, 0.2) : Eigen::Vector3d::Zero());
     p.Qe.push_back(Eigen::Vector3d::Zero());
   }

@@ -14,11 +14,11 @@
 using namespace spacedyn;
 
 // one noinline runner per algorithm, so callgrind can toggle on its symbol
-#define RUNNER(name, expr)                                                          \
+#define RUNNER(name, expr)                                                             \
   extern "C" __attribute__((noinline)) void run_##name(const Model& model, Data& data, \
-                                                      const bench::Sample& s) {      \
-    expr;                                                                           \
-    asm volatile("" : : "r"(&data) : "memory");                                     \
+                                                       const bench::Sample& s) {       \
+    expr;                                                                              \
+    asm volatile("" : : "r"(&data) : "memory");                                        \
   }
 
 static Matrix6Xd J6;
@@ -40,14 +40,22 @@ RUNNER(reaction_inertia, reaction_inertia(model, data, s.state))
 int main(int argc, char** argv) {
   if (argc != 3) return std::fprintf(stderr, "usage: %s ALGORITHM CALLS\n", argv[0]), 2;
   using Fn = void (*)(const Model&, Data&, const bench::Sample&);
-  const struct { const char* name; Fn fn; } table[] = {
-      {"forward_kinematics", run_forward_kinematics}, {"forward_velocities", run_forward_velocities},
-      {"forward_accelerations", run_forward_accelerations}, {"endpoint_jacobian", run_endpoint_jacobian},
-      {"link_jacobian", run_link_jacobian}, {"inertia_matrix", run_inertia_matrix},
-      {"inverse_dynamics", run_inverse_dynamics}, {"forward_dynamics", run_forward_dynamics},
-      {"forward_dynamics_crba", run_forward_dynamics_crba}, {"generalized_jacobian", run_generalized_jacobian},
-      {"generalized_jacobian_drift", run_generalized_jacobian_drift}, {"momentum", run_momentum},
-      {"reaction_inertia", run_reaction_inertia}};
+  const struct {
+    const char* name;
+    Fn fn;
+  } table[] = {{"forward_kinematics", run_forward_kinematics},
+               {"forward_velocities", run_forward_velocities},
+               {"forward_accelerations", run_forward_accelerations},
+               {"endpoint_jacobian", run_endpoint_jacobian},
+               {"link_jacobian", run_link_jacobian},
+               {"inertia_matrix", run_inertia_matrix},
+               {"inverse_dynamics", run_inverse_dynamics},
+               {"forward_dynamics", run_forward_dynamics},
+               {"forward_dynamics_crba", run_forward_dynamics_crba},
+               {"generalized_jacobian", run_generalized_jacobian},
+               {"generalized_jacobian_drift", run_generalized_jacobian_drift},
+               {"momentum", run_momentum},
+               {"reaction_inertia", run_reaction_inertia}};
   const Model model(rrc7_parameters());
   Data data(model);
   J6.setZero(6, model.num_q());
@@ -57,7 +65,8 @@ int main(int argc, char** argv) {
   const long calls = std::atol(argv[2]);
   for (const auto& t : table) {
     if (std::strcmp(t.name, argv[1]) != 0) continue;
-    for (long i = 0; i < calls; ++i) t.fn(model, data, pool[static_cast<std::size_t>(i) % pool.size()]);
+    for (long i = 0; i < calls; ++i)
+      t.fn(model, data, pool[static_cast<std::size_t>(i) % pool.size()]);
     return 0;
   }
   return std::fprintf(stderr, "unknown algorithm %s\n", argv[1]), 2;

@@ -24,7 +24,9 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 // Path of a golden file.
-fs::path golden_path(const std::string& name) { return fs::path(SPACEDYN_TEST_DATA_DIR) / "golden" / name; }
+fs::path golden_path(const std::string& name) {
+  return fs::path(SPACEDYN_TEST_DATA_DIR) / "golden" / name;
+}
 
 // Text of a file.
 std::string read_text(const fs::path& path) {
@@ -75,7 +77,8 @@ void expect_matches_golden(const Json& ours, const Json& golden, const std::stri
     ASSERT_EQ(a.size(), b.size()) << path;
     double scale = 1.0;
     for (double v : b) scale = std::max(scale, std::abs(v));
-    for (std::size_t k = 0; k < b.size(); ++k) EXPECT_LE(std::abs(a[k] - b[k]), 1e-9 * scale) << path << "[" << k << "]";
+    for (std::size_t k = 0; k < b.size(); ++k)
+      EXPECT_LE(std::abs(a[k] - b[k]), 1e-9 * scale) << path << "[" << k << "]";
   }
 }
 
@@ -90,8 +93,9 @@ struct RunResult {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("spacedyn_test_cli_" + std::to_string(std::random_device{}()) + "_" + std::to_string(counter_++));
+    dir_ =
+        fs::temp_directory_path() / ("spacedyn_test_cli_" + std::to_string(std::random_device{}()) +
+                                     "_" + std::to_string(counter_++));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -178,9 +182,11 @@ TEST_F(Cli, ModelFileWithoutCaseModelAndGravity) {
   const std::string cases = write("cases.json", file.dump());
   const RunResult with_gravity = run({"eval", cases, "--model", model});
   ASSERT_EQ(with_gravity.status, 0) << with_gravity.err;
-  expect_matches_golden(Json::parse(with_gravity.out)["cases"][0]["output"], file["cases"][0]["output"], "output");
+  expect_matches_golden(Json::parse(with_gravity.out)["cases"][0]["output"],
+                        file["cases"][0]["output"], "output");
   file.erase("gravity");
-  const RunResult without_gravity = run({"eval", write("no_gravity.json", file.dump()), "--model", model});
+  const RunResult without_gravity =
+      run({"eval", write("no_gravity.json", file.dump()), "--model", model});
   ASSERT_EQ(without_gravity.status, 0) << without_gravity.err;
   const Json bias = Json::parse(without_gravity.out)["cases"][0]["output"]["r_ne_bias"];
   EXPECT_LT(std::abs(bias[2].get<double>()), 50.0);  // 117.7 N with gravity
@@ -211,7 +217,8 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_EQ(top.err, "");
   const RunResult sub = run({"eval", "--help"});
   EXPECT_EQ(sub.status, 0);
-  EXPECT_NE(sub.out.find("usage: spacedyn eval FILE.json [--model MODEL]"), std::string::npos) << sub.out;
+  EXPECT_NE(sub.out.find("usage: spacedyn eval FILE.json [--model MODEL]"), std::string::npos)
+      << sub.out;
   EXPECT_EQ(sub.err, "");
   // No command: usage on stderr, status 2.
   const RunResult none = run({});
@@ -248,35 +255,57 @@ TEST_F(Cli, MalformedInputs) {
   overflow.replace(a0, overflow.find(',', a0) - a0, "1e999");
   expect_error(run({"eval", write("overflow.json", overflow)}), {"overflow.json", "1e999"});
   // Wrong sizes, types and values in a case input.
-  expect_error(run({"eval", write_edited("q.json", [](Json& f) { f["cases"][0]["input"]["q"] = {1.0, 2.0, 3.0}; })}),
+  expect_error(run({"eval", write_edited("q.json",
+                                         [](Json& f) {
+                                           f["cases"][0]["input"]["q"] = {1.0, 2.0, 3.0};
+                                         })}),
                {"q.json", "cases[0].input.q", "wrong size", "expected 2"});
-  expect_error(run({"eval", write_edited("rot.json", [](Json& f) { f["cases"][0]["input"]["A0"][0][0] = 2.0; })}),
-               {"rot.json", "cases[0].input.A0", "not a rotation"});
-  expect_error(run({"eval", write_edited("refl.json", [](Json& f) {
-                      f["cases"][0]["input"]["A0"] = {{-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-                    })}),
+  expect_error(
+      run({"eval",
+           write_edited("rot.json", [](Json& f) { f["cases"][0]["input"]["A0"][0][0] = 2.0; })}),
+      {"rot.json", "cases[0].input.A0", "not a rotation"});
+  expect_error(run({"eval", write_edited("refl.json",
+                                         [](Json& f) {
+                                           f["cases"][0]["input"]["A0"] = {
+                                               {-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+                                         })}),
                {"cases[0].input.A0", "det = -1"});
-  expect_error(run({"eval", write_edited("null.json", [](Json& f) { f["cases"][0]["input"]["w0"][1] = nullptr; })}),
-               {"cases[0].input.w0[1]", "got null"});
-  expect_error(run({"eval", write_edited("nan.json", [](Json& f) { f["cases"][0]["input"]["tau"][0] = "NaN"; })}),
-               {"cases[0].input.tau[0]", "got a string"});
-  expect_error(run({"eval", write_edited("fe.json", [](Json& f) { f["cases"][0]["input"]["Fe"] = "none"; })}),
+  expect_error(
+      run({"eval",
+           write_edited("null.json", [](Json& f) { f["cases"][0]["input"]["w0"][1] = nullptr; })}),
+      {"cases[0].input.w0[1]", "got null"});
+  expect_error(
+      run({"eval",
+           write_edited("nan.json", [](Json& f) { f["cases"][0]["input"]["tau"][0] = "NaN"; })}),
+      {"cases[0].input.tau[0]", "got a string"});
+  expect_error(run({"eval", write_edited("fe.json",
+                                         [](Json& f) { f["cases"][0]["input"]["Fe"] = "none"; })}),
                {"cases[0].input.Fe", "got a string"});
-  expect_error(run({"eval", write_edited("fe1.json", [](Json& f) { f["cases"][0]["input"]["Fe"][0] = {1.0, 0.0, 0.0}; })}),
+  expect_error(run({"eval", write_edited("fe1.json",
+                                         [](Json& f) {
+                                           f["cases"][0]["input"]["Fe"][0] = {1.0, 0.0, 0.0};
+                                         })}),
                {"cases[0].input.Fe[0]", "link 1", "no end point"});
-  expect_error(run({"eval", write_edited("tau.json", [](Json& f) { f["cases"][0]["input"].erase("tau"); })}),
-               {"cases[0].input.tau", "missing required key"});
-  expect_error(run({"eval", write_edited("key.json", [](Json& f) { f["cases"][0]["input"]["qddd"] = {0, 0}; })}),
+  expect_error(
+      run({"eval", write_edited("tau.json", [](Json& f) { f["cases"][0]["input"].erase("tau"); })}),
+      {"cases[0].input.tau", "missing required key"});
+  expect_error(run({"eval", write_edited("key.json",
+                                         [](Json& f) {
+                                           f["cases"][0]["input"]["qddd"] = {0, 0};
+                                         })}),
                {"cases[0].input.qddd", "unknown key"});
-  expect_error(run({"eval", write_edited("dt0.json", [](Json& f) { f["d_time"] = 0.0; })}), {"d_time", "positive"});
-  expect_error(run({"eval", write_edited("cases.json", [](Json& f) { f["cases"] = Json::object(); })}),
-               {"cases", "expected an array"});
+  expect_error(run({"eval", write_edited("dt0.json", [](Json& f) { f["d_time"] = 0.0; })}),
+               {"d_time", "positive"});
+  expect_error(
+      run({"eval", write_edited("cases.json", [](Json& f) { f["cases"] = Json::object(); })}),
+      {"cases", "expected an array"});
   // Bad models: a syntax error (model reader) and a physical one (Model constructor).
   expect_error(run({"eval", write_edited("jt.json", [](Json& f) { f["model"]["J_type"] = "RX"; })}),
                {"jt.json", "model.J_type[1]"});
   expect_error(run({"eval", write_edited("mass.json", [](Json& f) { f["model"]["m"][0] = -1.0; })}),
                {"mass.json", "invalid model", "link 1"});
-  expect_error(run({"eval", golden_path("two_link.json").string(), "--model", (dir_ / "nope.json").string()}),
+  expect_error(run({"eval", golden_path("two_link.json").string(), "--model",
+                    (dir_ / "nope.json").string()}),
                {"nope.json", "cannot open"});
   expect_error(run({"eval", golden_path("two_link.json").string(), "--model", "rrc7"}),
                {"cases[0].input.q", "expected 7"});
@@ -291,18 +320,22 @@ TEST(CliInProcess, EvaluateThrowsOnBadInput) {
     spacedyn::cli::evaluate(file, std::nullopt, "two_link.json");
     ADD_FAILURE() << "no exception";
   } catch (const spacedyn::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("two_link.json: cases[0].input.qd"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("two_link.json: cases[0].input.qd"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(spacedyn::cli::evaluate(Json::array(), std::nullopt, "x"), spacedyn::InputError);
-  EXPECT_THROW(spacedyn::cli::evaluate(file, std::string("no/such/model.json"), "x"), spacedyn::InputError);
+  EXPECT_THROW(spacedyn::cli::evaluate(file, std::string("no/such/model.json"), "x"),
+               spacedyn::InputError);
 }
 
 TEST(CliInProcess, FixedBaseModel) {
   Json file = Json::parse(read_text(golden_path("two_link.json")));
   const Json free_hh = file["cases"][0]["output"]["HH"];
   file["model"]["base"] = "fixed";
-  for (const char* key : {"v0", "w0", "vd0", "wd0", "F0", "T0"}) file["cases"][0]["input"][key] = {0.0, 0.0, 0.0};
-  const Json output = Json::parse(spacedyn::cli::evaluate(file, std::nullopt, "fixed.json").dump())["cases"][0]["output"];
+  for (const char* key : {"v0", "w0", "vd0", "wd0", "F0", "T0"})
+    file["cases"][0]["input"][key] = {0.0, 0.0, 0.0};
+  const Json output = Json::parse(
+      spacedyn::cli::evaluate(file, std::nullopt, "fixed.json").dump())["cases"][0]["output"];
   // Generalized quantities have size n; HH is the joint block of the free-base HH.
   ASSERT_EQ(output["HH"].size(), 2u);
   for (std::size_t r = 0; r < 2; ++r) {
@@ -324,7 +357,8 @@ TEST(CliInProcess, RunWritesOneErrorLine) {
   EXPECT_EQ(out.str(), "");
   EXPECT_EQ(count_lines(err.str()), 1);
   std::ostringstream out2, err2;
-  EXPECT_EQ(spacedyn::cli::run({"eval", golden_path("tree6_prismatic.json").string()}, out2, err2), 0);
+  EXPECT_EQ(spacedyn::cli::run({"eval", golden_path("tree6_prismatic.json").string()}, out2, err2),
+            0);
   EXPECT_EQ(Json::parse(out2.str())["cases"][0]["output"]["endpoints"].size(), 2u);
 }
 

@@ -158,7 +158,8 @@ TEST(CliDocs, NoSectionForAMissingCommand) {
     const std::string command = section_command(heading);
     if (command.empty()) continue;
     ++sections;
-    EXPECT_EQ(known.count(command), 1u) << heading << ": not a command of spacedyn --help" << kUpdate;
+    EXPECT_EQ(known.count(command), 1u)
+        << heading << ": not a command of spacedyn --help" << kUpdate;
   }
   EXPECT_EQ(sections, static_cast<int>(commands.size()));
 }

@@ -2,8 +2,6 @@
 // defining identities (J qd = l det(J J') S, J n = 0, Cauchy-Binet, adj(M) M =
 // det(M) I), an adjugate computed by cofactors, Eigen's LDLT for the
 // pseudoinverse and damped least squares, and the numpy values of tests/data.
-#include "spacedyn/controllers/controller.hpp"
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -13,6 +11,7 @@
 #include <functional>
 #include <limits>
 
+#include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 #include "spacedyn/reaction.hpp"
 #include "test_support.hpp"
@@ -30,11 +29,16 @@ constexpr SigmaRule kSigmaRules[] = {SigmaRule::InverseClamped, SigmaRule::Liter
 
 std::string law_name(ControlLaw law) {
   switch (law) {
-    case ControlLaw::Pseudoinverse: return "Pseudoinverse";
-    case ControlLaw::NullSpace: return "NullSpace";
-    case ControlLaw::ScPseudoinverse: return "ScPseudoinverse";
-    case ControlLaw::ScNullSpace: return "ScNullSpace";
-    case ControlLaw::DampedLeastSquares: return "DampedLeastSquares";
+    case ControlLaw::Pseudoinverse:
+      return "Pseudoinverse";
+    case ControlLaw::NullSpace:
+      return "NullSpace";
+    case ControlLaw::ScPseudoinverse:
+      return "ScPseudoinverse";
+    case ControlLaw::ScNullSpace:
+      return "ScNullSpace";
+    case ControlLaw::DampedLeastSquares:
+      return "DampedLeastSquares";
   }
   return "?";
 }
@@ -44,9 +48,9 @@ std::string law_name(ControlLaw law) {
                                          double tol) {
   const double err = (a - b).norm();
   if (a.allFinite() && err <= tol * b.norm()) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "relative error " << err / b.norm() << " > " << tol
-                                       << "\n got:  " << a.transpose() << "\n want: "
-                                       << b.transpose();
+  return ::testing::AssertionFailure()
+         << "relative error " << err / b.norm() << " > " << tol << "\n got:  " << a.transpose()
+         << "\n want: " << b.transpose();
 }
 
 std::string sci(double x) {
@@ -522,8 +526,10 @@ TEST(Controller, BadCommandsGiveZeroRates) {
   Vector6d S_nan = paper_screw();
   S_nan(2) = nan;
   const std::vector<std::pair<std::string, Command>> commands = {
-      {"NaN in S", {S_nan, 1.0}},         {"|S| = 1.1", {1.1 * paper_screw(), 1.0}},
-      {"l = -1", {paper_screw(), -1.0}},  {"l = NaN", {paper_screw(), nan}},
+      {"NaN in S", {S_nan, 1.0}},
+      {"|S| = 1.1", {1.1 * paper_screw(), 1.0}},
+      {"l = -1", {paper_screw(), -1.0}},
+      {"l = NaN", {paper_screw(), nan}},
       {"l = inf", {paper_screw(), inf}}};
   Eigen::VectorXd qd;
   for (ControlLaw law : kAllLaws)
@@ -679,7 +685,8 @@ TEST(Controller, UnitNullVectorSignIsContinuous) {
     ASSERT_TRUE(f.rates(s, cmd, o, qd).ok());
     const Eigen::VectorXd n = f.cdata.n;
     const Eigen::VectorXd n_cof = cofactor_vector(jacobian(f.model, s));
-    ASSERT_GT(n_cof.squaredNorm(), 1e-4);  // det(J J') away from zero: the cofactor vector is continuous
+    ASSERT_GT(n_cof.squaredNorm(),
+              1e-4);  // det(J J') away from zero: the cofactor vector is continuous
     const int sign = n.dot(n_cof) > 0.0 ? 1 : -1;
     if (k == 0) {
       EXPECT_EQ(sign, 1);

@@ -31,42 +31,63 @@ LinkParameters base_parameters() { return test::two_arm_parameters(5); }
 
 std::vector<Rule> rules_with_values() {
   return {
-      {"parent after link", [](LinkParameters& p) { p.BB[1] = 4; }, {"link 2", "BB = 4", "0 <= BB[i] < i"}},
-      {"negative parent", [](LinkParameters& p) { p.BB[2] = -1; }, {"link 3", "BB = -1", "0 <= BB[i] < i"}},
+      {"parent after link",
+       [](LinkParameters& p) { p.BB[1] = 4; },
+       {"link 2", "BB = 4", "0 <= BB[i] < i"}},
+      {"negative parent",
+       [](LinkParameters& p) { p.BB[2] = -1; },
+       {"link 3", "BB = -1", "0 <= BB[i] < i"}},
       {"joint type", [](LinkParameters& p) { p.J_type[3] = 'X'; }, {"link 4", "'X'", "not R or P"}},
       {"size", [](LinkParameters& p) { p.m.pop_back(); }, {"model", "m has 5", "BB has 6"}},
-      {"mass NaN", [](LinkParameters& p) { p.m[2] = std::nan(""); }, {"link 3", "mass", "NaN or infinite"}},
+      {"mass NaN",
+       [](LinkParameters& p) { p.m[2] = std::nan(""); },
+       {"link 3", "mass", "NaN or infinite"}},
       {"inertia not positive definite",
        [](LinkParameters& p) { p.inertia[1] = Eigen::Vector3d(0.2, 0.1, -0.05).asDiagonal(); },
        {"link 2", "-0.05", "not positive definite"}},
       {"triangle inequality",
        [](LinkParameters& p) { p.inertia[0] = Eigen::Vector3d(1.0, 0.1, 0.1).asDiagonal(); },
        {"link 1", "principal moments", "triangle inequality"}},
-      {"cc index", [](LinkParameters& p) { p.cc[{9, 1}] = Eigen::Vector3d::Zero(); }, {"cc(9,1)", "out of range 1..6"}},
-      {"cc not parent", [](LinkParameters& p) { p.cc[{4, 2}] = Eigen::Vector3d::Ones(); },
+      {"cc index",
+       [](LinkParameters& p) {
+         p.cc[{9, 1}] = Eigen::Vector3d::Zero();
+       },
+       {"cc(9,1)", "out of range 1..6"}},
+      {"cc not parent",
+       [](LinkParameters& p) {
+         p.cc[{4, 2}] = Eigen::Vector3d::Ones();
+       },
        {"cc(4,2)", "link 4 is not the parent of link 2"}},
-      {"c0 off the base", [](LinkParameters& p) { p.c0[1] = Eigen::Vector3d::Ones(); },
+      {"c0 off the base",
+       [](LinkParameters& p) { p.c0[1] = Eigen::Vector3d::Ones(); },
        {"link 2", "c0 is nonzero", "BB = 1"}},
-      {"gravity", [](LinkParameters& p) { p.gravity.y() = INFINITY; }, {"model", "gravity", "NaN or infinite"}},
+      {"gravity",
+       [](LinkParameters& p) { p.gravity.y() = INFINITY; },
+       {"model", "gravity", "NaN or infinite"}},
   };
 }
 
 // Rules whose message names element and rule but not the value on this commit.
 std::vector<Rule> rules_missing_values() {
   return {
-      {"negative link mass", [](LinkParameters& p) { p.m[1] = -2.5; }, {"link 2", "-2.5", "positive"}},
+      {"negative link mass",
+       [](LinkParameters& p) { p.m[1] = -2.5; },
+       {"link 2", "-2.5", "positive"}},
       {"negative base mass (fixed)",
        [](LinkParameters& p) {
          p.base = BaseType::Fixed;
          p.m0 = -3.5;
        },
        {"base", "-3.5", "negative"}},
-      {"zero base mass (free)", [](LinkParameters& p) { p.m0 = 0.0; }, {"base", "m0 = 0", "positive"}},
+      {"zero base mass (free)",
+       [](LinkParameters& p) { p.m0 = 0.0; },
+       {"base", "m0 = 0", "positive"}},
       {"end-point flag", [](LinkParameters& p) { p.SE[0] = 2; }, {"link 1", "SE = 2", "0 or 1"}},
       {"inertia not symmetric",
        [](LinkParameters& p) { p.inertia[3](0, 1) += 0.25; },
        {"link 4", "0.25", "not symmetric"}},
-      {"ce without end point", [](LinkParameters& p) { p.ce[0] = Eigen::Vector3d(0.5, 0, 0); },
+      {"ce without end point",
+       [](LinkParameters& p) { p.ce[0] = Eigen::Vector3d(0.5, 0, 0); },
        {"link 1", "0.5", "no end point"}},
   };
 }
@@ -95,12 +116,11 @@ TEST(ErrorMessages, ModelRulesNameElementValueAndRule) {
   check_rules(rules_with_values());
 }
 
-TEST(ErrorMessages, ModelRulesNameTheOffendingValue) {
-  check_rules(rules_missing_values());
-}
+TEST(ErrorMessages, ModelRulesNameTheOffendingValue) { check_rules(rules_missing_values()); }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("spacedyn_error_messages_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("spacedyn_error_messages_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
 }
@@ -118,8 +138,8 @@ TEST(ErrorMessages, ModelFileErrorsThroughEvalNameTheFile) {
   write_link_parameters(p, model_file.string());
   std::ostringstream out, err;
   EXPECT_EQ(cli::run_eval({case_file.string(), "--model", model_file.string()}, out, err), 2);
-  EXPECT_TRUE(test::contains_all(err.str(), {model_file.string(), "invalid model", "link 2", "-0.05",
-                                             "not positive definite"}));
+  EXPECT_TRUE(test::contains_all(err.str(), {model_file.string(), "invalid model", "link 2",
+                                             "-0.05", "not positive definite"}));
   EXPECT_TRUE(out.str().empty());
   // the file's own model, broken: the case file is named
   cases["model"]["BB"][1] = 2;
@@ -127,7 +147,8 @@ TEST(ErrorMessages, ModelFileErrorsThroughEvalNameTheFile) {
   write(bad_cases, cases.dump());
   std::ostringstream out2, err2;
   EXPECT_EQ(cli::run_eval({bad_cases.string()}, out2, err2), 2);
-  EXPECT_TRUE(test::contains_all(err2.str(), {bad_cases.string(), "link 2", "BB = 2", "0 <= BB[i] < i"}));
+  EXPECT_TRUE(
+      test::contains_all(err2.str(), {bad_cases.string(), "link 2", "BB = 2", "0 <= BB[i] < i"}));
 }
 
 TEST(ErrorMessages, CaseFileErrorsNameFileCaseFieldValueAndRule) {
@@ -138,11 +159,21 @@ TEST(ErrorMessages, CaseFileErrorsNameFileCaseFieldValueAndRule) {
     std::vector<std::string> parts;
   };
   const std::vector<Case> cases = {
-      {"q size", [](nlohmann::json& f) { f["cases"][0]["input"]["q"] = {1.0, 2.0, 3.0}; }, {"q", "3", "2"}},
-      {"number type", [](nlohmann::json& f) { f["cases"][0]["input"]["qd"][1] = "fast"; }, {"qd", "string"}},
+      {"q size",
+       [](nlohmann::json& f) {
+         f["cases"][0]["input"]["q"] = {1.0, 2.0, 3.0};
+       },
+       {"q", "3", "2"}},
+      {"number type",
+       [](nlohmann::json& f) { f["cases"][0]["input"]["qd"][1] = "fast"; },
+       {"qd", "string"}},
       {"not rotation", [](nlohmann::json& f) { f["cases"][0]["input"]["A0"][0][0] = 2.0; }, {"A0"}},
-      {"unknown key", [](nlohmann::json& f) { f["cases"][0]["input"]["qq"] = 1.0; }, {"qq", "unknown key"}},
-      {"d_time", [](nlohmann::json& f) { f["d_time"] = -0.5; }, {"d_time", "-0.5", "must be positive"}},
+      {"unknown key",
+       [](nlohmann::json& f) { f["cases"][0]["input"]["qq"] = 1.0; },
+       {"qq", "unknown key"}},
+      {"d_time",
+       [](nlohmann::json& f) { f["d_time"] = -0.5; },
+       {"d_time", "-0.5", "must be positive"}},
       {"missing cases", [](nlohmann::json& f) { f.erase("cases"); }, {"cases", "missing"}},
   };
   for (const Case& c : cases) {

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 std::vector<fs::path> inputs(const std::string& target) {
   std::vector<fs::path> out;
   for (const fs::path& dir : {fs::path(SPACEDYN_SOURCE_DIR) / "fuzz" / "corpus" / target,
-                             fs::path(SPACEDYN_TEST_DATA_DIR) / "fuzz_regressions" / target}) {
+                              fs::path(SPACEDYN_TEST_DATA_DIR) / "fuzz_regressions" / target}) {
     if (!fs::is_directory(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir))
       if (entry.is_regular_file()) out.push_back(entry.path());

@@ -72,7 +72,8 @@ class Comparison {
       EXPECT_EQ(ours_keys, golden_keys) << path << ": key sets differ";
       for (const auto& item : golden.items()) {
         if (!ours.contains(item.key())) continue;
-        compare(ours[item.key()], item.value(), path.empty() ? item.key() : path + "." + item.key());
+        compare(ours[item.key()], item.value(),
+                path.empty() ? item.key() : path + "." + item.key());
       }
       return;
     }
@@ -100,8 +101,8 @@ class Comparison {
     for (std::size_t k = 0; k < b.size(); ++k) {
       const double error = std::abs(a[k] - b[k]) / scale;
       worst = std::max(worst, error);
-      EXPECT_LE(error, kTolerance) << path << " element " << k << ": ours " << std::setprecision(17) << a[k]
-                                   << ", golden " << b[k] << " (scale " << scale << ")";
+      EXPECT_LE(error, kTolerance) << path << " element " << k << ": ours " << std::setprecision(17)
+                                   << a[k] << ", golden " << b[k] << " (scale " << scale << ")";
     }
   }
 

@@ -70,8 +70,9 @@ TEST(LongRun, FreeFloatingRk4ConservesMomentumAndEnergy) {
       ASSERT_TRUE(s.q.allFinite() && s.qd.allFinite()) << "step " << i;
     }
   }
-  std::printf("[ info ] %d RK4 steps of %g s: max relative drift |dP| %.3g, |dL_O| %.3g, |dT| %.3g\n", kRk4Steps,
-              dt, dP, dL, dT);
+  std::printf(
+      "[ info ] %d RK4 steps of %g s: max relative drift |dP| %.3g, |dL_O| %.3g, |dT| %.3g\n",
+      kRk4Steps, dt, dP, dL, dT);
   EXPECT_LE(dP, 1e-9);
   EXPECT_LE(dL, 1e-9);
   EXPECT_LE(dT, 1e-6);
@@ -103,7 +104,8 @@ TEST(LongRun, TeleopKeepsMomentumThroughRankLoss) {
   }
   ++steps;
   std::printf(
-      "[ info ] %d teleop steps: max momentum error %.3g kg m/s (arm coupling momentum up to %.3g), "
+      "[ info ] %d teleop steps: max momentum error %.3g kg m/s (arm coupling momentum up to "
+      "%.3g), "
       "sigma_min %.3g -> min %.3g\n",
       steps, max_error, max_coupling, sigma0, min_sigma);
   EXPECT_EQ(reason, StopReason::Time);

@@ -1,20 +1,18 @@
 // JSON model files: parsing the golden models, writer round trips, the shipped
 // models/rrc7.json, and one ModelError per kind of malformed input.
-#include "spacedyn/io/model_json.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "spacedyn/io/model_json.hpp"
 #include "spacedyn/spacedyn.hpp"
 
 namespace {
@@ -33,18 +31,23 @@ std::string read_text(const fs::path& path) {
 }
 
 // Path of a golden file.
-fs::path golden_path(const std::string& name) { return fs::path(SPACEDYN_TEST_DATA_DIR) / "golden" / name; }
+fs::path golden_path(const std::string& name) {
+  return fs::path(SPACEDYN_TEST_DATA_DIR) / "golden" / name;
+}
 
 // The golden files in the case format.
-const std::vector<std::string> kGoldenFiles = {"two_link.json", "tree6_prismatic.json", "rrc7.json"};
+const std::vector<std::string> kGoldenFiles = {"two_link.json", "tree6_prismatic.json",
+                                               "rrc7.json"};
 
 // Field-by-field exact equality of two parameter sets, with a message naming the first difference.
 ::testing::AssertionResult same_parameters(const LinkParameters& a, const LinkParameters& b) {
-  if (a.name != b.name) return ::testing::AssertionFailure() << "name: " << a.name << " vs " << b.name;
+  if (a.name != b.name)
+    return ::testing::AssertionFailure() << "name: " << a.name << " vs " << b.name;
   if (a.base != b.base) return ::testing::AssertionFailure() << "base differs";
   if (a.gravity != b.gravity) return ::testing::AssertionFailure() << "gravity differs";
   if (a.BB != b.BB) return ::testing::AssertionFailure() << "BB differs";
-  if (a.J_type != b.J_type) return ::testing::AssertionFailure() << "J_type: " << a.J_type << " vs " << b.J_type;
+  if (a.J_type != b.J_type)
+    return ::testing::AssertionFailure() << "J_type: " << a.J_type << " vs " << b.J_type;
   if (a.SE != b.SE) return ::testing::AssertionFailure() << "SE differs";
   if (a.m0 != b.m0) return ::testing::AssertionFailure() << "m0 differs";
   if (a.inertia0 != b.inertia0) return ::testing::AssertionFailure() << "inertia0 differs";
@@ -78,7 +81,8 @@ spacedyn::State random_state(const spacedyn::Model& model, unsigned seed) {
 
 // Parameters exercising every optional key (two_link with extensions).
 LinkParameters parameters_with_extensions() {
-  LinkParameters p = spacedyn::link_parameters_from_json(read_text(golden_path("two_link.json")), "two_link.json");
+  LinkParameters p =
+      spacedyn::link_parameters_from_json(read_text(golden_path("two_link.json")), "two_link.json");
   p.name = "two link \"quoted\" name";
   p.base = spacedyn::BaseType::Fixed;
   p.gravity = Eigen::Vector3d(0.1, -0.2, -9.80665);
@@ -149,7 +153,8 @@ TEST(ModelJson, AcceptsCommentsBooleansAndIntegralFloats) {
 TEST(ModelJson, GoldenModelsRoundTrip) {
   for (const std::string& name : kGoldenFiles) {
     SCOPED_TRACE(name);
-    const LinkParameters first = spacedyn::link_parameters_from_json(read_text(golden_path(name)), name);
+    const LinkParameters first =
+        spacedyn::link_parameters_from_json(read_text(golden_path(name)), name);
     const std::string text = spacedyn::link_parameters_to_json(first);
     const LinkParameters second = spacedyn::link_parameters_from_json(text, name + " (written)");
     EXPECT_TRUE(same_parameters(first, second));
@@ -183,7 +188,8 @@ TEST(ModelJson, ExtensionKeysRoundTrip) {
   EXPECT_TRUE(same_parameters(p, spacedyn::link_parameters_from_json(text, "ext.json")));
   // Default-valued extension keys are not written.
   const Json plain = Json::parse(spacedyn::link_parameters_to_json(spacedyn::rrc7_parameters()));
-  for (const char* key : {"base", "gravity", "link_names", "base_name"}) EXPECT_FALSE(plain.contains(key)) << key;
+  for (const char* key : {"base", "gravity", "link_names", "base_name"})
+    EXPECT_FALSE(plain.contains(key)) << key;
 }
 
 TEST(ModelJson, WriterRejectsUnwritableValues) {
@@ -196,13 +202,15 @@ TEST(ModelJson, WriterRejectsUnwritableValues) {
 }
 
 TEST(ModelJson, WriterAddsEveryMeaningfulCcEntry) {
-  LinkParameters p = spacedyn::link_parameters_from_json(read_text(golden_path("tree6_prismatic.json")), "t.json");
+  LinkParameters p =
+      spacedyn::link_parameters_from_json(read_text(golden_path("tree6_prismatic.json")), "t.json");
   p.cc.erase({2, 3});
   p.cc.erase({6, 6});
   const Json written = Json::parse(spacedyn::link_parameters_to_json(p));
   // (i, i) for every link and (BB[j], j) for every non-base parent, sorted by (i, j).
   std::vector<std::pair<int, int>> keys;
-  for (const auto& entry : written["cc"]) keys.emplace_back(entry["i"].get<int>(), entry["j"].get<int>());
+  for (const auto& entry : written["cc"])
+    keys.emplace_back(entry["i"].get<int>(), entry["j"].get<int>());
   const std::vector<std::pair<int, int>> expected = {{1, 1}, {1, 2}, {2, 2}, {2, 3}, {3, 3},
                                                      {4, 4}, {4, 5}, {5, 5}, {5, 6}, {6, 6}};
   EXPECT_EQ(keys, expected);
@@ -210,7 +218,8 @@ TEST(ModelJson, WriterAddsEveryMeaningfulCcEntry) {
 }
 
 TEST(ModelJson, FilesRoundTripAndIoErrorsNameThePath) {
-  const fs::path dir = fs::temp_directory_path() / ("spacedyn_test_model_json_" + std::to_string(std::random_device{}()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("spacedyn_test_model_json_" + std::to_string(std::random_device{}()));
   fs::create_directories(dir);
   const LinkParameters p = parameters_with_extensions();
   const std::string path = (dir / "model.json").string();
@@ -248,7 +257,8 @@ TEST(ModelJson, ShippedRrc7FileEqualsBuiltInModel) {
   EXPECT_TRUE(same_parameters(spacedyn::read_link_parameters(path), spacedyn::rrc7_parameters()));
   // It is exactly what the writer produces, and it equals the golden file's model.
   EXPECT_EQ(read_text(path), spacedyn::link_parameters_to_json(spacedyn::rrc7_parameters()));
-  LinkParameters golden = spacedyn::link_parameters_from_json(read_text(golden_path("rrc7.json")), "rrc7.json");
+  LinkParameters golden =
+      spacedyn::link_parameters_from_json(read_text(golden_path("rrc7.json")), "rrc7.json");
   EXPECT_TRUE(same_parameters(golden, spacedyn::rrc7_parameters()));
 }
 
@@ -264,17 +274,37 @@ struct Malformed {
 std::vector<Malformed> malformed_cases() {
   return {
       {"num_q too large", [](Json& m) { m["num_q"] = 3; }, "", {"BB", "wrong size", "num_q = 3"}},
-      {"num_q a string", [](Json& m) { m["num_q"] = "2"; }, "", {"num_q", "expected a number, got a string"}},
+      {"num_q a string",
+       [](Json& m) { m["num_q"] = "2"; },
+       "",
+       {"num_q", "expected a number, got a string"}},
       {"num_q negative", [](Json& m) { m["num_q"] = -1; }, "", {"num_q", "negative"}},
-      {"J_type X", [](Json& m) { m["J_type"] = "RX"; }, "", {"J_type[1]", "'X'", "R", "P", "link 2"}},
+      {"J_type X",
+       [](Json& m) { m["J_type"] = "RX"; },
+       "",
+       {"J_type[1]", "'X'", "R", "P", "link 2"}},
       {"J_type too short", [](Json& m) { m["J_type"] = "R"; }, "", {"J_type", "wrong size"}},
       {"missing m0", [](Json& m) { m.erase("m0"); }, "", {"m0", "missing required key"}},
       {"missing Qe", [](Json& m) { m.erase("Qe"); }, "", {"Qe", "missing required key"}},
-      {"inertia not 3x3", [](Json& m) { m["inertia"][1].erase(2); }, "", {"inertia[1]", "wrong size", "link 2"}},
-      {"inertia row short", [](Json& m) { m["inertia"][0][2] = {0.0, 0.5}; }, "", {"inertia[0][2]", "wrong size"}},
+      {"inertia not 3x3",
+       [](Json& m) { m["inertia"][1].erase(2); },
+       "",
+       {"inertia[1]", "wrong size", "link 2"}},
+      {"inertia row short",
+       [](Json& m) {
+         m["inertia"][0][2] = {0.0, 0.5};
+       },
+       "",
+       {"inertia[0][2]", "wrong size"}},
       {"inertia0 a number", [](Json& m) { m["inertia0"] = 5; }, "", {"inertia0", "got a number"}},
-      {"NaN as a string", [](Json& m) { m["m"][0] = "NaN"; }, "", {"m[0]", "expected a number, got a string"}},
-      {"NaN as null", [](Json& m) { m["c0"][0][1] = nullptr; }, "", {"c0[0][1]", "got null", "link 1"}},
+      {"NaN as a string",
+       [](Json& m) { m["m"][0] = "NaN"; },
+       "",
+       {"m[0]", "expected a number, got a string"}},
+      {"NaN as null",
+       [](Json& m) { m["c0"][0][1] = nullptr; },
+       "",
+       {"c0[0][1]", "got null", "link 1"}},
       {"overflowing number", [](Json&) {}, "{\"m0\": 1e999}", {"invalid JSON", "1e999"}},
       {"SE not a flag", [](Json& m) { m["SE"][1] = 2; }, "", {"SE[1]", "0 or 1"}},
       {"m wrong length", [](Json& m) { m["m"].push_back(1.0); }, "", {"m:", "wrong size", "got 3"}},
@@ -283,17 +313,47 @@ std::vector<Malformed> malformed_cases() {
       {"cc index not integral", [](Json& m) { m["cc"][1]["j"] = 1.5; }, "", {"cc[1].j", "integer"}},
       {"cc missing v", [](Json& m) { m["cc"][2].erase("v"); }, "", {"cc[2].v", "missing"}},
       {"cc unknown key", [](Json& m) { m["cc"][0]["w"] = 1; }, "", {"cc[0]", "unknown key \"w\""}},
-      {"cc duplicate", [](Json& m) { m["cc"].push_back(m["cc"][0]); }, "", {"cc[3]", "duplicate", "cc[0]"}},
+      {"cc duplicate",
+       [](Json& m) { m["cc"].push_back(m["cc"][0]); },
+       "",
+       {"cc[3]", "duplicate", "cc[0]"}},
       {"cc not an array", [](Json& m) { m["cc"] = Json::object(); }, "", {"cc", "got an object"}},
-      {"unknown key", [](Json& m) { m["masses"] = {1, 2}; }, "", {"masses", "unknown key"}},
-      {"bad base", [](Json& m) { m["base"] = "floating"; }, "", {"base", "\"free\" or \"fixed\"", "floating"}},
-      {"gravity short", [](Json& m) { m["gravity"] = {0.0, -9.8}; }, "", {"gravity", "wrong size"}},
+      {"unknown key",
+       [](Json& m) {
+         m["masses"] = {1, 2};
+       },
+       "",
+       {"masses", "unknown key"}},
+      {"bad base",
+       [](Json& m) { m["base"] = "floating"; },
+       "",
+       {"base", "\"free\" or \"fixed\"", "floating"}},
+      {"gravity short",
+       [](Json& m) {
+         m["gravity"] = {0.0, -9.8};
+       },
+       "",
+       {"gravity", "wrong size"}},
       {"name not a string", [](Json& m) { m["name"] = 3; }, "", {"name", "expected a string"}},
-      {"link_names wrong length", [](Json& m) { m["link_names"] = {"a"}; }, "", {"link_names", "wrong size"}},
-      {"link_names not strings", [](Json& m) { m["link_names"] = {"a", 2}; }, "", {"link_names[1]", "string"}},
+      {"link_names wrong length",
+       [](Json& m) { m["link_names"] = {"a"}; },
+       "",
+       {"link_names", "wrong size"}},
+      {"link_names not strings",
+       [](Json& m) {
+         m["link_names"] = {"a", 2};
+       },
+       "",
+       {"link_names[1]", "string"}},
       {"not an object", [](Json&) {}, "[1, 2]", {"top level", "expected a JSON object"}},
-      {"wrapped model not an object", [](Json&) {}, "{\"model\": 3}", {"model", "expected a model object"}},
-      {"wrapper gravity wrong", [](Json&) {}, "{\"model\": {}, \"gravity\": [0, \"g\", 0]}", {"gravity[1]"}},
+      {"wrapped model not an object",
+       [](Json&) {},
+       "{\"model\": 3}",
+       {"model", "expected a model object"}},
+      {"wrapper gravity wrong",
+       [](Json&) {},
+       "{\"model\": {}, \"gravity\": [0, \"g\", 0]}",
+       {"gravity[1]"}},
       {"wrapped model field", [](Json&) {}, "{\"model\": {\"num_q\": 0}}", {"model.BB", "missing"}},
       {"invalid JSON", [](Json&) {}, "{\"num_q\": 2,", {"invalid JSON", "parse error", "column"}},
       {"duplicate key", [](Json&) {}, "{\"num_q\": 2, \"num_q\": 3}", {"duplicate key \"num_q\""}},
@@ -314,7 +374,8 @@ TEST(ModelJson, MalformedInputsThrowModelErrorNamingTheField) {
       const std::string message = e.what();
       EXPECT_EQ(message.rfind("bad_model.json: ", 0), 0u) << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-      for (const std::string& part : c.expected) EXPECT_NE(message.find(part), std::string::npos) << message;
+      for (const std::string& part : c.expected)
+        EXPECT_NE(message.find(part), std::string::npos) << message;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "wrong exception type: " << e.what();
     }

@@ -32,7 +32,8 @@
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SPACEDYN_SANITIZER_MALLOC 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
 #define SPACEDYN_SANITIZER_MALLOC 1
 #endif
 #endif
@@ -58,7 +59,8 @@ void note_allocation(std::atomic<long>& counter) {
 }  // namespace
 
 #if defined(SPACEDYN_SANITIZER_MALLOC)
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
                                                          void (*free_hook)(const volatile void*));
 namespace {
 void malloc_hook(const volatile void*, std::size_t) { note_allocation(g_mallocs); }
@@ -109,7 +111,8 @@ namespace {
 void* counted_new(std::size_t size, std::size_t alignment) {
   note_allocation(g_news);
   if (size == 0) size = 1;
-  void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size) : __libc_malloc(size);
+  void* p = alignment > alignof(std::max_align_t) ? __libc_memalign(alignment, size)
+                                                  : __libc_malloc(size);
   if (!p) throw std::bad_alloc();
   return p;
 }
@@ -124,10 +127,18 @@ void* counted_new_nothrow(std::size_t size, std::size_t alignment) noexcept {
 
 void* operator new(std::size_t n) { return counted_new(n, 0); }
 void* operator new[](std::size_t n) { return counted_new(n, 0); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_new_nothrow(n, 0); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_new_nothrow(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_new(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_new(n, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return counted_new_nothrow(n, 0);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return counted_new_nothrow(n, 0);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  return counted_new(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return counted_new(n, static_cast<std::size_t>(a));
+}
 void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return counted_new_nothrow(n, static_cast<std::size_t>(a));
 }
@@ -145,7 +156,9 @@ void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  __libc_free(p);
+}
 #endif
 
 namespace spacedyn {
@@ -187,7 +200,8 @@ Allocations allocations_of(F&& f) {
                                        << " malloc; first at:" << a.where;
 }
 
-#define EXPECT_NO_ALLOCATION(call) EXPECT_TRUE(allocates_nothing(#call, allocations_of([&] { call; })))
+#define EXPECT_NO_ALLOCATION(call) \
+  EXPECT_TRUE(allocates_nothing(#call, allocations_of([&] { call; })))
 
 TEST(NoAllocation, CountersSeeAllocations) {
   // the counters are live: a heap vector and an Eigen temporary are seen
@@ -286,10 +300,11 @@ TEST(NoAllocation, EveryControllerRegularSingularAndBadCommand) {
             o.null_vector = nr;
             o.sigma_rule = sr;
             o.d_ref = s == &regular ? 0.0 : 2.0;
-            SCOPED_TRACE(::testing::Message() << "law " << static_cast<int>(law) << " null " << static_cast<int>(nr)
-                                              << " sigma " << static_cast<int>(sr)
-                                              << (s == &regular ? " regular" : " stretched")
-                                              << (c.l == 3.0 ? "" : " bad command"));
+            SCOPED_TRACE(::testing::Message()
+                         << "law " << static_cast<int>(law) << " null " << static_cast<int>(nr)
+                         << " sigma " << static_cast<int>(sr)
+                         << (s == &regular ? " regular" : " stretched")
+                         << (c.l == 3.0 ? "" : " bad command"));
             EXPECT_NO_ALLOCATION(joint_rates(model, data, cdata, *s, c, o, qd));
           }
   // the building blocks on their own
@@ -313,7 +328,8 @@ TEST(NoAllocation, OneTeleopTickEveryModeAndLaw) {
       o.max_joint_step = mode == TeleopMode::Kinematic ? 1e-2 : 0.0;
       o.momentum(4) = 0.5;  // a nonzero angular momentum
       TeleopSimulation sim(model, o, s);
-      SCOPED_TRACE(::testing::Message() << "law " << static_cast<int>(law) << " mode " << static_cast<int>(mode));
+      SCOPED_TRACE(::testing::Message()
+                   << "law " << static_cast<int>(law) << " mode " << static_cast<int>(mode));
       EXPECT_NO_ALLOCATION(sim.step());
       EXPECT_TRUE(sim.state().q.allFinite());
     }

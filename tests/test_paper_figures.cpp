@@ -117,7 +117,8 @@ TEST(PaperFigures, Fig5ScPseudoinverseIsSmooth) {
 }
 
 TEST(PaperFigures, Fig6NullSpaceDisturbsTheBaseNoMoreThanScPseudoinverse) {
-  const char* pairs[2][2] = {{"fig2_sc_pinv", "fig3_sc_nsm_q1"}, {"fig5_sc_pinv_q2", "fig4_sc_nsm_q2"}};
+  const char* pairs[2][2] = {{"fig2_sc_pinv", "fig3_sc_nsm_q1"},
+                             {"fig5_sc_pinv_q2", "fig4_sc_nsm_q2"}};
   for (const auto& p : pairs) {
     const TeleopResult& pinv = run(p[0]);
     const TeleopResult& nsm = run(p[1]);

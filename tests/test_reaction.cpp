@@ -1,8 +1,6 @@
 // Eq. (2) terms Ht_w, Ht_wphi and the reaction null space (reaction.hpp) against
 // the momentum solution of the full inertia matrix, the per-link definition,
 // momentum() and the independent numpy values of tests/data.
-#include "spacedyn/reaction.hpp"
-
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -10,6 +8,7 @@
 #include "spacedyn/jacobians.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/momentum.hpp"
+#include "spacedyn/reaction.hpp"
 #include "test_support.hpp"
 
 namespace spacedyn {
@@ -56,7 +55,8 @@ Matrix3Xd ht_wphi_by_links(const Model& model, const State& s) {
 
 State rrc7_state(const Model& model, const Eigen::VectorXd& q, unsigned seed) {
   State s = test::random_state(model, seed);
-  s.q.head(q.size()) = q;  // a block write: GCC 12 warns falsely (use-after-free) on a resizing assignment
+  s.q.head(q.size()) =
+      q;  // a block write: GCC 12 warns falsely (use-after-free) on a resizing assignment
   return s;
 }
 
@@ -69,8 +69,8 @@ TEST(Reaction, Eq2MatchesMomentumSolutionOnRrc7) {
     const Eigen::Vector3d w_mom = base_rate_from_momentum(model, s);
     const Eigen::Vector3d w_eq2 = base_rate_from_eq2(model, s);
     ASSERT_GT(w_mom.norm(), 1e-6);  // the arm does disturb the base
-    EXPECT_LE((w_eq2 - w_mom).norm(), kSolveTol * w_mom.norm()) << w_eq2.transpose() << " vs "
-                                                                << w_mom.transpose();
+    EXPECT_LE((w_eq2 - w_mom).norm(), kSolveTol * w_mom.norm())
+        << w_eq2.transpose() << " vs " << w_mom.transpose();
   }
 }
 
@@ -125,8 +125,7 @@ TEST(Reaction, MatchesPaperQuantities) {
     const Eigen::MatrixXd Ht_wphi = test::json_matrix(file[key]["Htilde_wphi"]);
     // relative to the largest entry (Ht_w ~ 7e3 kg m^2, Ht_wphi ~ 1e2)
     EXPECT_LE((d.Ht_w - Ht_w).cwiseAbs().maxCoeff(), 1e-10 * Ht_w.cwiseAbs().maxCoeff());
-    EXPECT_LE((d.Ht_wphi - Ht_wphi).cwiseAbs().maxCoeff(),
-              1e-10 * Ht_wphi.cwiseAbs().maxCoeff());
+    EXPECT_LE((d.Ht_wphi - Ht_wphi).cwiseAbs().maxCoeff(), 1e-10 * Ht_wphi.cwiseAbs().maxCoeff());
   }
 }
 

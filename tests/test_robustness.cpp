@@ -84,7 +84,8 @@ TEST(Robustness, CheckStateNamesTheBrokenField) {
   EXPECT_EQ(check_state(model, test::random_state(model, 3)), "");
   for (const auto& [field, s] : broken_states(model)) {
     const std::string problem = check_state(model, s);
-    EXPECT_NE(problem.find(field), std::string::npos) << "want \"" << field << "\", got \"" << problem << "\"";
+    EXPECT_NE(problem.find(field), std::string::npos)
+        << "want \"" << field << "\", got \"" << problem << "\"";
   }
   // a quaternion within 1e-9 of unit is accepted (the documented tolerance)
   State s = test::random_state(model, 3);
@@ -152,8 +153,10 @@ TEST(Robustness, ControllerGivesZeroRatesForNonFiniteConfiguration) {
         cdata.reset();
         qd.setConstant(1.0);
         const ControlStatus st = joint_rates(model, data, cdata, s, c, o, qd);
-        EXPECT_TRUE(qd.allFinite()) << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
-        EXPECT_EQ(st.code, ControlCode::BadState) << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
+        EXPECT_TRUE(qd.allFinite())
+            << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
+        EXPECT_EQ(st.code, ControlCode::BadState)
+            << "law " << static_cast<int>(law) << " q(" << i << ") = " << bad;
       }
 }
 
@@ -200,8 +203,8 @@ LinkParameters srs_parameters(BaseType base) {
   p.SE = {0, 0, 0, 0, 0, 0, 1};
   p.m0 = 80.0;
   p.inertia0 = Eigen::Vector3d(9.0, 11.0, 7.0).asDiagonal();
-  const Eigen::Vector3d roll_line(0, 0, 1), pitch_line(0, -1, 0);  // the line in link axes
-  const double to_joint[7] = {0.1, 0.1, 0.25, 0.25, 0.05, 0.05, 0.1};    // centroid <- joint i
+  const Eigen::Vector3d roll_line(0, 0, 1), pitch_line(0, -1, 0);         // the line in link axes
+  const double to_joint[7] = {0.1, 0.1, 0.25, 0.25, 0.05, 0.05, 0.1};     // centroid <- joint i
   const double to_next[7] = {-0.1, -0.1, 0.25, 0.25, -0.05, -0.05, 0.0};  // centroid -> joint i+1
   for (int i = 1; i <= 7; ++i) {
     const bool roll = i % 2 == 1;
@@ -210,7 +213,8 @@ LinkParameters srs_parameters(BaseType base) {
     Eigen::Vector3d I = Eigen::Vector3d::Constant(0.02 * i);
     I(roll ? 2 : 1) = 0.01 * i;  // the moment about the line
     p.inertia.push_back(I.asDiagonal());
-    p.Qi.push_back(Eigen::Vector3d(i == 1 ? 0.0 : (roll ? test::kPi / 2 : -test::kPi / 2), 0.0, 0.0));
+    p.Qi.push_back(
+        Eigen::Vector3d(i == 1 ? 0.0 : (roll ? test::kPi / 2 : -test::kPi / 2), 0.0, 0.0));
     p.c0.push_back(i == 1 ? Eigen::Vector3d(0, 0, 0.6) : Eigen::Vector3d::Zero());
     p.cc[{i, i}] = -to_joint[i - 1] * d;
     if (i < 7) p.cc[{i, i + 1}] = to_next[i - 1] * d;
@@ -282,8 +286,9 @@ TEST(Robustness, EveryLawIsFiniteAtExactSingularities) {
             cdata.reset();
             qd.setConstant(kNaN);
             const ControlStatus st = joint_rates(model, data, cdata, s, {dir, 2.0}, o, qd);
-            SCOPED_TRACE(::testing::Message() << sing.name << ", law " << static_cast<int>(law) << ", null rule "
-                                              << static_cast<int>(nr) << ", sigma rule " << static_cast<int>(sr));
+            SCOPED_TRACE(::testing::Message()
+                         << sing.name << ", law " << static_cast<int>(law) << ", null rule "
+                         << static_cast<int>(nr) << ", sigma rule " << static_cast<int>(sr));
             EXPECT_TRUE(qd.allFinite());
             EXPECT_LE(st.det_JJt, 1e-25);
             if (law == ControlLaw::Pseudoinverse || law == ControlLaw::NullSpace) {
@@ -300,7 +305,8 @@ TEST(Robustness, EveryLawIsFiniteAtExactSingularities) {
               EXPECT_TRUE(qd.isZero(0.0));
             }
             // the SC laws stand still at rank <= 4 (the adjugate vanishes)
-            if ((law == ControlLaw::ScPseudoinverse || law == ControlLaw::ScNullSpace) && sing.max_rank <= 4) {
+            if ((law == ControlLaw::ScPseudoinverse || law == ControlLaw::ScNullSpace) &&
+                sing.max_rank <= 4) {
               EXPECT_LE(qd.norm(), 1e-12);
             }
           }
@@ -323,7 +329,8 @@ TEST(Robustness, FixedBaseNullSpaceLawHasVanishingC) {
   EXPECT_EQ(st.cTc, 0.0);
   EXPECT_TRUE(qd.isZero(0.0));
   o.law = ControlLaw::ScNullSpace;
-  st = joint_rates(model, data, cdata, s, c, o, qd);  // clamped sigma_c: the null term vanishes with c
+  st = joint_rates(model, data, cdata, s, c, o,
+                   qd);  // clamped sigma_c: the null term vanishes with c
   EXPECT_EQ(st.code, ControlCode::Ok);
   EXPECT_TRUE(st.sigma_saturated);
   EXPECT_TRUE(qd.allFinite());
@@ -352,7 +359,8 @@ void check_near(const Model& model, const Eigen::VectorXd& q_sing, const Eigen::
     State s(model);
     s.q = q_sing;
     for (int i = 0; i < 7; ++i)
-      s.q(i) += mask(i) != 0.0 ? delta * test::uniform(rng, -1.0, 1.0) : test::uniform(rng, -0.5, 0.5);
+      s.q(i) +=
+          mask(i) != 0.0 ? delta * test::uniform(rng, -1.0, 1.0) : test::uniform(rng, -0.5, 0.5);
     const Matrix6Xd J = generalized_jacobian(model, data, s, 0);
     const Vector6d sv = singular_values(J);
     Vector6d S;
@@ -366,12 +374,14 @@ void check_near(const Model& model, const Eigen::VectorXd& q_sing, const Eigen::
       cdata.reset();
       const ControlStatus st = joint_rates(model, data, cdata, s, {S, l}, o, qd);
       ++n.evaluations;
-      SCOPED_TRACE(::testing::Message() << "law " << static_cast<int>(law) << ", delta " << delta
-                                        << ", sigma " << sv.transpose() << ", q " << s.q.transpose());
+      SCOPED_TRACE(::testing::Message()
+                   << "law " << static_cast<int>(law) << ", delta " << delta << ", sigma "
+                   << sv.transpose() << ", q " << s.q.transpose());
       ASSERT_TRUE(qd.allFinite());
       if (!st.ok()) {
         ++n.singular_status;
-        ASSERT_TRUE(law == ControlLaw::Pseudoinverse || law == ControlLaw::NullSpace) << static_cast<int>(st.code);
+        ASSERT_TRUE(law == ControlLaw::Pseudoinverse || law == ControlLaw::NullSpace)
+            << static_cast<int>(st.code);
         ASSERT_TRUE(qd.isZero(0.0));
         continue;
       }
@@ -420,8 +430,8 @@ TEST(Robustness, RandomConfigurationsNearSingularSets) {
   check_near(rrc7, q, mask, 4, per_set, n);
   EXPECT_EQ(n.configurations, 4 * per_set);
   EXPECT_EQ(n.evaluations, 5 * 4 * per_set);
-  std::printf("[ info ] %d configurations, %d controller evaluations, %d singular statuses\n", n.configurations,
-              n.evaluations, n.singular_status);
+  std::printf("[ info ] %d configurations, %d controller evaluations, %d singular statuses\n",
+              n.configurations, n.evaluations, n.singular_status);
 }
 
 }  // namespace

@@ -11,14 +11,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdlib>
-#include <new>
 #include <chrono>
-#include <cstring>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -30,7 +30,9 @@
 // allocation counter for this executable: the tick must not allocate
 // (malloc/free behind noinline helpers: GCC 12 otherwise flags new/free pairs)
 static std::atomic<long> g_allocations{0};
-__attribute__((noinline)) static void* acquire(std::size_t size) { return std::malloc(size ? size : 1); }
+__attribute__((noinline)) static void* acquire(std::size_t size) {
+  return std::malloc(size ? size : 1);
+}
 __attribute__((noinline)) static void release(void* p) { std::free(p); }
 void* operator new(std::size_t size) {
   ++g_allocations;
@@ -76,7 +78,8 @@ std::string slurp(const fs::path& path) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("spacedyn_test_rt_" + name + "_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("spacedyn_test_rt_" + name + "_" + std::to_string(getpid()));
   fs::create_directories(dir);
   return dir;
 }
@@ -102,7 +105,8 @@ int run_rt(const fs::path& dir, const std::string& args, const std::vector<std::
 double momentum_norm(const Model& model, const Csv& csv, std::size_t r) {
   State s(model);
   s.p_WB = {csv.at(r, "p0_x"), csv.at(r, "p0_y"), csv.at(r, "p0_z")};
-  s.q_WB = Eigen::Quaterniond(csv.at(r, "q0_w"), csv.at(r, "q0_x"), csv.at(r, "q0_y"), csv.at(r, "q0_z"));
+  s.q_WB = Eigen::Quaterniond(csv.at(r, "q0_w"), csv.at(r, "q0_x"), csv.at(r, "q0_y"),
+                              csv.at(r, "q0_z"));
   s.v_WB = {csv.at(r, "v0_x"), csv.at(r, "v0_y"), csv.at(r, "v0_z")};
   s.w_WB = {csv.at(r, "w0_x"), csv.at(r, "w0_y"), csv.at(r, "w0_z")};
   for (int i = 0; i < model.num_q(); ++i) {
@@ -123,8 +127,10 @@ void expect_commanded_motion(const Csv& csv, double tol, int& steps_checked) {
     const double dt = csv.at(r, "t") - csv.at(r - 1, "t");
     const double l = csv.at(r, "l");
     for (const char* axis : {"x", "y", "z"}) {
-      const double v = (csv.at(r, std::string("pe_") + axis) - csv.at(r - 1, std::string("pe_") + axis)) / dt;
-      EXPECT_NEAR(v, l * csv.at(r, std::string("S_v") + axis), tol) << "row " << r << " axis " << axis;
+      const double v =
+          (csv.at(r, std::string("pe_") + axis) - csv.at(r - 1, std::string("pe_") + axis)) / dt;
+      EXPECT_NEAR(v, l * csv.at(r, std::string("S_v") + axis), tol)
+          << "row " << r << " axis " << axis;
     }
     ++steps_checked;
   }
@@ -133,10 +139,11 @@ void expect_commanded_motion(const Csv& csv, double tol, int& steps_checked) {
 TEST(RtCommand, LineProtocolEndToEnd) {
   const fs::path dir = temp_dir("protocol");
   const fs::path tel = dir / "telemetry.csv";
-  const int status = run_rt(dir, "--rate 1000 --law sc_nsm --no-realtime --telemetry '" + tel.string() + "'",
-                            {"# teleoperation session", "law pinv", "cmd 1 0 0 0 0 0 0.05", "",
-                             "cmd 0 0 2 0 0 0 0.05", "stop"},
-                            150);
+  const int status =
+      run_rt(dir, "--rate 1000 --law sc_nsm --no-realtime --telemetry '" + tel.string() + "'",
+             {"# teleoperation session", "law pinv", "cmd 1 0 0 0 0 0 0.05", "",
+              "cmd 0 0 2 0 0 0 0.05", "stop"},
+             150);
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
   const std::string report = slurp(dir / "out.txt");
   EXPECT_NE(report.find("stop_reason stop"), std::string::npos) << report;
@@ -144,12 +151,16 @@ TEST(RtCommand, LineProtocolEndToEnd) {
   const Csv csv = read_csv(tel);
   ASSERT_GT(csv.rows.size(), 300u);
   // one row per tick, in order; the report counts them
-  for (std::size_t r = 0; r < csv.rows.size(); ++r) EXPECT_EQ(csv.at(r, "tick"), static_cast<double>(r + 1));
-  EXPECT_NE(report.find("ticks " + std::to_string(csv.rows.size()) + "\n"), std::string::npos) << report;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r)
+    EXPECT_EQ(csv.at(r, "tick"), static_cast<double>(r + 1));
+  EXPECT_NE(report.find("ticks " + std::to_string(csv.rows.size()) + "\n"), std::string::npos)
+      << report;
   // both commands were applied (the screw normalised), for ~150 ticks each
   int along_x = 0, along_z = 0;
   // the law line switched from the --law of the command line
-  const auto law = [&](std::size_t r) { return csv.rows[r][static_cast<std::size_t>(csv.column.at("law"))]; };
+  const auto law = [&](std::size_t r) {
+    return csv.rows[r][static_cast<std::size_t>(csv.column.at("law"))];
+  };
   EXPECT_EQ(law(0), "sc_nsm");
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     if (csv.at(r, "l") > 0.0) {
@@ -165,17 +176,21 @@ TEST(RtCommand, LineProtocolEndToEnd) {
   expect_commanded_motion(csv, 1e-9, steps);
   EXPECT_GT(steps, 300);
   const Model model(rrc7_parameters());
-  for (std::size_t r = 0; r < csv.rows.size(); r += 25) EXPECT_LT(momentum_norm(model, csv, r), 1e-9) << r;
+  for (std::size_t r = 0; r < csv.rows.size(); r += 25)
+    EXPECT_LT(momentum_norm(model, csv, r), 1e-9) << r;
   fs::remove_all(dir);
 }
 
 TEST(RtCommand, ScriptedProfile) {
   const fs::path dir = temp_dir("profile");
   const fs::path tel = dir / "telemetry.csv";
-  std::ofstream(dir / "profile.txt") << "# t [s], protocol line\n0 law pinv\n0 cmd 1 0 0 0 0 0 0.1\n"
-                                        "0.05 cmd 0 1 0 0 0 0 0.1\n0.1 stop\n";
-  const int status = run_rt(dir, "--rate 2000 --no-realtime --input '" + (dir / "profile.txt").string() +
-                                     "' --telemetry '" + tel.string() + "'", {}, 0);
+  std::ofstream(dir / "profile.txt")
+      << "# t [s], protocol line\n0 law pinv\n0 cmd 1 0 0 0 0 0 0.1\n"
+         "0.05 cmd 0 1 0 0 0 0 0.1\n0.1 stop\n";
+  const int status = run_rt(dir,
+                            "--rate 2000 --no-realtime --input '" + (dir / "profile.txt").string() +
+                                "' --telemetry '" + tel.string() + "'",
+                            {}, 0);
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
   const Csv csv = read_csv(tel);
   // 0.1 s at 2 kHz, the commands switching at their scripted simulation times
@@ -224,8 +239,10 @@ TEST(RtCommand, UdpDatagramsOnLoopback) {
     }
     close(fd);
   });
-  const int status = run_rt(dir, "--no-realtime --duration 5 --input udp:" + std::to_string(port) +
-                                     " --telemetry '" + tel.string() + "'", {}, 0);
+  const int status = run_rt(dir,
+                            "--no-realtime --duration 5 --input udp:" + std::to_string(port) +
+                                " --telemetry '" + tel.string() + "'",
+                            {}, 0);
   sender.join();
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
   EXPECT_NE(slurp(dir / "out.txt").find("stop_reason stop"), std::string::npos);
@@ -285,8 +302,10 @@ TEST(RtLoop, RingIsFifoAndBounded) {
   const int count = 10000;
   std::thread producer([&] {
     for (int i = 0; i < count;) {
-      if (shared.push(i)) ++i;
-      else std::this_thread::yield();
+      if (shared.push(i))
+        ++i;
+      else
+        std::this_thread::yield();
     }
   });
   int expected = 0;
@@ -339,10 +358,10 @@ TEST(RtLoop, TickAppliesMessagesAndWritesRows) {
   EXPECT_EQ(loop.tick(0, 0), rt::LoopStop::None);
   const double* row = loop.front_row();
   ASSERT_NE(row, nullptr);
-  EXPECT_EQ(row[0], 1.0);                          // tick
-  EXPECT_DOUBLE_EQ(row[1], o.teleop.dt);           // t
-  EXPECT_EQ(row[3], 0.2);                          // l
-  EXPECT_EQ(row[5], 1.0);                          // S_vy, normalised
+  EXPECT_EQ(row[0], 1.0);                 // tick
+  EXPECT_DOUBLE_EQ(row[1], o.teleop.dt);  // t
+  EXPECT_EQ(row[3], 0.2);                 // l
+  EXPECT_EQ(row[5], 1.0);                 // S_vy, normalised
   const std::string header = rt::telemetry_header(7);
   EXPECT_EQ(header.substr(0, 12), "tick,t,law,l");
   EXPECT_EQ(std::count(header.begin(), header.end(), ',') + 1, rt::telemetry_width(7));
@@ -357,8 +376,9 @@ TEST(RtLoop, TickAppliesMessagesAndWritesRows) {
 
 TEST(RtLoop, TickAllocatesNothing) {
   const Model model(rrc7_parameters());
-  for (ControlLaw law : {ControlLaw::Pseudoinverse, ControlLaw::NullSpace, ControlLaw::ScPseudoinverse,
-                         ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares}) {
+  for (ControlLaw law :
+       {ControlLaw::Pseudoinverse, ControlLaw::NullSpace, ControlLaw::ScPseudoinverse,
+        ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares}) {
     rt::LoopOptions o;
     o.teleop.controller.law = law;
     o.teleop.t_max = 1e300;

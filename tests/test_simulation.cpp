@@ -3,8 +3,6 @@
 // geometry (straight path, fixed orientation), the ce-invariance of translation
 // commands, RK4's fourth-order convergence, the servo lag of the dynamic mode,
 // and the documented stop conditions, CSV layout and input checks.
-#include "spacedyn/teleop/simulation.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,6 +11,7 @@
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/momentum.hpp"
+#include "spacedyn/teleop/simulation.hpp"
 #include "test_support.hpp"
 
 namespace spacedyn {
@@ -24,11 +23,16 @@ constexpr ControlLaw kAllLaws[] = {ControlLaw::Pseudoinverse, ControlLaw::NullSp
 
 std::string law_name(ControlLaw law) {
   switch (law) {
-    case ControlLaw::Pseudoinverse: return "Pseudoinverse";
-    case ControlLaw::NullSpace: return "NullSpace";
-    case ControlLaw::ScPseudoinverse: return "ScPseudoinverse";
-    case ControlLaw::ScNullSpace: return "ScNullSpace";
-    case ControlLaw::DampedLeastSquares: return "DampedLeastSquares";
+    case ControlLaw::Pseudoinverse:
+      return "Pseudoinverse";
+    case ControlLaw::NullSpace:
+      return "NullSpace";
+    case ControlLaw::ScPseudoinverse:
+      return "ScPseudoinverse";
+    case ControlLaw::ScNullSpace:
+      return "ScNullSpace";
+    case ControlLaw::DampedLeastSquares:
+      return "DampedLeastSquares";
   }
   return "?";
 }
@@ -254,8 +258,8 @@ TEST_F(Rrc7, DynamicModeFollowsKinematicModeWithinServoLag) {
       ASSERT_EQ(dyn.samples.size(), kin.samples.size());
       for (std::size_t i = 0; i < kin.samples.size(); ++i) {
         dq[k] = std::max(dq[k], (dyn.samples[i].q - kin.samples[i].q).norm());
-        dangle[k] = std::max(dangle[k],
-                             std::abs(dyn.samples[i].base_angle - kin.samples[i].base_angle));
+        dangle[k] =
+            std::max(dangle[k], std::abs(dyn.samples[i].base_angle - kin.samples[i].base_angle));
         EXPECT_LT(dyn.samples[i].momentum_error, 1e-9);
       }
       // bound: twice the lag estimate (the hold over a step adds h K = 0.2 relative)
@@ -265,8 +269,8 @@ TEST_F(Rrc7, DynamicModeFollowsKinematicModeWithinServoLag) {
       RecordProperty(law_name(law) + "_K" + std::to_string(static_cast<int>(o.servo_gain)),
                      "dq " + sci(dq[k]) + " dangle " + sci(dangle[k]));
     }
-    RecordProperty(law_name(law) + "_lag_estimates",
-                   "qd_change/K " + sci(qd_change / 200.0) + " w_change/K " + sci(w_change / 200.0));
+    RecordProperty(law_name(law) + "_lag_estimates", "qd_change/K " + sci(qd_change / 200.0) +
+                                                         " w_change/K " + sci(w_change / 200.0));
     // the difference is the servo lag: it halves with 1/K
     EXPECT_GT(dq[0] / dq[1], 1.6);
     EXPECT_LT(dq[0] / dq[1], 2.4);

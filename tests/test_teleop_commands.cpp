@@ -1,6 +1,8 @@
 // `spacedyn reproduce` and `spacedyn teleop` through the real binary: file
 // names, CSV columns, summary keys, exit statuses.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -10,8 +12,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <unistd.h>
-#include <sys/wait.h>
 
 namespace {
 
@@ -38,7 +38,8 @@ CommandRun spacedyn(const std::string& args, const fs::path& dir) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("spacedyn_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("spacedyn_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -57,7 +58,8 @@ const std::string kHeader =
 
 TEST(TeleopCommand, WritesTrajectoryCsvWithTheContractColumns) {
   const fs::path d = fresh_dir("teleop");
-  const CommandRun r = spacedyn("teleop --law sc_nsm --config 2 --t-max 0.2 --out '" + (d / "run.csv").string() + "'", d);
+  const CommandRun r = spacedyn(
+      "teleop --law sc_nsm --config 2 --t-max 0.2 --out '" + (d / "run.csv").string() + "'", d);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(first_line(d / "run.csv"), kHeader);
   // 0.2 s at dt = 1e-3: the initial row plus 200 steps (the adaptive step does not shrink here)
@@ -70,8 +72,9 @@ TEST(TeleopCommand, WritesTrajectoryCsvWithTheContractColumns) {
 
 TEST(TeleopCommand, BadOptionsExitWithStatus2AndOneLine) {
   const fs::path d = fresh_dir("teleop_bad");
-  for (const std::string args : {"teleop --law xyz", "teleop --l -1", "teleop --S 1,0,0,0,0", "teleop --q 1,2,3",
-                                 "teleop --dt 0", "teleop --t-max abc", "teleop --frobnicate 1"}) {
+  for (const std::string args :
+       {"teleop --law xyz", "teleop --l -1", "teleop --S 1,0,0,0,0", "teleop --q 1,2,3",
+        "teleop --dt 0", "teleop --t-max abc", "teleop --frobnicate 1"}) {
     const CommandRun r = spacedyn(args, d);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
@@ -82,14 +85,17 @@ TEST(TeleopCommand, BadOptionsExitWithStatus2AndOneLine) {
 
 TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
 #if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "the full reproduction is checked in the Release build (test_paper_figures runs its scenarios here)";
+  GTEST_SKIP() << "the full reproduction is checked in the Release build (test_paper_figures runs "
+                  "its scenarios here)";
 #endif
   const fs::path d = fresh_dir("reproduce");
   const bool plots = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
-  const CommandRun r = spacedyn("reproduce --out '" + d.string() + "'" + (plots ? "" : " --no-plots"), d);
+  const CommandRun r =
+      spacedyn("reproduce --out '" + d.string() + "'" + (plots ? "" : " --no-plots"), d);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("[6/6] dls_q1"), std::string::npos) << "progress is reported";
-  const char* names[] = {"fig1_pinv", "fig2_sc_pinv", "fig3_sc_nsm_q1", "fig4_sc_nsm_q2", "fig5_sc_pinv_q2", "dls_q1"};
+  const char* names[] = {"fig1_pinv",      "fig2_sc_pinv",    "fig3_sc_nsm_q1",
+                         "fig4_sc_nsm_q2", "fig5_sc_pinv_q2", "dls_q1"};
   std::ifstream summary_file(d / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(summary_file);
   for (const char* name : names) {
@@ -98,8 +104,9 @@ TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
       EXPECT_GT(fs::file_size(d / (std::string(name) + ".png")), 1000u) << name;
     }
     const auto& m = summary["scenarios"][name];
-    for (const char* key : {"qd_norm_initial", "qd_norm_max", "qd_norm_final", "blow_up", "travel_final",
-                            "path_deviation_max", "orientation_drift_max", "base_angle_at_travel", "cTc_min"})
+    for (const char* key :
+         {"qd_norm_initial", "qd_norm_max", "qd_norm_final", "blow_up", "travel_final",
+          "path_deviation_max", "orientation_drift_max", "base_angle_at_travel", "cTc_min"})
       EXPECT_TRUE(m.contains(key)) << name << " lacks " << key;
   }
   if (plots) {

@@ -28,7 +28,9 @@ Eigen::VectorXd work(const Model& model, unsigned seed) {
   Data data(model);
   ControllerData cdata(model);
   std::vector<double> out;
-  const auto keep = [&out](const Eigen::MatrixXd& m) { out.insert(out.end(), m.data(), m.data() + m.size()); };
+  const auto keep = [&out](const Eigen::MatrixXd& m) {
+    out.insert(out.end(), m.data(), m.data() + m.size());
+  };
   for (unsigned r = 0; r < 20; ++r) {
     State s = test::random_state(model, seed * 100 + r, 0.3);
     const Loads loads = test::random_loads(model, seed * 100 + r);
@@ -43,7 +45,8 @@ Eigen::VectorXd work(const Model& model, unsigned seed) {
     keep(data.Ht_wphi);
     keep(momentum(model, data, s).L_WG);
     Eigen::VectorXd qd(model.num_q());
-    for (ControlLaw law : {ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares}) {
+    for (ControlLaw law :
+         {ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares}) {
       ControllerOptions o;
       o.law = law;
       Command c;
@@ -93,7 +96,8 @@ TEST(Threads, SharedRandomTreeSameWorkInEveryThread) {
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) threads.emplace_back([&, t] { parallel[t] = work(model, 7); });
   for (auto& th : threads) th.join();
-  for (int t = 0; t < kThreads; ++t) EXPECT_EQ((parallel[t] - serial[0]).cwiseAbs().maxCoeff(), 0.0) << t;
+  for (int t = 0; t < kThreads; ++t)
+    EXPECT_EQ((parallel[t] - serial[0]).cwiseAbs().maxCoeff(), 0.0) << t;
 }
 
 }  // namespace

@@ -59,14 +59,17 @@ TEST(UrdfRrc7, HHAndGeneralizedJacobianEqualTheBuiltInModel) {
     State s = test::random_state(builtin, seed);
     if (seed == 1) s.q = rrc7_q_init1();
     if (seed == 2) s.q = rrc7_q_init2();
-    EXPECT_TRUE(near(inertia_matrix(urdf, du, s), inertia_matrix(builtin, db, s), 1e-12)) << "seed " << seed;
-    EXPECT_TRUE(near(generalized_jacobian(urdf, du, s, 0), generalized_jacobian(builtin, db, s, 0), 1e-12))
+    EXPECT_TRUE(near(inertia_matrix(urdf, du, s), inertia_matrix(builtin, db, s), 1e-12))
+        << "seed " << seed;
+    EXPECT_TRUE(
+        near(generalized_jacobian(urdf, du, s, 0), generalized_jacobian(builtin, db, s, 0), 1e-12))
         << "seed " << seed;
   }
 }
 
 // Every number of `ours` within tol * max(1, max |golden|) of `golden`, per output key.
-void expect_same_numbers(const nlohmann::json& ours, const nlohmann::json& golden, const std::string& path) {
+void expect_same_numbers(const nlohmann::json& ours, const nlohmann::json& golden,
+                         const std::string& path) {
   if (golden.is_object()) {
     for (const auto& item : golden.items()) {
       ASSERT_TRUE(ours.contains(item.key())) << path << "." << item.key();
@@ -77,13 +80,13 @@ void expect_same_numbers(const nlohmann::json& ours, const nlohmann::json& golde
     for (std::size_t k = 0; k < golden.size(); ++k) expect_same_numbers(ours[k], golden[k], path);
   } else {
     std::vector<double> a, b;
-    const std::function<void(const nlohmann::json&, std::vector<double>&)> flat = [&](const nlohmann::json& j,
-                                                                                     std::vector<double>& v) {
-      if (j.is_array())
-        for (const auto& e : j) flat(e, v);
-      else
-        v.push_back(j.get<double>());
-    };
+    const std::function<void(const nlohmann::json&, std::vector<double>&)> flat =
+        [&](const nlohmann::json& j, std::vector<double>& v) {
+          if (j.is_array())
+            for (const auto& e : j) flat(e, v);
+          else
+            v.push_back(j.get<double>());
+        };
     flat(ours, a);
     flat(golden, b);
     ASSERT_EQ(a.size(), b.size()) << path;
@@ -134,7 +137,8 @@ TEST(UrdfMalformed, EveryFileIsRefusedWithItsExpectedMessage) {
     const std::string text = read_text(entry.path());
     // line 1: <!-- expect: part | part -->
     const std::size_t a = text.find("expect: "), b = text.find(" -->");
-    ASSERT_TRUE(a != std::string::npos && b != std::string::npos && b < text.find('\n')) << entry.path();
+    ASSERT_TRUE(a != std::string::npos && b != std::string::npos && b < text.find('\n'))
+        << entry.path();
     std::vector<std::string> parts;
     std::stringstream list(text.substr(a + 8, b - a - 8));
     for (std::string part; std::getline(list, part, '|');) {
@@ -156,7 +160,8 @@ TEST(UrdfMalformed, EveryFileIsRefusedWithItsExpectedMessage) {
 TEST(UrdfMalformed, MissingFileAndDirectory) {
   EXPECT_TRUE(contains_all(error_of([] { import_urdf_file("/nonexistent/robot.urdf"); }),
                            {"cannot open '/nonexistent/robot.urdf'", "No such file"}));
-  EXPECT_TRUE(contains_all(error_of([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }), {"is a directory"}));
+  EXPECT_TRUE(
+      contains_all(error_of([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }), {"is a directory"}));
 }
 
 TEST(UrdfMalformed, UrdfdomRejectionsAreCapturedNotPrinted) {
@@ -176,20 +181,23 @@ TEST(UrdfMalformed, UrdfdomRejectionsAreCapturedNotPrinted) {
 
 TEST(UrdfMalformed, ProblemListIsCapped) {
   std::string xml = "<robot name='r'>\n";
-  for (int k = 0; k < 100; ++k) xml += "<link name='l" + std::to_string(k) + "'><inertial><mass value='-1'/>"
-                                       "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link>\n";
+  for (int k = 0; k < 100; ++k)
+    xml += "<link name='l" + std::to_string(k) +
+           "'><inertial><mass value='-1'/>"
+           "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link>\n";
   xml += "</robot>\n";
   const std::string message = error_of([&] { import_urdf_string(xml, "many.urdf"); });
-  EXPECT_TRUE(contains_all(message, {"many.urdf: 100 problems", "many.urdf:2: link 'l0': mass is negative",
-                                     "... and 60 more"}));
+  EXPECT_TRUE(contains_all(
+      message,
+      {"many.urdf: 100 problems", "many.urdf:2: link 'l0': mass is negative", "... and 60 more"}));
 }
 
 // --- the real-world corpus (../shared/urdf-corpus) -------------------------------------------
 
 struct CorpusFact {
   std::string file;
-  int num_q;          // non-fixed joints, base excluded (0: refused)
-  double total_mass;  // kg, sum of every <mass> (SOURCES.md)
+  int num_q;                         // non-fixed joints, base excluded (0: refused)
+  double total_mass;                 // kg, sum of every <mass> (SOURCES.md)
   std::vector<std::string> refusal;  // parts of the message when refused
 };
 
@@ -200,13 +208,21 @@ const std::vector<CorpusFact> kCorpus = {
     {"solo12.urdf", 12, 2.97784899, {}},
     {"hextilt_flying_arm_5.urdf", 5, 1.686413, {}},
     {"double_pendulum_continuous.urdf", 2, 0.701, {}},
-    {"baxter.urdf", 0, 0.0,
-     {"joint 'l_gripper_r_finger_joint': mimic joints are not supported yet (mimics 'l_gripper_l_finger_joint')",
+    {"baxter.urdf",
+     0,
+     0.0,
+     {"joint 'l_gripper_r_finger_joint': mimic joints are not supported yet (mimics "
+      "'l_gripper_l_finger_joint')",
       "joint 'r_gripper_r_finger_joint': mimic joints are not supported yet"}},
-    {"panda.urdf", 0, 0.0,
-     {"joint 'panda_finger_joint2': mimic joints are not supported yet (mimics 'panda_finger_joint1')",
-      "link 'panda_link1': has no mass", "no <inertial> on 'panda_link1'", "no <inertial> on 'panda_link7', "
-      "'panda_link8', 'panda_hand'", "link 'panda_rightfinger': has no mass"}},
+    {"panda.urdf",
+     0,
+     0.0,
+     {"joint 'panda_finger_joint2': mimic joints are not supported yet (mimics "
+      "'panda_finger_joint1')",
+      "link 'panda_link1': has no mass", "no <inertial> on 'panda_link1'",
+      "no <inertial> on 'panda_link7', "
+      "'panda_link8', 'panda_hand'",
+      "link 'panda_rightfinger': has no mass"}},
 };
 
 TEST(UrdfCorpus, EveryFileLoadsWithItsMassAndJointsOrIsRefusedClearly) {
@@ -217,7 +233,8 @@ TEST(UrdfCorpus, EveryFileLoadsWithItsMassAndJointsOrIsRefusedClearly) {
       UrdfOptions o;
       o.fixed_base = fixed;
       if (fact.num_q == 0) {
-        EXPECT_TRUE(contains_all(error_of([&] { import_urdf_file(path, o); }), fact.refusal)) << fact.file;
+        EXPECT_TRUE(contains_all(error_of([&] { import_urdf_file(path, o); }), fact.refusal))
+            << fact.file;
         continue;
       }
       const UrdfImport im = import_urdf_file(path, o);

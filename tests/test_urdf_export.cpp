@@ -1,11 +1,11 @@
 // URDF export: URDF -> model -> URDF -> model round trips to 1e-12 (own files,
 // the corpus when present, random trees), and `spacedyn info` / `convert`.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "cli.hpp"
 #include "spacedyn/inertia_matrix.hpp"
@@ -25,10 +25,12 @@ const std::string kRrc7Urdf = std::string(SPACEDYN_SOURCE_DIR) + "/models/rrc7.u
 const fs::path kCorpusDir = fs::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus";
 
 // Every SpaceDyn field equal to tol (rotations as matrices).
-::testing::AssertionResult same_parameters(const LinkParameters& a, const LinkParameters& b, double tol) {
+::testing::AssertionResult same_parameters(const LinkParameters& a, const LinkParameters& b,
+                                           double tol) {
   if (a.BB != b.BB || a.J_type != b.J_type || a.SE != b.SE || a.base != b.base)
     return ::testing::AssertionFailure() << "topology, joint types, SE or base differ";
-  if (std::abs(a.m0 - b.m0) > tol * std::max(1.0, b.m0)) return ::testing::AssertionFailure() << "m0";
+  if (std::abs(a.m0 - b.m0) > tol * std::max(1.0, b.m0))
+    return ::testing::AssertionFailure() << "m0";
   if (auto r = near(a.inertia0, b.inertia0, tol); !r) return r << " (inertia0)";
   for (int i = 1; i <= a.num_q(); ++i) {
     const int k = i - 1;
@@ -36,15 +38,20 @@ const fs::path kCorpusDir = fs::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "u
       const auto it = p.cc.find({x, y});
       return it == p.cc.end() ? Eigen::Vector3d::Zero() : it->second;
     };
-    if (std::abs(a.m[k] - b.m[k]) > tol * std::max(1.0, b.m[k])) return ::testing::AssertionFailure() << "m " << i;
+    if (std::abs(a.m[k] - b.m[k]) > tol * std::max(1.0, b.m[k]))
+      return ::testing::AssertionFailure() << "m " << i;
     if (auto r = near(a.inertia[k], b.inertia[k], tol); !r) return r << " (inertia " << i << ")";
     if (auto r = near(a.c0[k], b.c0[k], tol); !r) return r << " (c0 " << i << ")";
     if (auto r = near(a.ce[k], b.ce[k], tol); !r) return r << " (ce " << i << ")";
-    if (auto r = near(rpy_to_rotation(a.Qi[k]), rpy_to_rotation(b.Qi[k]), tol); !r) return r << " (Qi " << i << ")";
-    if (auto r = near(rpy_to_rotation(a.Qe[k]), rpy_to_rotation(b.Qe[k]), tol); !r) return r << " (Qe " << i << ")";
-    if (auto r = near(cc(a, i, i), cc(b, i, i), tol); !r) return r << " (cc " << i << "," << i << ")";
+    if (auto r = near(rpy_to_rotation(a.Qi[k]), rpy_to_rotation(b.Qi[k]), tol); !r)
+      return r << " (Qi " << i << ")";
+    if (auto r = near(rpy_to_rotation(a.Qe[k]), rpy_to_rotation(b.Qe[k]), tol); !r)
+      return r << " (Qe " << i << ")";
+    if (auto r = near(cc(a, i, i), cc(b, i, i), tol); !r)
+      return r << " (cc " << i << "," << i << ")";
     if (a.BB[k] > 0)
-      if (auto r = near(cc(a, a.BB[k], i), cc(b, b.BB[k], i), tol); !r) return r << " (cc parent " << i << ")";
+      if (auto r = near(cc(a, a.BB[k], i), cc(b, b.BB[k], i), tol); !r)
+        return r << " (cc parent " << i << ")";
   }
   return ::testing::AssertionSuccess();
 }
@@ -56,11 +63,13 @@ void expect_round_trip(const UrdfImport& first, const std::string& label) {
   EXPECT_TRUE(same_parameters(second.parameters, first.parameters, 1e-12)) << label;
   EXPECT_EQ(second.parameters.link_names, first.parameters.link_names) << label;
   EXPECT_EQ(second.parameters.base_name, first.parameters.base_name) << label;
-  // end points keep their frame names, except a moving leaf link's own frame (renamed <link>_end_point)
+  // end points keep their frame names, except a moving leaf link's own frame (renamed
+  // <link>_end_point)
   ASSERT_EQ(second.end_points.size(), first.end_points.size()) << label;
   for (std::size_t k = 0; k < first.end_points.size(); ++k) {
     const std::string& name = first.end_points[k];
-    const bool own = std::count(first.parameters.link_names.begin(), first.parameters.link_names.end(), name) > 0;
+    const bool own = std::count(first.parameters.link_names.begin(),
+                                first.parameters.link_names.end(), name) > 0;
     EXPECT_EQ(second.end_points[k], own ? name + "_end_point" : name) << label;
   }
   ASSERT_EQ(second.joints.size(), first.joints.size());
@@ -103,13 +112,15 @@ TEST(UrdfExport, ModelToUrdfToModelForRandomTreesAndTheBuiltInModel) {
     UrdfOptions o;
     for (int i = 1; i <= p.num_q(); ++i)
       if (p.SE[i - 1]) o.end_points.push_back("link" + std::to_string(i) + "_end_point");
-    EXPECT_TRUE(same_parameters(import_urdf_string(export_urdf(p), "random", o).parameters, p, 1e-12))
+    EXPECT_TRUE(
+        same_parameters(import_urdf_string(export_urdf(p), "random", o).parameters, p, 1e-12))
         << "seed " << seed;
     EXPECT_TRUE(same_parameters(import_urdf_string(export_urdf(p), "random").parameters, p, 1e-12))
         << "seed " << seed << " (default end points: the leaves)";
   }
   const LinkParameters rrc7 = rrc7_parameters();
-  EXPECT_TRUE(same_parameters(import_urdf_string(export_urdf(rrc7), "rrc7").parameters, rrc7, 1e-12));
+  EXPECT_TRUE(
+      same_parameters(import_urdf_string(export_urdf(rrc7), "rrc7").parameters, rrc7, 1e-12));
 }
 
 TEST(UrdfExport, RefusesCollidingNames) {
@@ -157,10 +168,11 @@ TEST(UrdfCli, InfoJsonOfRrc7Urdf) {
 TEST(UrdfCli, InfoTextTwoArmsFixedBase) {
   const CliRun r = run({"info", kData + "two_arm_satellite.urdf", "--fixed-base"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(contains_all(r.out, {"base: fixed, 'bus', 1000 kg", "joints: 3", "a_boom_link  <- a_boom (prismatic",
-                                   "b_link  <- b_pan (continuous, axis (0, 0, -1))  10 kg  +b_camera",
-                                   "total mass: 1025 kg", "end points: a_gripper (on a_boom_link), b_camera",
-                                   "floating joint 'float' dropped", "ignored"}));
+  EXPECT_TRUE(contains_all(
+      r.out, {"base: fixed, 'bus', 1000 kg", "joints: 3", "a_boom_link  <- a_boom (prismatic",
+              "b_link  <- b_pan (continuous, axis (0, 0, -1))  10 kg  +b_camera",
+              "total mass: 1025 kg", "end points: a_gripper (on a_boom_link), b_camera",
+              "floating joint 'float' dropped", "ignored"}));
 }
 
 TEST(UrdfCli, InfoOfJsonAndBuiltInModels) {
@@ -175,7 +187,8 @@ TEST(UrdfCli, InfoErrorsAndHelp) {
   const CliRun bad = run({"info", kData + "bad/negative_mass.urdf"});
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.out, "");
-  EXPECT_TRUE(contains_all(bad.err, {"spacedyn info: error: ", "negative_mass.urdf:13: link 'arm': mass is negative"}));
+  EXPECT_TRUE(contains_all(
+      bad.err, {"spacedyn info: error: ", "negative_mass.urdf:13: link 'arm': mass is negative"}));
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1);
   const CliRun several = run({"info", kData + "bad/several_problems.urdf"});
   EXPECT_EQ(several.status, 2);
@@ -193,7 +206,8 @@ TEST(UrdfCli, InfoErrorsAndHelp) {
 }
 
 TEST(UrdfCli, ConvertBetweenUrdfJsonAndBuiltIn) {
-  const fs::path dir = fs::temp_directory_path() / ("spacedyn_convert_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("spacedyn_convert_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string urdf = (dir / "rrc7.urdf").string(), json = (dir / "rrc7.json").string(),
                     json2 = (dir / "rrc7_again.json").string();

@@ -78,9 +78,9 @@ LinkParameters satellite_by_hand() {
   Matrix3d Ib;
   Ib << 0.454, 0, -0.048, 0, 0.47, 0, -0.048, 0, 0.076;
   p.inertia.push_back(Ib);
-  p.c0.push_back({-1.0, 0, 0.5});     // joint (-0.9, 0, 0.5) - centroid (0.1, 0, 0)
-  p.Qi.push_back({0, kPi, 0});        // Rz(pi) Rx(pi) = Ry(pi)
-  p.cc[{3, 3}] = {-0.02, 0, -0.36};   // -Rx(pi)' (0.02, 0, -0.36)
+  p.c0.push_back({-1.0, 0, 0.5});    // joint (-0.9, 0, 0.5) - centroid (0.1, 0, 0)
+  p.Qi.push_back({0, kPi, 0});       // Rz(pi) Rx(pi) = Ry(pi)
+  p.cc[{3, 3}] = {-0.02, 0, -0.36};  // -Rx(pi)' (0.02, 0, -0.36)
   // end points: gripper at x_U = 0.4 on the boom; camera frame at z_U = -0.6 on b_link
   p.ce = {Vector3d::Zero(), {0, 0, 0.2}, {-0.02, 0, 0.24}};
   p.Qe = {Vector3d::Zero(), {0, -h, 0}, {kPi, 0, 0}};
@@ -125,7 +125,7 @@ TEST(UrdfModels, FixedBaseAndNamedEndPoints) {
   LinkParameters want = satellite_by_hand();
   want.base = BaseType::Fixed;
   want.SE = {1, 0, 1};
-  want.ce[0] = {-0.5, 0, 0};  // a_upper's own frame: its joint
+  want.ce[0] = {-0.5, 0, 0};     // a_upper's own frame: its joint
   want.Qe[0] = {kPi / 2, 0, 0};  // URDF axes seen from L = Rx(-pi/2)
   want.ce[1] = Vector3d::Zero();
   want.Qe[1] = Vector3d::Zero();
@@ -142,15 +142,18 @@ TEST(UrdfModels, Arm6EndPointIsTheProductOfTheJointOrigins) {
   EXPECT_EQ(im.end_points[0], "tool0");
   EXPECT_NEAR(model.total_mass(), 50 + 4 + 3 + 2 + 1.5 + 1 + 0.5 + 0.4, 1e-12);
   const auto urdf_rot = [](double r, double p, double y) {
-    return Matrix3d(Eigen::AngleAxisd(y, Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Vector3d::UnitY()) *
+    return Matrix3d(Eigen::AngleAxisd(y, Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(p, Vector3d::UnitY()) *
                     Eigen::AngleAxisd(r, Vector3d::UnitX()));
   };
   const double h = kPi / 2;
-  struct Origin { Vector3d xyz, rpy; };
-  const Origin chain[] = {{{0, 0, 0.3}, {0, 0, 0}},     {{0, 0.1, 0.2}, {0, 0, 0}},
-                          {{0.3, 0, 0}, {h, 0, 0}},     {{0, 0, 0.25}, {0, 0, 0.4}},
-                          {{0.1, 0, 0}, {0, h, 0}},     {{0, 0, -0.06}, {0.2, 0.1, -0.3}},
-                          {{0, 0.05, 0}, {-h, 0, 0}},   {{0, 0, 0.1}, {0, 0, 0}}};
+  struct Origin {
+    Vector3d xyz, rpy;
+  };
+  const Origin chain[] = {{{0, 0, 0.3}, {0, 0, 0}},   {{0, 0.1, 0.2}, {0, 0, 0}},
+                          {{0.3, 0, 0}, {h, 0, 0}},   {{0, 0, 0.25}, {0, 0, 0.4}},
+                          {{0.1, 0, 0}, {0, h, 0}},   {{0, 0, -0.06}, {0.2, 0.1, -0.3}},
+                          {{0, 0.05, 0}, {-h, 0, 0}}, {{0, 0, 0.1}, {0, 0, 0}}};
   Matrix3d R = Matrix3d::Identity();
   Vector3d p = Vector3d::Zero();
   for (const Origin& o : chain) {

@@ -5,18 +5,17 @@
 //   two_arm_satellite.urdf, mapped to SpaceDyn's generalized velocity.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
@@ -93,16 +92,21 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfTheTwoArmSatellite) {
   // camera into b_link (its own merge, independent of ours)
   std::string xml = read_text(kDir + "two_arm_satellite.urdf");
   const auto replace_all = [&](const std::string& from, const std::string& to) {
-    for (std::size_t at = xml.find(from); at != std::string::npos; at = xml.find(from, at + to.size()))
+    for (std::size_t at = xml.find(from); at != std::string::npos;
+         at = xml.find(from, at + to.size()))
       xml.replace(at, from.size(), to);
   };
   replace_all("\"world\"", "\"space\"");  // MuJoCo's world body owns that name
   replace_all("<robot name=\"two_arm_satellite\">",
-              "<robot name=\"two_arm_satellite\"><mujoco><compiler fusestatic=\"true\" discardvisual=\"true\" "
-              "balanceinertia=\"false\" inertiafromgeom=\"false\" angle=\"radian\" strippath=\"true\"/></mujoco>");
-  replace_all("<collision>\n      <geometry><box size=\"2 2 2\"/></geometry>\n    </collision>", "");
+              "<robot name=\"two_arm_satellite\"><mujoco><compiler fusestatic=\"true\" "
+              "discardvisual=\"true\" "
+              "balanceinertia=\"false\" inertiafromgeom=\"false\" angle=\"radian\" "
+              "strippath=\"true\"/></mujoco>");
+  replace_all("<collision>\n      <geometry><box size=\"2 2 2\"/></geometry>\n    </collision>",
+              "");
   const std::string path = (std::filesystem::temp_directory_path() /
-                            ("spacedyn_mujoco_" + std::to_string(::getpid()) + ".urdf")).string();
+                            ("spacedyn_mujoco_" + std::to_string(::getpid()) + ".urdf"))
+                               .string();
   std::ofstream(path) << xml;
   char error[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
@@ -117,7 +121,8 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfTheTwoArmSatellite) {
   ASSERT_GE(free_joint, 0);
   ASSERT_EQ(m->jnt_type[free_joint], mjJNT_FREE);
   // the base centroid in the bus frame, read from MuJoCo (ipos)
-  const Vector3d c_B(m->body_ipos[3 * base_body], m->body_ipos[3 * base_body + 1], m->body_ipos[3 * base_body + 2]);
+  const Vector3d c_B(m->body_ipos[3 * base_body], m->body_ipos[3 * base_body + 1],
+                     m->body_ipos[3 * base_body + 2]);
 
   Data data(model);
   for (unsigned seed = 1; seed <= 3; ++seed) {

@@ -12,8 +12,10 @@ void rnea_pass(const Model& model, Data& d, const State& s,
   const int nb = model.base_dofs();
   const Eigen::Vector3d& g = model.gravity();
   // base acceleration about the fixed point O, gravity as a fictitious -g
-  if (nb == 6) d.A[0] = stack(acc.segment<3>(3), acc.head<3>() - s.w_WB.cross(s.v_WB) - g);
-  else d.A[0] = stack(Eigen::Vector3d::Zero(), -g);
+  if (nb == 6)
+    d.A[0] = stack(acc.segment<3>(3), acc.head<3>() - s.w_WB.cross(s.v_WB) - g);
+  else
+    d.A[0] = stack(Eigen::Vector3d::Zero(), -g);
   d.f[0] = apply(d.I[0], d.A[0]) + cross_force(d.V[0], apply(d.I[0], d.V[0]));
   // outward pass: A_b = A_p + S_b qdd_b + V_b x S_b qd_b, f_b = I_b A_b + V_b x* I_b V_b
   for (int b = 1; b <= model.num_links(); ++b) {

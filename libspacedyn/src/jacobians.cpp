@@ -13,8 +13,10 @@ void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref
   // one column per joint on the chain
   for (int b : e.chain) {
     const Eigen::Vector3d& z = d.z_WJ[b];
-    if (model.joint_type(b) == JointType::Revolute) J.col(b - 1) << z.cross(pe - d.p_WJ[b]), z;
-    else J.col(b - 1) << z, Eigen::Vector3d::Zero();
+    if (model.joint_type(b) == JointType::Revolute)
+      J.col(b - 1) << z.cross(pe - d.p_WJ[b]), z;
+    else
+      J.col(b - 1) << z, Eigen::Vector3d::Zero();
   }
 }
 
@@ -26,8 +28,8 @@ void endpoint_jacobian(const Model& model, Data& data, const State& state, int k
   detail::endpoint_jacobian_pass(model, data, k, J_m);
 }
 
-void link_jacobian(const Model& model, Data& d, const State& s, int b,
-                   Eigen::Ref<Matrix3Xd> J_T, Eigen::Ref<Matrix3Xd> J_R) {
+void link_jacobian(const Model& model, Data& d, const State& s, int b, Eigen::Ref<Matrix3Xd> J_T,
+                   Eigen::Ref<Matrix3Xd> J_R) {
   detail::kinematics_pass(model, d, s);
   J_T.setZero();
   J_R.setZero();

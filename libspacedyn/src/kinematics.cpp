@@ -63,8 +63,7 @@ void axes_pass(const Model& model, Data& d, const State& s) {
 void velocity_pass(const Model& model, Data& d, const State& s) {
   // V_b = V_p + S_b qd_b (RBDA 5.7)
   d.V[0] = base_velocity(model, s);
-  for (int b = 1; b <= model.num_links(); ++b)
-    d.V[b] = d.V[model.parent(b)] + d.S[b] * s.qd(b - 1);
+  for (int b = 1; b <= model.num_links(); ++b) d.V[b] = d.V[model.parent(b)] + d.S[b] * s.qd(b - 1);
 }
 
 void inertia_pass(const Model& model, Data& d, const State& s) {
@@ -100,14 +99,14 @@ void forward_accelerations(const Model& model, Data& d, const State& s,
   // A_b = A_p + S_b qdd_b + V_b x S_b qd_b (RBDA 5.8)
   for (int b = 1; b <= model.num_links(); ++b) {
     const double qd = s.qd(b - 1);
-    d.A[b] = d.A[model.parent(b)] + d.S[b] * acc(nb + b - 1) +
-             detail::cross_motion(d.V[b], d.S[b]) * qd;
+    d.A[b] =
+        d.A[model.parent(b)] + d.S[b] * acc(nb + b - 1) + detail::cross_motion(d.V[b], d.S[b]) * qd;
   }
   // classical centroid accelerations: a = A_lin + wd x c + w x v
   for (int b = 0; b <= model.num_links(); ++b) {
     d.wd_WL[b] = d.A[b].head<3>();
-    d.vd_WL[b] = d.A[b].tail<3>() + d.wd_WL[b].cross(d.p_WL[b] - s.p_WB) +
-                 d.w_WL[b].cross(d.v_WL[b]);
+    d.vd_WL[b] =
+        d.A[b].tail<3>() + d.wd_WL[b].cross(d.p_WL[b] - s.p_WB) + d.w_WL[b].cross(d.v_WL[b]);
   }
 }
 

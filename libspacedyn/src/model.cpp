@@ -52,8 +52,8 @@ void check_inertia(const std::string& where, const Eigen::Matrix3d& I) {
   }
   if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9)) {
     std::ostringstream os;
-    os << "inertia breaks the triangle inequality (principal moments " << ev.transpose()
-       << ": " << ev(0) << " + " << ev(1) << " < " << ev(2) << ")";
+    os << "inertia breaks the triangle inequality (principal moments " << ev.transpose() << ": "
+       << ev(0) << " + " << ev(1) << " < " << ev(2) << ")";
     fail(where, os.str());
   }
 }
@@ -73,8 +73,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   // sizes agree with num_q
   auto check_size = [&](const char* field, std::size_t size) {
     if (static_cast<int>(size) != n_)
-      fail("model", std::string(field) + " has " + std::to_string(size) +
-                        " entries but BB has " + std::to_string(n_));
+      fail("model", std::string(field) + " has " + std::to_string(size) + " entries but BB has " +
+                        std::to_string(n_));
   };
   check_size("J_type", lp.J_type.size());
   check_size("SE", lp.SE.size());
@@ -96,7 +96,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
     if (!finite(lp.inertia0)) fail("base", "inertia0 has a NaN or infinite entry");
     if (lp.m0 > 0.0) check_inertia("base", lp.inertia0);
   } else {
-    if (!(lp.m0 > 0.0)) fail("base", "mass m0 must be positive for a free-floating base (m0 = " + show(lp.m0) + ")");
+    if (!(lp.m0 > 0.0))
+      fail("base", "mass m0 must be positive for a free-floating base (m0 = " + show(lp.m0) + ")");
     check_inertia("base", lp.inertia0);
   }
 
@@ -130,8 +131,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
     check_finite(where, "vector", v);
     const bool meaningful = (i == j) || (lp.BB[j - 1] == i);
     if (!meaningful && !v.isZero(0.0))
-      fail(where, "link " + std::to_string(i) + " is not the parent of link " +
-                      std::to_string(j) + ", so this entry would be ignored; remove it");
+      fail(where, "link " + std::to_string(i) + " is not the parent of link " + std::to_string(j) +
+                      ", so this entry would be ignored; remove it");
   }
   auto cc = [&](int i, int j) -> Eigen::Vector3d {
     auto it = lp.cc.find({i, j});
@@ -144,9 +145,12 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
     const int bb = lp.BB[k];
     parent_[i] = bb;
     const char jt = lp.J_type[k];
-    if (jt == 'R') joint_type_[i] = JointType::Revolute;
-    else if (jt == 'P') joint_type_[i] = JointType::Prismatic;
-    else fail(where, std::string("joint type '") + jt + "' is not R or P");
+    if (jt == 'R')
+      joint_type_[i] = JointType::Revolute;
+    else if (jt == 'P')
+      joint_type_[i] = JointType::Prismatic;
+    else
+      fail(where, std::string("joint type '") + jt + "' is not R or P");
     if (!std::isfinite(lp.m[k])) fail(where, "mass is NaN or infinite");
     if (!(lp.m[k] > 0.0)) fail(where, "mass must be positive (m = " + show(lp.m[k]) + ")");
     check_inertia(where, lp.inertia[k]);
@@ -154,7 +158,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
     check_finite(where, "ce", lp.ce[k]);
     check_finite(where, "Qi", lp.Qi[k]);
     check_finite(where, "Qe", lp.Qe[k]);
-    if (lp.SE[k] != 0 && lp.SE[k] != 1) fail(where, "SE must be 0 or 1 (SE = " + std::to_string(lp.SE[k]) + ")");
+    if (lp.SE[k] != 0 && lp.SE[k] != 1)
+      fail(where, "SE must be 0 or 1 (SE = " + std::to_string(lp.SE[k]) + ")");
     if (bb != 0 && !lp.c0[k].isZero(0.0))
       fail(where, "c0 is nonzero but the link is not attached to the base (BB = " +
                       std::to_string(bb) + ")");

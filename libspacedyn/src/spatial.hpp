@@ -25,21 +25,41 @@ inline void sin_cos(double x, double& s, double& c) {
   const double kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
   const double r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
   const double z = r * r;
-  const double sr = r + r * z * (-1.66666666666666324348e-01 +
-                    z * (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
-                    z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
-                    z * 1.58969099521155010221e-10)))));
+  const double sr =
+      r + r * z *
+              (-1.66666666666666324348e-01 +
+               z * (8.33333333332248946124e-03 +
+                    z * (-1.98412698298579493134e-04 +
+                         z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
+                                                                z * 1.58969099521155010221e-10)))));
   const double hz = 0.5 * z, w = 1.0 - hz;
-  const double cr = w + (((1.0 - w) - hz) + z * z * (4.16666666666666019037e-02 +
-                    z * (-1.38888888888741095749e-03 + z * (2.48015872894767294178e-05 +
-                    z * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 +
-                    z * -1.13596475577881948265e-11))))));
+  const double cr =
+      w +
+      (((1.0 - w) - hz) +
+       z * z *
+           (4.16666666666666019037e-02 +
+            z * (-1.38888888888741095749e-03 +
+                 z * (2.48015872894767294178e-05 +
+                      z * (-2.75573143513906633035e-07 +
+                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))))));
   // quadrant k mod 4 rotates (sin r, cos r) by k quarter turns
   switch (static_cast<long>(kf) & 3) {
-    case 0: s = sr; c = cr; break;
-    case 1: s = cr; c = -sr; break;
-    case 2: s = -sr; c = -cr; break;
-    default: s = -cr; c = sr; break;
+    case 0:
+      s = sr;
+      c = cr;
+      break;
+    case 1:
+      s = cr;
+      c = -sr;
+      break;
+    case 2:
+      s = -sr;
+      c = -cr;
+      break;
+    default:
+      s = -cr;
+      c = sr;
+      break;
   }
 }
 
@@ -79,7 +99,8 @@ inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eige
   const double hc = I.h.dot(c);
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j)
-      I.Ibar(i, j) = I.Ibar(j, i) = RI.row(i).dot(R_WL.row(j)) - I.h(i) * c(j) + (i == j ? hc : 0.0);
+      I.Ibar(i, j) = I.Ibar(j, i) =
+          RI.row(i).dot(R_WL.row(j)) - I.h(i) * c(j) + (i == j ? hc : 0.0);
   return I;
 }
 

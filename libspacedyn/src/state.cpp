@@ -8,16 +8,20 @@ namespace spacedyn {
 
 void State::generalized_velocity(const Model& model, Eigen::Ref<Eigen::VectorXd> u) const {
   const int nb = model.base_dofs();
-  if (nb == 6) u << v_WB, w_WB, qd;
-  else u = qd;
+  if (nb == 6)
+    u << v_WB, w_WB, qd;
+  else
+    u = qd;
 }
 
 std::string check_state(const Model& model, const State& s) {
   const auto n = static_cast<Eigen::Index>(model.num_q());
   if (s.q.size() != n)
-    return "state.q has size " + std::to_string(s.q.size()) + ", model has " + std::to_string(n) + " joints";
+    return "state.q has size " + std::to_string(s.q.size()) + ", model has " + std::to_string(n) +
+           " joints";
   if (s.qd.size() != n)
-    return "state.qd has size " + std::to_string(s.qd.size()) + ", model has " + std::to_string(n) + " joints";
+    return "state.qd has size " + std::to_string(s.qd.size()) + ", model has " + std::to_string(n) +
+           " joints";
   if (!s.p_WB.allFinite()) return "state.p_WB (R0) is not finite";
   if (!s.q_WB.coeffs().allFinite()) return "state.q_WB is not finite";
   if (std::abs(s.q_WB.norm() - 1.0) > 1e-9) return "state.q_WB is not a unit quaternion";

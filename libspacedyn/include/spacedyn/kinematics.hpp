@@ -17,7 +17,8 @@ void forward_kinematics(const Model& model, Data& data, const State& state);
 
 /// forward_kinematics, then centroid velocities data.v_WL (vv) and angular
 /// velocities data.w_WL (ww), inertial frame:
-///   w_i = w_p + z_i qd_i (R),  v_i = v_p + w_p x (p_Ji - RR_p) + w_i x (RR_i - p_Ji) [+ z_i qd_i (P)]
+///   w_i = w_p + z_i qd_i (R),  v_i = v_p + w_p x (p_Ji - RR_p) + w_i x (RR_i - p_Ji) [+ z_i qd_i
+///   (P)]
 /// Also reads v_WB [m/s], w_WB [rad/s] (inertial; ignored for a fixed base) and qd (size n).
 /// Results in m/s and rad/s.
 void forward_velocities(const Model& model, Data& data, const State& state);

@@ -24,15 +24,20 @@ struct LinkParameters {
   std::string J_type;   ///< 'R' (revolute) or 'P' (prismatic) per link; size n
   std::vector<int> SE;  ///< 1 if link i carries an end point, else 0; size n
 
-  double m0 = 0.0;                                       ///< base mass [kg]
-  Eigen::Matrix3d inertia0 = Eigen::Matrix3d::Zero();    ///< base inertia about its centroid, base frame [kg m^2]
-  std::vector<double> m;                                 ///< link masses [kg]; size n
-  std::vector<Eigen::Matrix3d> inertia;                  ///< link inertias about centroid, link frame; size n
+  double m0 = 0.0;  ///< base mass [kg]
+  Eigen::Matrix3d inertia0 =
+      Eigen::Matrix3d::Zero();           ///< base inertia about its centroid, base frame [kg m^2]
+  std::vector<double> m;                 ///< link masses [kg]; size n
+  std::vector<Eigen::Matrix3d> inertia;  ///< link inertias about centroid, link frame; size n
 
-  std::vector<Eigen::Vector3d> c0;  ///< base centroid -> joint i, base frame (only for BB[i] = 0); size n
-  std::vector<Eigen::Vector3d> ce;  ///< centroid of link i -> its end point, link frame (only if SE[i]); size n
-  std::vector<Eigen::Vector3d> Qi;  ///< parent-to-link rotation at q = 0 as (roll, pitch, yaw) [rad]; size n
-  std::vector<Eigen::Vector3d> Qe;  ///< link-to-end-point rotation as (roll, pitch, yaw) [rad]; size n
+  std::vector<Eigen::Vector3d>
+      c0;  ///< base centroid -> joint i, base frame (only for BB[i] = 0); size n
+  std::vector<Eigen::Vector3d>
+      ce;  ///< centroid of link i -> its end point, link frame (only if SE[i]); size n
+  std::vector<Eigen::Vector3d>
+      Qi;  ///< parent-to-link rotation at q = 0 as (roll, pitch, yaw) [rad]; size n
+  std::vector<Eigen::Vector3d>
+      Qe;  ///< link-to-end-point rotation as (roll, pitch, yaw) [rad]; size n
   /// cc(i, j): centroid of link i -> joint j, link-i frame, keyed by 1-based (i, j).
   /// Only (i, i) and (BB[j], j) are meaningful; a missing entry is zero (as in SpaceDyn).
   std::map<std::pair<int, int>, Eigen::Vector3d> cc;
@@ -45,10 +50,11 @@ struct LinkParameters {
 
 /// One end point (SpaceDyn's SE/ce/Qe), numbered by increasing link index.
 struct EndPoint {
-  int link = 0;                                           ///< carrying link, 1..n
-  Eigen::Vector3d p_LE = Eigen::Vector3d::Zero();         ///< link centroid -> end point, link frame [m] (ce)
-  Eigen::Matrix3d R_LE = Eigen::Matrix3d::Identity();     ///< end-point frame in link frame (from Qe)
-  std::vector<int> chain;                                 ///< links from the base to `link`, 1-based (j_num)
+  int link = 0;  ///< carrying link, 1..n
+  Eigen::Vector3d p_LE =
+      Eigen::Vector3d::Zero();  ///< link centroid -> end point, link frame [m] (ce)
+  Eigen::Matrix3d R_LE = Eigen::Matrix3d::Identity();  ///< end-point frame in link frame (from Qe)
+  std::vector<int> chain;  ///< links from the base to `link`, 1-based (j_num)
 };
 
 /// An immutable, validated link tree. Bodies are indexed 0..n: body 0 is the
@@ -60,24 +66,30 @@ class Model {
   /// the link and the rule on bad input.
   explicit Model(LinkParameters parameters);
 
-  int num_links() const { return n_; }            ///< n (joints = links besides the base)
-  int num_q() const { return n_; }                ///< joint coordinates
-  int num_v() const { return nv_; }               ///< generalized velocities: 6 + n (free) or n (fixed)
-  int base_dofs() const { return nv_ - n_; }      ///< 6 (free) or 0 (fixed)
+  int num_links() const { return n_; }        ///< n (joints = links besides the base)
+  int num_q() const { return n_; }            ///< joint coordinates
+  int num_v() const { return nv_; }           ///< generalized velocities: 6 + n (free) or n (fixed)
+  int base_dofs() const { return nv_ - n_; }  ///< 6 (free) or 0 (fixed)
   BaseType base_type() const { return base_; }
   bool free_base() const { return base_ == BaseType::Free; }
   int num_endpoints() const { return static_cast<int>(endpoints_.size()); }
 
-  double total_mass() const { return total_mass_; }         ///< derived: m0 + sum m_i [kg]
+  double total_mass() const { return total_mass_; }            ///< derived: m0 + sum m_i [kg]
   const Eigen::Vector3d& gravity() const { return gravity_; }  ///< [m/s^2], inertial
 
   // Per-body constants, indexed 0..n (entry 0 is the base; joint data unused there).
   int parent(int b) const { return parent_[b]; }
   JointType joint_type(int b) const { return joint_type_[b]; }
   double mass(int b) const { return mass_[b]; }  ///< [kg]
-  const Eigen::Matrix3d& inertia(int b) const { return inertia_[b]; }  ///< about centroid, body frame [kg m^2]
-  const Eigen::Vector3d& p_PJ(int b) const { return p_PJ_[b]; }        ///< parent centroid -> joint b, parent frame [m]
-  const Eigen::Vector3d& p_LJ(int b) const { return p_LJ_[b]; }        ///< centroid b -> joint b, body frame [m] (cc(b,b))
+  const Eigen::Matrix3d& inertia(int b) const {
+    return inertia_[b];
+  }  ///< about centroid, body frame [kg m^2]
+  const Eigen::Vector3d& p_PJ(int b) const {
+    return p_PJ_[b];
+  }  ///< parent centroid -> joint b, parent frame [m]
+  const Eigen::Vector3d& p_LJ(int b) const {
+    return p_LJ_[b];
+  }  ///< centroid b -> joint b, body frame [m] (cc(b,b))
   /// Rotation of body b's frame in its parent's at q = 0: Rx Ry Rz(Qi), x_P = R_PJ x_b.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const std::string& body_name(int b) const { return names_[b]; }

@@ -5,9 +5,11 @@
 namespace spacedyn {
 
 struct Momentum {
-  Eigen::Vector3d P_W = Eigen::Vector3d::Zero();   ///< system linear momentum [kg m/s], inertial
-  Eigen::Vector3d L_WB = Eigen::Vector3d::Zero();  ///< system angular momentum about the base centroid R0 [kg m^2/s]
-  Eigen::Vector3d L_WG = Eigen::Vector3d::Zero();  ///< system angular momentum about the system centroid [kg m^2/s], inertial
+  Eigen::Vector3d P_W = Eigen::Vector3d::Zero();  ///< system linear momentum [kg m/s], inertial
+  Eigen::Vector3d L_WB =
+      Eigen::Vector3d::Zero();  ///< system angular momentum about the base centroid R0 [kg m^2/s]
+  Eigen::Vector3d L_WG = Eigen::Vector3d::Zero();  ///< system angular momentum about the system
+                                                   ///< centroid [kg m^2/s], inertial
   Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();  ///< system centroid [m], inertial
   double kinetic_energy = 0.0;                     ///< [J]
 };

@@ -20,7 +20,6 @@ void reaction_inertia(const Model& model, Data& data, const State& state);
 /// rank of Ht_wphi found (singular values above 1e-12 of the largest).
 /// Units: Ht_w [kg m^2]; a column of Ht_wphi [kg m^2] (revolute joint) or [kg m] (prismatic).
 /// Allocates (SVD); not for the hot path.
-int reaction_null_space(const Model& model, Data& data, const State& state,
-                        Eigen::MatrixXd& basis);
+int reaction_null_space(const Model& model, Data& data, const State& state, Eigen::MatrixXd& basis);
 
 }  // namespace spacedyn

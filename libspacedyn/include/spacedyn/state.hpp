@@ -11,12 +11,13 @@ namespace spacedyn {
 /// the inertial frame W. For a fixed-base model the base stays at
 /// (p_WB, q_WB) and v_WB, w_WB are ignored (taken as zero).
 struct State {
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();          ///< R0: base centroid position [m]
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();///< base attitude, base -> inertial (A0 = R(q_WB)); unit, Hamilton
-  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();          ///< v0: base centroid velocity [m/s]
-  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();          ///< w0: base angular velocity [rad/s]
-  Eigen::VectorXd q;                                       ///< joint coordinates [rad or m], size n
-  Eigen::VectorXd qd;                                      ///< joint rates [rad/s or m/s], size n
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();            ///< R0: base centroid position [m]
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< base attitude, base -> inertial
+                                                             ///< (A0 = R(q_WB)); unit, Hamilton
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();            ///< v0: base centroid velocity [m/s]
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();            ///< w0: base angular velocity [rad/s]
+  Eigen::VectorXd q;   ///< joint coordinates [rad or m], size n
+  Eigen::VectorXd qd;  ///< joint rates [rad/s or m/s], size n
 
   State() = default;
   /// Zero state (base at the origin with identity attitude) sized for `model`.

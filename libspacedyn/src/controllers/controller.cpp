@@ -8,8 +8,8 @@
 #include <cmath>
 #include <limits>
 
-#include "spacedyn/generalized_jacobian.hpp"
 #include "../spatial.hpp"
+#include "spacedyn/generalized_jacobian.hpp"
 
 namespace spacedyn {
 
@@ -25,7 +25,7 @@ namespace {
 // recomputed per sweep and updated per rotation. Returns the sweeps done.
 template <int N>
 int jacobi_sweeps(double* GU, int n) {
-  using Column = Eigen::Matrix<double, N < 0 ? Eigen::Dynamic : N + 6, 1>;  // fixed: no allocation
+  using Column = Eigen::Matrix < double, N<0 ? Eigen::Dynamic : N + 6, 1>;  // fixed: no allocation
   using GColumn = Eigen::Matrix<double, N, 1>;
   const int g_rows = N > 0 ? N : n, rows = g_rows + 6;
   auto col = [&](int i) { return Eigen::Map<Column>(GU + i * rows, rows); };
@@ -45,7 +45,8 @@ int jacobi_sweeps(double* GU, int n) {
         largest = std::max(largest, std::abs(g) / ab);
         // the rotation zeroing g
         const double zeta = (b - a) / (2.0 * g);
-        const double t = (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
+        const double t =
+            (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
         const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
         if constexpr (N > 0) {
           const Column x = col(i), y = col(j);
@@ -150,8 +151,7 @@ void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n
 }
 
 bool command_ok(const Command& c) {
-  return c.S.allFinite() && std::isfinite(c.l) && c.l >= 0.0 &&
-         std::abs(c.S.norm() - 1.0) <= 1e-9;
+  return c.S.allFinite() && std::isfinite(c.l) && c.l >= 0.0 && std::abs(c.S.norm() - 1.0) <= 1e-9;
 }
 
 }  // namespace
@@ -180,7 +180,8 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
 ControlCode check(const Model& model, const Command& command, const ControllerOptions& opt) {
   if (!command_ok(command)) return ControlCode::BadCommand;
   const int n = model.num_q();
-  const bool null_space_law = opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
+  const bool null_space_law =
+      opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
   if (n < 6 || (null_space_law && n != 7)) return ControlCode::NotRedundant;
   return ControlCode::Ok;
 }
@@ -262,15 +263,19 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     cofactor_null_vector(J, cd.minor, cd.n);
   if (opt.null_vector == NullVectorRule::UnitContinuous) {
     const double norm = cd.n.norm();
-    if (!cd.has_previous_n && norm > 1e-150 && !singular) cd.n /= norm;
-    else orthogonal_complement(cd.svd, cd.n);
+    if (!cd.has_previous_n && norm > 1e-150 && !singular)
+      cd.n /= norm;
+    else
+      orthogonal_complement(cd.svd, cd.n);
     if (cd.has_previous_n && cd.n.dot(cd.n_previous) < 0.0) cd.n = -cd.n;
     cd.n_previous = cd.n;
     cd.has_previous_n = true;
   }
   // c = Ht_wphi n (Eq. 2 terms from the base coupling of generalized_jacobian)
-  if (model.free_base()) detail::reaction_pass(data);
-  else data.Ht_wphi.setZero();
+  if (model.free_base())
+    detail::reaction_pass(data);
+  else
+    data.Ht_wphi.setZero();
   cd.c.noalias() = data.Ht_wphi * cd.n;
   st.cTc = cd.c.squaredNorm();
 

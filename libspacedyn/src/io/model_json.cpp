@@ -4,17 +4,16 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "spacedyn/errors.hpp"
 
@@ -25,9 +24,9 @@ namespace {
 using Json = nlohmann::json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
-const std::set<std::string> kModelKeys = {"name", "base", "gravity", "base_name", "link_names", "num_q",
-                                          "BB",   "J_type", "SE",    "m0",        "inertia0",   "m",
-                                          "inertia", "c0", "ce",     "Qi",        "Qe",         "cc"};
+const std::set<std::string> kModelKeys = {
+    "name", "base",     "gravity", "base_name", "link_names", "num_q", "BB", "J_type", "SE",
+    "m0",   "inertia0", "m",       "inertia",   "c0",         "ce",    "Qi", "Qe",     "cc"};
 
 // True for free-text comment keys, which are allowed anywhere and ignored.
 bool is_comment_key(const std::string& key) { return key.rfind("_comment", 0) == 0; }
@@ -43,22 +42,30 @@ std::string one_line(std::string text) {
 // Short description of a JSON value's type for "expected X, got Y" messages.
 std::string describe(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::array: return "an array of " + std::to_string(j.size());
-    case Json::value_t::object: return "an object";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return "a boolean";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::array:
+      return "an array of " + std::to_string(j.size());
+    case Json::value_t::object:
+      return "an object";
     case Json::value_t::number_integer:
     case Json::value_t::number_unsigned:
-    case Json::value_t::number_float: return "a number";
-    default: return "an unsupported value";
+    case Json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unsupported value";
   }
 }
 
 // nlohmann's message without its "[json.exception.parse_error.101] " prefix.
 std::string strip_prefix(std::string what) {
   const std::size_t close = what.find("] ");
-  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos) what.erase(0, close + 2);
+  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
+    what.erase(0, close + 2);
   return what;
 }
 
@@ -81,7 +88,8 @@ Json parse_json(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text, reject_duplicates);
   } catch (const Json::parse_error& e) {
-    throw ModelError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + strip_prefix(e.what())));
+    throw ModelError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " +
+                              strip_prefix(e.what())));
   } catch (const Json::exception& e) {
     throw ModelError(one_line(source + ": invalid JSON: " + strip_prefix(e.what())));
   }
@@ -106,7 +114,8 @@ class Reader {
   void set_link(int link) { link_ = link; }
 
   // The member `key` of object `obj` (named `parent` + key), which must be present.
-  const Json& require(const Json& obj, const std::string& key, const std::string& parent = "") const {
+  const Json& require(const Json& obj, const std::string& key,
+                      const std::string& parent = "") const {
     const auto it = obj.find(key);
     if (it == obj.end()) fail(parent + key, "missing required key");
     return *it;
@@ -124,7 +133,8 @@ class Reader {
   int integer(const Json& j, const std::string& field) const {
     if (j.is_number_unsigned()) {
       const std::uint64_t value = j.get<std::uint64_t>();
-      if (value > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) fail(field, "integer out of range");
+      if (value > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+        fail(field, "integer out of range");
       return static_cast<int>(value);
     }
     if (j.is_number_integer()) {
@@ -150,9 +160,12 @@ class Reader {
   // An array of exactly `size` elements; `what` describes one element.
   const Json& array(const Json& j, const std::string& field, std::size_t size,
                     const std::string& what) const {
-    if (!j.is_array()) fail(field, "expected an array of " + std::to_string(size) + " " + what + ", got " + describe(j));
+    if (!j.is_array())
+      fail(field,
+           "expected an array of " + std::to_string(size) + " " + what + ", got " + describe(j));
     if (j.size() != size) {
-      fail(field, "wrong size: expected " + std::to_string(size) + " " + what + ", got " + std::to_string(j.size()));
+      fail(field, "wrong size: expected " + std::to_string(size) + " " + what + ", got " +
+                      std::to_string(j.size()));
     }
     return j;
   }
@@ -194,37 +207,47 @@ std::vector<T> per_link(Reader& reader, const Json& model, const std::string& ke
   values.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     reader.set_link(k + 1);
-    values.push_back(element(j[static_cast<std::size_t>(k)], Reader::index(key, static_cast<std::size_t>(k))));
+    values.push_back(
+        element(j[static_cast<std::size_t>(k)], Reader::index(key, static_cast<std::size_t>(k))));
   }
   reader.set_link(0);
   return values;
 }
 
 // Reads the cc list of {i, j, v} entries (1-based link indices) into the map.
-std::map<std::pair<int, int>, Eigen::Vector3d> read_cc(const Reader& reader, const Json& model, int n) {
+std::map<std::pair<int, int>, Eigen::Vector3d> read_cc(const Reader& reader, const Json& model,
+                                                       int n) {
   const Json& list = reader.require(model, "cc");
-  if (!list.is_array()) reader.fail("cc", "expected an array of {i, j, v} objects, got " + describe(list));
+  if (!list.is_array())
+    reader.fail("cc", "expected an array of {i, j, v} objects, got " + describe(list));
   std::map<std::pair<int, int>, Eigen::Vector3d> cc;
   std::map<std::pair<int, int>, std::size_t> first_entry;
   for (std::size_t e = 0; e < list.size(); ++e) {
     const std::string field = Reader::index("cc", e);
     const Json& entry = list[e];
-    if (!entry.is_object()) reader.fail(field, "expected an object {i, j, v}, got " + describe(entry));
+    if (!entry.is_object())
+      reader.fail(field, "expected an object {i, j, v}, got " + describe(entry));
     // Only i, j, v (and comments) may appear in an entry.
     for (const auto& item : entry.items()) {
-      if (item.key() != "i" && item.key() != "j" && item.key() != "v" && !is_comment_key(item.key())) {
+      if (item.key() != "i" && item.key() != "j" && item.key() != "v" &&
+          !is_comment_key(item.key())) {
         reader.fail(field, "unknown key \"" + item.key() + "\" (expected i, j, v)");
       }
     }
     const int i = reader.integer(reader.require(entry, "i", field + "."), field + ".i");
     const int j = reader.integer(reader.require(entry, "j", field + "."), field + ".j");
-    if (i < 1 || i > n) reader.fail(field + ".i", "link index " + std::to_string(i) + " out of range 1.." + std::to_string(n));
-    if (j < 1 || j > n) reader.fail(field + ".j", "link index " + std::to_string(j) + " out of range 1.." + std::to_string(n));
+    if (i < 1 || i > n)
+      reader.fail(field + ".i",
+                  "link index " + std::to_string(i) + " out of range 1.." + std::to_string(n));
+    if (j < 1 || j > n)
+      reader.fail(field + ".j",
+                  "link index " + std::to_string(j) + " out of range 1.." + std::to_string(n));
     const auto key = std::make_pair(i, j);
     const auto [it, inserted] = first_entry.emplace(key, e);
     if (!inserted) {
-      reader.fail(field, "duplicate entry for (i, j) = (" + std::to_string(i) + ", " + std::to_string(j) +
-                             "), first given in cc[" + std::to_string(it->second) + "]");
+      reader.fail(field, "duplicate entry for (i, j) = (" + std::to_string(i) + ", " +
+                             std::to_string(j) + "), first given in cc[" +
+                             std::to_string(it->second) + "]");
     }
     cc[key] = reader.vector3(reader.require(entry, "v", field + "."), field + ".v");
   }
@@ -232,7 +255,8 @@ std::map<std::pair<int, int>, Eigen::Vector3d> read_cc(const Reader& reader, con
 }
 
 // Converts a parsed bare model object; `fallback_gravity` applies if it has no gravity.
-LinkParameters read_model(Reader reader, const Json& model, const Eigen::Vector3d& fallback_gravity) {
+LinkParameters read_model(Reader reader, const Json& model,
+                          const Eigen::Vector3d& fallback_gravity) {
   // Nothing is silently ignored: every key must be known.
   for (const auto& item : model.items()) {
     if (kModelKeys.count(item.key()) == 0 && !is_comment_key(item.key())) {
@@ -253,7 +277,8 @@ LinkParameters read_model(Reader reader, const Json& model, const Eigen::Vector3
       reader.fail("base", "expected \"free\" or \"fixed\", got \"" + base + "\"");
     }
   }
-  p.gravity = model.contains("gravity") ? reader.vector3(model["gravity"], "gravity") : fallback_gravity;
+  p.gravity =
+      model.contains("gravity") ? reader.vector3(model["gravity"], "gravity") : fallback_gravity;
   if (model.contains("base_name")) p.base_name = reader.string(model["base_name"], "base_name");
 
   // Size and topology.
@@ -264,8 +289,8 @@ LinkParameters read_model(Reader reader, const Json& model, const Eigen::Vector3
   const Json& jt = reader.require(model, "J_type");
   p.J_type = reader.string(jt, "J_type");
   if (p.J_type.size() != static_cast<std::size_t>(n)) {
-    reader.fail("J_type", "wrong size: expected " + std::to_string(n) + " characters (num_q), got " +
-                              std::to_string(p.J_type.size()));
+    reader.fail("J_type", "wrong size: expected " + std::to_string(n) +
+                              " characters (num_q), got " + std::to_string(p.J_type.size()));
   }
   for (int k = 0; k < n; ++k) {
     const char c = p.J_type[static_cast<std::size_t>(k)];
@@ -275,20 +300,23 @@ LinkParameters read_model(Reader reader, const Json& model, const Eigen::Vector3
                   std::string("character '") + c + "' is not R (revolute) or P (prismatic)");
     }
   }
-  p.SE = per_link<int>(reader, model, "SE", n, "flags (0 or 1)", [&](const Json& j, const std::string& f) {
-    if (j.is_boolean()) return j.get<bool>() ? 1 : 0;
-    const int flag = reader.integer(j, f);
-    if (flag != 0 && flag != 1) reader.fail(f, "expected 0 or 1, got " + std::to_string(flag));
-    return flag;
-  });
+  p.SE = per_link<int>(reader, model, "SE", n, "flags (0 or 1)",
+                       [&](const Json& j, const std::string& f) {
+                         if (j.is_boolean()) return j.get<bool>() ? 1 : 0;
+                         const int flag = reader.integer(j, f);
+                         if (flag != 0 && flag != 1)
+                           reader.fail(f, "expected 0 or 1, got " + std::to_string(flag));
+                         return flag;
+                       });
 
   // Masses and inertias.
   p.m0 = reader.number(reader.require(model, "m0"), "m0");
   p.inertia0 = reader.matrix3(reader.require(model, "inertia0"), "inertia0");
   p.m = per_link<double>(reader, model, "m", n, "numbers",
                          [&](const Json& j, const std::string& f) { return reader.number(j, f); });
-  p.inertia = per_link<Eigen::Matrix3d>(reader, model, "inertia", n, "3x3 matrices",
-                                        [&](const Json& j, const std::string& f) { return reader.matrix3(j, f); });
+  p.inertia = per_link<Eigen::Matrix3d>(
+      reader, model, "inertia", n, "3x3 matrices",
+      [&](const Json& j, const std::string& f) { return reader.matrix3(j, f); });
 
   // Geometry.
   const auto vec = [&](const Json& j, const std::string& f) { return reader.vector3(j, f); };
@@ -299,8 +327,9 @@ LinkParameters read_model(Reader reader, const Json& model, const Eigen::Vector3
   p.cc = read_cc(reader, model, n);
 
   if (model.contains("link_names")) {
-    p.link_names = per_link<std::string>(reader, model, "link_names", n, "strings",
-                                         [&](const Json& j, const std::string& f) { return reader.string(j, f); });
+    p.link_names = per_link<std::string>(
+        reader, model, "link_names", n, "strings",
+        [&](const Json& j, const std::string& f) { return reader.string(j, f); });
   }
   return p;
 }
@@ -328,7 +357,8 @@ Json matrix_json(const Eigen::Matrix3d& M, const std::string& field) {
 // A list of 3-vectors as a JSON array.
 Json vectors_json(const std::vector<Eigen::Vector3d>& vs, const std::string& field) {
   Json j = Json::array();
-  for (std::size_t k = 0; k < vs.size(); ++k) j.push_back(vector_json(vs[k], Reader::index(field, k)));
+  for (std::size_t k = 0; k < vs.size(); ++k)
+    j.push_back(vector_json(vs[k], Reader::index(field, k)));
   return j;
 }
 
@@ -339,7 +369,8 @@ std::string format_items(const std::vector<std::pair<std::string, Json>>& items)
   for (std::size_t k = 0; k < items.size(); ++k) {
     const auto& [key, value] = items[k];
     out += "  " + Json(key).dump() + ": ";
-    const bool nested = value.is_array() && !value.empty() && (value[0].is_array() || value[0].is_object());
+    const bool nested =
+        value.is_array() && !value.empty() && (value[0].is_array() || value[0].is_object());
     if (nested) {
       out += "[\n";
       for (std::size_t e = 0; e < value.size(); ++e) {
@@ -365,8 +396,9 @@ LinkParameters link_parameters_from_json(const std::string& text, const std::str
   if (root.contains("model")) {
     const Json& model = root["model"];
     if (!model.is_object()) reader.fail("model", "expected a model object, got " + describe(model));
-    const Eigen::Vector3d gravity =
-        root.contains("gravity") ? reader.vector3(root["gravity"], "gravity") : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d gravity = root.contains("gravity")
+                                        ? reader.vector3(root["gravity"], "gravity")
+                                        : Eigen::Vector3d::Zero();
     return read_model(Reader(source, "model."), model, gravity);
   }
   return read_model(reader, root, Eigen::Vector3d::Zero());
@@ -374,7 +406,8 @@ LinkParameters link_parameters_from_json(const std::string& text, const std::str
 
 LinkParameters read_link_parameters(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError("cannot open model file '" + path + "': is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("cannot open model file '" + path + "': is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open model file '" + path + "': " + std::strerror(errno));
   std::ostringstream text;
@@ -388,7 +421,8 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   std::vector<std::pair<std::string, Json>> items;
   if (!p.name.empty()) items.emplace_back("name", p.name);
   if (p.base != BaseType::Free) items.emplace_back("base", "fixed");
-  if (!(p.gravity.array() == 0.0).all()) items.emplace_back("gravity", vector_json(p.gravity, "gravity"));
+  if (!(p.gravity.array() == 0.0).all())
+    items.emplace_back("gravity", vector_json(p.gravity, "gravity"));
   if (!p.base_name.empty()) items.emplace_back("base_name", p.base_name);
   items.emplace_back("num_q", p.num_q());
   items.emplace_back("BB", p.BB);
@@ -397,7 +431,8 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   items.emplace_back("m0", finite_number(p.m0, "m0"));
   items.emplace_back("inertia0", matrix_json(p.inertia0, "inertia0"));
   Json m = Json::array();
-  for (std::size_t k = 0; k < p.m.size(); ++k) m.push_back(finite_number(p.m[k], Reader::index("m", k)));
+  for (std::size_t k = 0; k < p.m.size(); ++k)
+    m.push_back(finite_number(p.m[k], Reader::index("m", k)));
   items.emplace_back("m", m);
   Json inertia = Json::array();
   for (std::size_t k = 0; k < p.inertia.size(); ++k) {
@@ -418,7 +453,8 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   }
   Json cc_list = Json::array();
   for (const auto& [key, v] : cc) {
-    const std::string field = "cc(" + std::to_string(key.first) + ", " + std::to_string(key.second) + ")";
+    const std::string field =
+        "cc(" + std::to_string(key.first) + ", " + std::to_string(key.second) + ")";
     cc_list.push_back(Json{{"i", key.first}, {"j", key.second}, {"v", vector_json(v, field)}});
   }
   items.emplace_back("cc", cc_list);

@@ -30,7 +30,9 @@ std::string number(double v) {
   return buf;
 }
 
-std::string triple(const Vector3d& v) { return number(v.x()) + " " + number(v.y()) + " " + number(v.z()); }
+std::string triple(const Vector3d& v) {
+  return number(v.x()) + " " + number(v.y()) + " " + number(v.z());
+}
 
 XMLElement* child(XMLElement* parent, const char* name) {
   XMLElement* e = parent->GetDocument()->NewElement(name);
@@ -58,8 +60,8 @@ void inertial(XMLElement* link, double m, const Vector3d& c, const Matrix3d& I) 
   i->SetAttribute("izz", number(I(2, 2)).c_str());
 }
 
-XMLElement* joint(XMLElement* robot, const std::string& name, const char* type, const std::string& parent,
-                  const std::string& child_link) {
+XMLElement* joint(XMLElement* robot, const std::string& name, const char* type,
+                  const std::string& parent, const std::string& child_link) {
   XMLElement* j = child(robot, "joint");
   j->SetAttribute("name", name.c_str());
   j->SetAttribute("type", type);
@@ -83,19 +85,21 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
   const LinkParameters& p = parameters;
   const int n = p.num_q();
   if (!options.joints.empty() && static_cast<int>(options.joints.size()) != n)
-    throw ModelError("URDF export: " + std::to_string(options.joints.size()) + " joint entries for " +
-                     std::to_string(n) + " joints");
+    throw ModelError("URDF export: " + std::to_string(options.joints.size()) +
+                     " joint entries for " + std::to_string(n) + " joints");
   if (!options.end_point_names.empty() &&
       static_cast<int>(options.end_point_names.size()) != model.num_endpoints())
     throw ModelError("URDF export: " + std::to_string(options.end_point_names.size()) +
-                     " end-point names for " + std::to_string(model.num_endpoints()) + " end points");
+                     " end-point names for " + std::to_string(model.num_endpoints()) +
+                     " end points");
 
   // names: links, joints, end-point frames; all distinct
   std::vector<std::string> link(n + 1), joint_name(n + 1), end_name(n + 1);
   link[0] = model.body_name(0);
   for (int i = 1; i <= n; ++i) {
     link[i] = model.body_name(i);
-    joint_name[i] = options.joints.empty() ? "joint" + std::to_string(i) : options.joints[i - 1].name;
+    joint_name[i] =
+        options.joints.empty() ? "joint" + std::to_string(i) : options.joints[i - 1].name;
   }
   for (int k = 0; k < model.num_endpoints(); ++k) {
     const int i = model.endpoints()[k].link;
@@ -121,17 +125,20 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
   XMLElement* robot = doc.NewElement("robot");
   doc.InsertEndChild(robot);
   robot->SetAttribute("name", (options.robot_name.empty() ? (p.name.empty() ? "robot" : p.name)
-                                                          : options.robot_name).c_str());
-  robot->InsertEndChild(doc.NewComment(
-      " Written by spacedyn from SpaceDyn link parameters. Each link frame sits on its joint with SpaceDyn's link "
-      "axes (joint axis z); the base frame sits on the base centroid. "));
+                                                          : options.robot_name)
+                                  .c_str());
+  robot->InsertEndChild(
+      doc.NewComment(" Written by spacedyn from SpaceDyn link parameters. Each link frame sits on "
+                     "its joint with SpaceDyn's link "
+                     "axes (joint axis z); the base frame sits on the base centroid. "));
 
   // base: its frame is SpaceDyn's base frame
   XMLElement* base = child(robot, "link");
   base->SetAttribute("name", link[0].c_str());
   if (p.m0 > 0.0) inertial(base, p.m0, Vector3d::Zero(), p.inertia0);
 
-  // link i: frame at joint i (centroid at -cc(i,i)); joint origin = parent centroid + cc(p,i) in the parent frame
+  // link i: frame at joint i (centroid at -cc(i,i)); joint origin = parent centroid + cc(p,i) in
+  // the parent frame
   for (int i = 1; i <= n; ++i) {
     const int k = i - 1;
     const int bb = p.BB[k];
@@ -169,7 +176,8 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
   return printer.CStr();
 }
 
-void write_urdf_file(const LinkParameters& parameters, const std::string& path, const UrdfExportOptions& options) {
+void write_urdf_file(const LinkParameters& parameters, const std::string& path,
+                     const UrdfExportOptions& options) {
   const std::string text = export_urdf(parameters, options);
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError("cannot write '" + path + "'");

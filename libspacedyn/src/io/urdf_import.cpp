@@ -2,6 +2,7 @@
 // line numbers), urdfdom's parse, then the SpaceDyn link tree (docs/urdf.md).
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -16,7 +17,6 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/urdf.hpp"
@@ -81,7 +81,8 @@ class Problems {
     std::string text;
     if (count_ > 1) text = source_ + ": " + std::to_string(count_) + " problems\n";
     for (std::size_t k = 0; k < lines_.size(); ++k) text += (k ? "\n" : "") + lines_[k];
-    if (count_ > lines_.size()) text += "\n... and " + std::to_string(count_ - lines_.size()) + " more";
+    if (count_ > lines_.size())
+      text += "\n... and " + std::to_string(count_ - lines_.size()) + " more";
     throw ModelError(text);
   }
   const std::string& source() const { return source_; }
@@ -163,8 +164,8 @@ class Reader {
   }
   // A vector attribute of `e` (default when absent); finite numbers required.
   // `given`: the attribute is present; `ok`: it is present and valid.
-  Vector3d vector(const XMLElement& e, const char* attr, const Vector3d& fallback, bool* given = nullptr,
-                  bool* ok = nullptr) const {
+  Vector3d vector(const XMLElement& e, const char* attr, const Vector3d& fallback,
+                  bool* given = nullptr, bool* ok = nullptr) const {
     const char* text = e.Attribute(attr);
     if (given) *given = text != nullptr;
     if (ok) *ok = false;
@@ -182,7 +183,8 @@ class Reader {
     return v;
   }
   // A number attribute of `e`; `required` makes absence a problem.
-  double number(const XMLElement& e, const char* attr, bool required, double fallback, bool* ok = nullptr) const {
+  double number(const XMLElement& e, const char* attr, bool required, double fallback,
+                bool* ok = nullptr) const {
     const char* text = e.Attribute(attr);
     if (ok) *ok = false;
     if (!text) {
@@ -210,7 +212,8 @@ class Reader {
     if (!o) return pose;
     pose.p = vector(*o, "xyz", Vector3d::Zero());
     const Vector3d rpy = vector(*o, "rpy", Vector3d::Zero());
-    pose.R = (Eigen::AngleAxisd(rpy.z(), Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vector3d::UnitY()) *
+    pose.R = (Eigen::AngleAxisd(rpy.z(), Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(rpy.y(), Vector3d::UnitY()) *
               Eigen::AngleAxisd(rpy.x(), Vector3d::UnitX()))
                  .toRotationMatrix();
     return pose;
@@ -222,7 +225,9 @@ class Reader {
                     std::string("more than one <") + name + "> in <" + parent.Name() + ">");
     return first;
   }
-  void add(int line, const std::string& rule, bool soft = false) const { problems_.add(line, label_, rule, soft); }
+  void add(int line, const std::string& rule, bool soft = false) const {
+    problems_.add(line, label_, rule, soft);
+  }
 
  private:
   void bad(const XMLElement& e, const char* attr, const char* text, const char* rule) const {
@@ -267,7 +272,8 @@ void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
   }
   const XMLElement* inertia = r.single_of(inertial, "inertia");
   if (!inertia) {
-    r.add(inertial.GetLineNum(), "<inertial> has no <inertia> (give ixx ixy ixz iyy iyz izz; all 0 for a point mass)");
+    r.add(inertial.GetLineNum(),
+          "<inertial> has no <inertia> (give ixx ixy ixz iyy iyz izz; all 0 for a point mass)");
     return;
   }
   const char* names[6] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
@@ -288,14 +294,17 @@ void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
     r.add(inertia->GetLineNum(),
           "inertia is not positive semi-definite (principal moments " + vec_text(ev) + " kg m^2)");
   } else if (ev(0) + ev(1) < ev(2) - tol) {
-    r.add(inertia->GetLineNum(), "inertia breaks the triangle inequality (principal moments " + vec_text(ev) +
+    r.add(inertia->GetLineNum(), "inertia breaks the triangle inequality (principal moments " +
+                                     vec_text(ev) +
                                      ": the two smaller sum to less than the largest)");
   }
   if (mass_ok && link.mass == 0.0 && !link.zero_inertia)
-    r.add(inertia->GetLineNum(), "mass is 0 but the inertia is not (a body without mass has no inertia)");
+    r.add(inertia->GetLineNum(),
+          "mass is 0 but the inertia is not (a body without mass has no inertia)");
 }
 
-const std::set<std::string> kJointTypes = {"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
+const std::set<std::string> kJointTypes = {"revolute", "continuous", "prismatic",
+                                           "fixed",    "floating",   "planar"};
 
 // Unexpanded xacro: <xacro:...> elements or ${...} / $(...) in attribute values.
 void check_xacro(const XMLElement& robot, Problems& problems) {
@@ -321,7 +330,8 @@ void check_xacro(const XMLElement& robot, Problems& problems) {
         break;
       }
     }
-    for (const XMLElement* c = e->LastChildElement(); c; c = c->PreviousSiblingElement()) stack.push_back(c);
+    for (const XMLElement* c = e->LastChildElement(); c; c = c->PreviousSiblingElement())
+      stack.push_back(c);
   }
 }
 
@@ -338,7 +348,8 @@ void read_link(const XMLElement& e, XRobot& robot, Problems& problems) {
   auto [it, inserted] = robot.link_index.emplace(link.name, static_cast<int>(robot.links.size()));
   if (!inserted) {
     problems.add(link.line, label,
-                 "duplicate link name (first declared on line " + std::to_string(robot.links[it->second].line) + ")");
+                 "duplicate link name (first declared on line " +
+                     std::to_string(robot.links[it->second].line) + ")");
     return;
   }
   const Reader r(problems, e, label);
@@ -360,10 +371,12 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
   }
   joint.name = name;
   const std::string label = "joint " + named(joint.name);
-  auto [it, inserted] = robot.joint_index.emplace(joint.name, static_cast<int>(robot.joints.size()));
+  auto [it, inserted] =
+      robot.joint_index.emplace(joint.name, static_cast<int>(robot.joints.size()));
   if (!inserted) {
     problems.add(joint.line, label,
-                 "duplicate joint name (first declared on line " + std::to_string(robot.joints[it->second].line) + ")");
+                 "duplicate joint name (first declared on line " +
+                     std::to_string(robot.joints[it->second].line) + ")");
     return;
   }
   const Reader r(problems, e, label);
@@ -372,32 +385,40 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
   if (!type) {
     r.add(joint.line, "has no type attribute (revolute, continuous, prismatic or fixed)");
   } else if (kJointTypes.count(joint.type) == 0) {
-    r.add(joint.line, "unknown joint type " + named(joint.type) +
-                          " (URDF types: revolute, continuous, prismatic, fixed, floating, planar)");
+    r.add(joint.line,
+          "unknown joint type " + named(joint.type) +
+              " (URDF types: revolute, continuous, prismatic, fixed, floating, planar)");
   }
   // parent and child links
   for (const char* role : {"parent", "child"}) {
     const XMLElement* x = r.single(role);
     const char* link = x ? x->Attribute("link") : nullptr;
-    if (!x) r.add(joint.line, std::string("has no <") + role + "> element");
-    else if (!link || !*link) r.add(x->GetLineNum(), std::string("<") + role + "> has no link attribute");
-    else (std::strcmp(role, "parent") == 0 ? joint.parent : joint.child) = link;
+    if (!x)
+      r.add(joint.line, std::string("has no <") + role + "> element");
+    else if (!link || !*link)
+      r.add(x->GetLineNum(), std::string("<") + role + "> has no link attribute");
+    else
+      (std::strcmp(role, "parent") == 0 ? joint.parent : joint.child) = link;
   }
   r.origin(e);
-  const bool moving = joint.type == "revolute" || joint.type == "continuous" || joint.type == "prismatic";
+  const bool moving =
+      joint.type == "revolute" || joint.type == "continuous" || joint.type == "prismatic";
   // axis: URDF's default (1, 0, 0) when absent; never zero
   if (const XMLElement* axis = r.single("axis"); axis && (moving || joint.type == "planar")) {
     joint.has_axis = true;
     bool given = false, ok = false;
     const Vector3d a = r.vector(*axis, "xyz", Vector3d::Zero(), &given, &ok);
-    if (!given) r.add(axis->GetLineNum(), "<axis> has no xyz attribute (urdfdom would use a zero axis)");
-    else if (ok && a.norm() == 0.0) r.add(axis->GetLineNum(), "axis is zero (xyz=\"0 0 0\")");
+    if (!given)
+      r.add(axis->GetLineNum(), "<axis> has no xyz attribute (urdfdom would use a zero axis)");
+    else if (ok && a.norm() == 0.0)
+      r.add(axis->GetLineNum(), "axis is zero (xyz=\"0 0 0\")");
   }
   // limits: required on revolute and prismatic joints; lower <= upper
   const XMLElement* limit = r.single("limit");
   if (!limit && (joint.type == "revolute" || joint.type == "prismatic")) {
     r.add(joint.line, "a " + joint.type +
-                          " joint needs <limit lower upper effort velocity> (use type continuous for an unlimited "
+                          " joint needs <limit lower upper effort velocity> (use type continuous "
+                          "for an unlimited "
                           "revolute joint)");
   }
   if (limit) {
@@ -413,8 +434,10 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
   }
   if (const XMLElement* mimic = r.single("mimic")) {
     const char* of = mimic->Attribute("joint");
-    r.add(mimic->GetLineNum(), "mimic joints are not supported yet (mimics " + named(of ? of : "?") +
-                                   "); remove <mimic> to load it as an independent joint", true);
+    r.add(mimic->GetLineNum(),
+          "mimic joints are not supported yet (mimics " + named(of ? of : "?") +
+              "); remove <mimic> to load it as an independent joint",
+          true);
   }
   joint.has_dynamics = e.FirstChildElement("dynamics") != nullptr;
   robot.joints.push_back(std::move(joint));
@@ -445,9 +468,9 @@ void check_tree(XRobot& robot, Problems& problems) {
     if (child.parent_joint >= 0) {
       const XJoint& first = robot.joints[child.parent_joint];
       problems.add(joint.line, label,
-                   "link " + named(child.name) + " has two parents: " + named(first.parent) + " (joint " +
-                       named(first.name) + ", line " + std::to_string(first.line) + ") and " +
-                       named(joint.parent));
+                   "link " + named(child.name) + " has two parents: " + named(first.parent) +
+                       " (joint " + named(first.name) + ", line " + std::to_string(first.line) +
+                       ") and " + named(joint.parent));
       continue;
     }
     joint.parent_link = p->second;
@@ -501,7 +524,8 @@ void check_tree(XRobot& robot, Problems& problems) {
       reached[x] = 1;
     }
     if (!cycle.empty())
-      problems.add(robot.joints[robot.links[k].parent_joint].line, "link " + named(robot.links[k].name),
+      problems.add(robot.joints[robot.links[k].parent_joint].line,
+                   "link " + named(robot.links[k].name),
                    "joints form a cycle (" + cycle + named(robot.links[k].name) + ")");
   }
   if (!roots.empty()) robot.root = roots[0];
@@ -513,7 +537,8 @@ void check_base_joints(const XRobot& robot, Problems& problems) {
     const std::string label = "joint " + named(joint.name);
     if (joint.type == "planar") {
       problems.add(joint.line, label,
-                   "planar joints are not supported (a SpaceDyn base is free-floating or fixed; a floating base "
+                   "planar joints are not supported (a SpaceDyn base is free-floating or fixed; a "
+                   "floating base "
                    "needs no root joint at all)");
     } else if (joint.type == "floating") {
       const XLink& root = robot.links[robot.root];
@@ -523,12 +548,14 @@ void check_base_joints(const XRobot& robot, Problems& problems) {
                          " (here its parent is " + named(joint.parent) + ")");
       else if (root.mass > 0.0)
         problems.add(joint.line, label,
-                     "a floating joint is allowed only from a massless root, but " + named(root.name) +
-                         " has mass; drop the joint and let " + named(root.name) + " be the base");
+                     "a floating joint is allowed only from a massless root, but " +
+                         named(root.name) + " has mass; drop the joint and let " +
+                         named(root.name) + " be the base");
       else if (root.child_joints.size() != 1)
         problems.add(joint.line, label,
-                     "the root " + named(root.name) + " has a floating joint and other children; the floating "
-                     "joint must be its only joint");
+                     "the root " + named(root.name) +
+                         " has a floating joint and other children; the floating "
+                         "joint must be its only joint");
     }
   }
 }
@@ -541,7 +568,8 @@ XRobot read_robot(const std::string& xml, Problems& problems) {
     const std::string text = doc.ErrorStr() ? doc.ErrorStr() : "";
     const std::size_t at = text.find(": ", text.find("Line number="));
     const std::string detail = at == std::string::npos ? "" : ": " + shown(text.substr(at + 2));
-    problems.add(doc.ErrorLineNum(), "", std::string("malformed XML (") + doc.ErrorName() + ")" + detail);
+    problems.add(doc.ErrorLineNum(), "",
+                 std::string("malformed XML (") + doc.ErrorName() + ")" + detail);
     problems.throw_if_any();
   }
   const XMLElement* root = doc.RootElement();
@@ -550,7 +578,8 @@ XRobot read_robot(const std::string& xml, Problems& problems) {
     problems.throw_if_any();
   }
   if (std::strcmp(root->Name(), "robot") != 0) {
-    problems.add(root->GetLineNum(), "", "the root element is <" + shown(root->Name()) + ">, not <robot>");
+    problems.add(root->GetLineNum(), "",
+                 "the root element is <" + shown(root->Name()) + ">, not <robot>");
     problems.throw_if_any();
   }
   check_xacro(*root, problems);
@@ -559,9 +588,12 @@ XRobot read_robot(const std::string& xml, Problems& problems) {
   robot.name = root->Attribute("name") ? root->Attribute("name") : "";
   for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string kind = e->Name();
-    if (kind == "link") read_link(*e, robot, problems);
-    else if (kind == "joint") read_joint(*e, robot, problems);
-    else robot.ignored.insert(kind);
+    if (kind == "link")
+      read_link(*e, robot, problems);
+    else if (kind == "joint")
+      read_joint(*e, robot, problems);
+    else
+      robot.ignored.insert(kind);
   }
   check_tree(robot, problems);
   if (!problems.any_hard() && robot.root >= 0) check_base_joints(robot, problems);
@@ -619,22 +651,23 @@ Pose pose_of(const urdf::Pose& pose) {
 /// A rigid body of the SpaceDyn tree: one moving URDF link (or the base) with
 /// the links fixed to it. U is the URDF frame of its first link.
 struct Body {
-  int link = -1;                                 // its URDF link (index in XRobot::links)
-  int joint = -1;                                // the joint moving it (XRobot index), -1 for the base
-  int parent = -1;                               // parent body
-  Pose joint_in_parent;                          // joint frame at q = 0 in the parent's U
-  Vector3d axis = Vector3d::UnitZ();             // unit, in U
-  std::vector<int> members;                      // URDF links, its own first
+  int link = -1;                      // its URDF link (index in XRobot::links)
+  int joint = -1;                     // the joint moving it (XRobot index), -1 for the base
+  int parent = -1;                    // parent body
+  Pose joint_in_parent;               // joint frame at q = 0 in the parent's U
+  Vector3d axis = Vector3d::UnitZ();  // unit, in U
+  std::vector<int> members;           // URDF links, its own first
   double m = 0.0;
-  Vector3d c = Vector3d::Zero();                 // centroid in U
-  Matrix3d I = Matrix3d::Zero();                 // about the centroid, U axes
-  Matrix3d C = Matrix3d::Identity();             // SpaceDyn body axes in U (C e_z = axis)
+  Vector3d c = Vector3d::Zero();      // centroid in U
+  Matrix3d I = Matrix3d::Zero();      // about the centroid, U axes
+  Matrix3d C = Matrix3d::Identity();  // SpaceDyn body axes in U (C e_z = axis)
 };
 
 // Rotation taking e_z to the unit axis a (identity when a = e_z).
 Matrix3d axes_for(const Vector3d& a) {
   if (a == Vector3d::UnitZ()) return Matrix3d::Identity();
-  if (a == -Vector3d::UnitZ()) return Eigen::AngleAxisd(std::acos(-1.0), Vector3d::UnitX()).toRotationMatrix();
+  if (a == -Vector3d::UnitZ())
+    return Eigen::AngleAxisd(std::acos(-1.0), Vector3d::UnitX()).toRotationMatrix();
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
 }
 
@@ -679,7 +712,8 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     const XJoint& floating = robot.joints[root.child_joints[0]];
     base_link = floating.child_link;
     out.notes.push_back("root link " + named(root.name) + " (massless) and its floating joint " +
-                        named(floating.name) + " dropped: " + named(floating.child) + " is the base");
+                        named(floating.name) + " dropped: " + named(floating.child) +
+                        " is the base");
   }
 
   // bodies: each moving link with the links fixed to it (depth-first from the base)
@@ -698,7 +732,8 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
       const XJoint& xj = robot.joints[link.parent_joint];
       const urdf::JointConstSharedPtr uj = um.getJoint(xj.name);
       const int pb = body_of[xj.parent_link];
-      const Pose joint_pose = in_body[xj.parent_link] * pose_of(uj->parent_to_joint_origin_transform);
+      const Pose joint_pose =
+          in_body[xj.parent_link] * pose_of(uj->parent_to_joint_origin_transform);
       if (xj.type == "fixed") {
         body_of[l] = pb;
         in_body[l] = joint_pose;
@@ -710,10 +745,12 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
         b.joint_in_parent = joint_pose;
         b.axis = Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
         if (std::abs(b.axis.norm() - 1.0) > 1e-9)
-          out.notes.push_back("joint " + named(xj.name) + ": axis (" + vec_text(b.axis) + ") normalised");
+          out.notes.push_back("joint " + named(xj.name) + ": axis (" + vec_text(b.axis) +
+                              ") normalised");
         b.axis.normalize();
         if (!xj.has_axis)
-          out.notes.push_back("joint " + named(xj.name) + " has no <axis>: URDF's default (1, 0, 0) used");
+          out.notes.push_back("joint " + named(xj.name) +
+                              " has no <axis>: URDF's default (1, 0, 0) used");
         body_of[l] = static_cast<int>(bodies.size());
         bodies.push_back(b);
       }
@@ -764,7 +801,8 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
       Matrix3d Ii;
       Ii << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
       const Vector3d d = p.p - b.c;
-      b.I += p.R * Ii * p.R.transpose() + in->mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+      b.I += p.R * Ii * p.R.transpose() +
+             in->mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
     }
     b.I = 0.5 * (b.I + b.I.transpose());
     if (b.joint >= 0) b.C = axes_for(b.axis);
@@ -773,19 +811,23 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   // merges, geometry, ignored elements: say what was assumed
   for (const Body& b : bodies) {
     std::vector<std::string> merged;
-    for (std::size_t k = 1; k < b.members.size(); ++k) merged.push_back(robot.links[b.members[k]].name);
+    for (std::size_t k = 1; k < b.members.size(); ++k)
+      merged.push_back(robot.links[b.members[k]].name);
     if (!merged.empty())
-      out.notes.push_back("merged into " + named(robot.links[b.link].name) + " by fixed joints: " + join(merged));
+      out.notes.push_back("merged into " + named(robot.links[b.link].name) +
+                          " by fixed joints: " + join(merged));
     for (int l : b.members)
       if (robot.links[l].has_inertial && robot.links[l].mass > 0.0 && robot.links[l].zero_inertia)
-        out.notes.push_back("link " + named(robot.links[l].name) + " has mass but zero inertia: a point mass");
+        out.notes.push_back("link " + named(robot.links[l].name) +
+                            " has mass but zero inertia: a point mass");
   }
   {
     int geometry = 0;
     for (const XLink& l : robot.links) geometry += l.geometry;
     if (geometry > 0)
-      out.notes.push_back(std::to_string(geometry) +
-                          " <visual>/<collision> elements ignored (geometry and meshes are not read)");
+      out.notes.push_back(
+          std::to_string(geometry) +
+          " <visual>/<collision> elements ignored (geometry and meshes are not read)");
     std::vector<std::string> damped;
     for (const XJoint& j : robot.joints)
       if (j.has_dynamics && j.type != "fixed") damped.push_back(j.name);
@@ -804,8 +846,10 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
     std::vector<std::string> others;
-    for (std::size_t i = 1; i < b.members.size(); ++i) others.push_back(robot.links[b.members[i]].name);
-    const std::string with = others.empty() ? "" : " (with the links fixed to it: " + join(others) + ")";
+    for (std::size_t i = 1; i < b.members.size(); ++i)
+      others.push_back(robot.links[b.members[i]].name);
+    const std::string with =
+        others.empty() ? "" : " (with the links fixed to it: " + join(others) + ")";
     const int line = robot.links[b.link].line;
     if (k == 0) {
       if (fixed) continue;
@@ -815,8 +859,9 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
                          ": give it an <inertial>, or load it with a fixed base");
       else if (!model_accepts_inertia(b.I))
         problems.add(line, "link " + named(robot.links[b.link].name),
-                     "the free-floating base's inertia" + with + " is singular (principal moments " +
-                         vec_text(principal_moments(b.I)) + "): a floating body needs a positive-definite inertia");
+                     "the free-floating base's inertia" + with +
+                         " is singular (principal moments " + vec_text(principal_moments(b.I)) +
+                         "): a floating body needs a positive-definite inertia");
       continue;
     }
     const std::string moved = "moved by joint " + named(robot.joints[b.joint].name);
@@ -833,8 +878,10 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
       problems.add(line, link_label(b.link),
                    "inertia about its centroid" + with + " is singular (principal moments " +
                        vec_text(principal_moments(b.I)) +
-                       " kg m^2; a point mass or a thin rod): spacedyn needs a positive-definite inertia on every "
-                       "moving body (" + moved + ")");
+                       " kg m^2; a point mass or a thin rod): spacedyn needs a positive-definite "
+                       "inertia on every "
+                       "moving body (" +
+                       moved + ")");
     }
   }
 
@@ -854,8 +901,9 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
                      "is on the base; end points must be on moving links");
       } else if (end_link[b] >= 0) {
         problems.add(robot.links[it->second].line, "end point " + named(name),
-                     "link " + named(robot.links[bodies[b].link].name) + " already carries end point " +
-                         named(robot.links[end_link[b]].name) + " (one end point per moving link)");
+                     "link " + named(robot.links[bodies[b].link].name) +
+                         " already carries end point " + named(robot.links[end_link[b]].name) +
+                         " (one end point per moving link)");
       } else {
         end_link[b] = it->second;
       }
@@ -865,11 +913,13 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
       if (!robot.links[l].child_joints.empty() || body_of[l] < 0) continue;
       const int b = body_of[l];
       if (b == 0) {
-        out.notes.push_back("leaf link " + named(robot.links[l].name) + " is on the base: not an end point");
+        out.notes.push_back("leaf link " + named(robot.links[l].name) +
+                            " is on the base: not an end point");
       } else if (end_link[b] >= 0) {
-        out.notes.push_back("leaf link " + named(robot.links[l].name) + " is on the same moving link as " +
-                            named(robot.links[end_link[b]].name) +
-                            ", which carries the end point (choose end points by name to change this)");
+        out.notes.push_back(
+            "leaf link " + named(robot.links[l].name) + " is on the same moving link as " +
+            named(robot.links[end_link[b]].name) +
+            ", which carries the end point (choose end points by name to change this)");
       } else {
         end_link[b] = l;
       }
@@ -910,8 +960,10 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     // centroid -> own joint (the U origin); parent centroid -> this joint
     p.cc[{i, i}] = -(b.C.transpose() * b.c);
     const Vector3d to_joint = parent.C.transpose() * (b.joint_in_parent.p - parent.c);
-    if (b.parent == 0) p.c0[k] = to_joint;
-    else p.cc[{b.parent, i}] = to_joint;
+    if (b.parent == 0)
+      p.c0[k] = to_joint;
+    else
+      p.cc[{b.parent, i}] = to_joint;
     if (end_link[i] >= 0) {
       const Pose& f = in_body[end_link[i]];
       p.SE[k] = 1;
@@ -951,16 +1003,17 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     out.frames.push_back(f);
   }
   if (fixed && robot.root != base_link)
-    out.notes.push_back("fixed base: the base " + named(p.base_name) + " is held where the dropped root was");
-  out.notes.insert(out.notes.begin(),
-                   std::string(fixed ? "fixed" : "free-floating") + " base " + named(p.base_name) + " (" +
-                       mass_text(p.m0) + " kg)");
+    out.notes.push_back("fixed base: the base " + named(p.base_name) +
+                        " is held where the dropped root was");
+  out.notes.insert(out.notes.begin(), std::string(fixed ? "fixed" : "free-floating") + " base " +
+                                          named(p.base_name) + " (" + mass_text(p.m0) + " kg)");
   return out;
 }
 
 }  // namespace
 
-UrdfImport import_urdf_string(const std::string& xml, const std::string& source_name, const UrdfOptions& options) {
+UrdfImport import_urdf_string(const std::string& xml, const std::string& source_name,
+                              const UrdfOptions& options) {
   Problems problems(source_name);
   const XRobot robot = read_robot(xml, problems);
   if (problems.any_hard()) problems.throw_if_any();
@@ -979,7 +1032,8 @@ UrdfImport import_urdf_string(const std::string& xml, const std::string& source_
 
 UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ModelError("cannot open '" + shown(path) + "': is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw ModelError("cannot open '" + shown(path) + "': is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError("cannot open '" + shown(path) + "': " + std::strerror(errno));
   std::ostringstream text;

@@ -16,7 +16,10 @@ inline Eigen::Vector3d spacedyn_rpy(const Eigen::Matrix3d& R) {
   const double r = std::atan2(-R(1, 2), R(2, 2));
   const double p = std::atan2(R(0, 2), std::hypot(R(1, 2), R(2, 2)));
   const Eigen::Matrix3d Rz = (Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()) *
-                              Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY())).toRotationMatrix().transpose() * R;
+                              Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()))
+                                 .toRotationMatrix()
+                                 .transpose() *
+                             R;
   return {r, p, std::atan2(Rz(1, 0), Rz(0, 0))};
 }
 
@@ -26,7 +29,10 @@ inline Eigen::Vector3d urdf_rpy(const Eigen::Matrix3d& R) {
   const double y = std::atan2(R(1, 0), R(0, 0));
   const double p = std::atan2(-R(2, 0), std::hypot(R(1, 0), R(0, 0)));
   const Eigen::Matrix3d Rx = (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY())).toRotationMatrix().transpose() * R;
+                              Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()))
+                                 .toRotationMatrix()
+                                 .transpose() *
+                             R;
   return {std::atan2(Rx(2, 1), Rx(1, 1)), p, y};
 }
 

@@ -18,8 +18,8 @@ LinkParameters rrc7_parameters(const Rrc7Assumptions& a) {
   p.m0 = 2469.0;
   p.inertia0 = Eigen::Vector3d(7010.0, 2320.0, 6200.0).asDiagonal();
   p.m = {20, 20, 20, 20, 20, 20, 37};
-  const Eigen::Vector3d I[7] = {{0.2452, 0.2452, 0.1}, {0.1, 1.315, 1.315},
-                                {0.1, 0.7115, 0.7115}, {0.1464, 0.1464, 0.064},
+  const Eigen::Vector3d I[7] = {{0.2452, 0.2452, 0.1},   {0.1, 1.315, 1.315},
+                                {0.1, 0.7115, 0.7115},   {0.1464, 0.1464, 0.064},
                                 {0.1599, 0.1599, 0.064}, {0.1599, 0.1599, 0.064},
                                 {0.9652, 0.9652, 0.185}};
   for (const auto& d : I) p.inertia.push_back(d.asDiagonal());

@@ -6,13 +6,13 @@
 #include <iomanip>
 #include <ostream>
 
+#include "../spatial.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/integrator.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/momentum.hpp"
 #include "spacedyn/reaction.hpp"
-#include "../spatial.hpp"
 
 namespace spacedyn {
 namespace {
@@ -75,8 +75,8 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   update_sample(status);
 }
 
-void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd,
-                                Eigen::Vector3d& v0, Eigen::Vector3d& w0, ControlStatus& status) {
+void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
+                                Eigen::Vector3d& w0, ControlStatus& status) {
   status = joint_rates(model_, data_, cdata_, x, opt_.command, opt_.controller, qd);
   v0.setZero();
   w0.setZero();
@@ -264,8 +264,8 @@ void write_trajectory_csv(const TeleopResult& result, std::ostream& out) {
     out << s.t;
     for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.q(i);
     for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.qd(i);
-    out << ',' << s.p_WE.x() << ',' << s.p_WE.y() << ',' << s.p_WE.z() << ',' << s.base_angle
-        << ',' << s.det_JJt << ',' << s.sigma_min << ',';
+    out << ',' << s.p_WE.x() << ',' << s.p_WE.y() << ',' << s.p_WE.z() << ',' << s.base_angle << ','
+        << s.det_JJt << ',' << s.sigma_min << ',';
     if (!std::isnan(s.cTc)) out << s.cTc;
     out << ',' << s.orientation_error << ',' << s.coupling_momentum << ',' << s.travel << ','
         << s.path_deviation << ',' << s.momentum_error << '\n';
@@ -275,11 +275,16 @@ void write_trajectory_csv(const TeleopResult& result, std::ostream& out) {
 
 const char* to_string(StopReason r) {
   switch (r) {
-    case StopReason::None: return "none";
-    case StopReason::Time: return "time";
-    case StopReason::Travel: return "travel";
-    case StopReason::BlowUp: return "blow_up";
-    case StopReason::ControllerError: return "controller_error";
+    case StopReason::None:
+      return "none";
+    case StopReason::Time:
+      return "time";
+    case StopReason::Travel:
+      return "travel";
+    case StopReason::BlowUp:
+      return "blow_up";
+    case StopReason::ControllerError:
+      return "controller_error";
   }
   return "none";
 }

@@ -32,8 +32,8 @@ enum class NullVectorRule {
 
 struct ControllerOptions {
   ControlLaw law = ControlLaw::ScPseudoinverse;
-  int endpoint = 0;        ///< end point k commanded (0-based, by increasing link)
-  double epsilon = 0.01;   ///< Eq. (13) threshold on c'c (units of Ht_wphi n squared)
+  int endpoint = 0;       ///< end point k commanded (0-based, by increasing link)
+  double epsilon = 0.01;  ///< Eq. (13) threshold on c'c (units of Ht_wphi n squared)
   SigmaRule sigma_rule = SigmaRule::InverseClamped;
   NullVectorRule null_vector = NullVectorRule::UnitContinuous;
   /// SC laws: if > 0, divide the rates by d_ref (set it to det(J J') at the
@@ -52,21 +52,23 @@ struct Command {
 
 enum class ControlCode {
   Ok,
-  BadCommand,          ///< S not finite or not unit (1e-9), l negative or not finite: zero rates
-  SingularJacobian,    ///< pseudoinverse laws at rank(J_GJ) < 6 (sigma_min <= 1e-14 sigma_max): zero rates
-  VanishingC,          ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
-  NotRedundant,        ///< null-space laws need n = 7 (one degree of redundancy): zero rates
-  BadState,            ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
+  BadCommand,        ///< S not finite or not unit (1e-9), l negative or not finite: zero rates
+  SingularJacobian,  ///< pseudoinverse laws at rank(J_GJ) < 6 (sigma_min <= 1e-14 sigma_max): zero
+                     ///< rates
+  VanishingC,    ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
+  NotRedundant,  ///< null-space laws need n = 7 (one degree of redundancy): zero rates
+  BadState,      ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
 };
 
 /// Diagnostics of one controller evaluation.
 struct ControlStatus {
   ControlCode code = ControlCode::Ok;
-  double det_JJt = 0.0;     ///< det(J_GJ J_GJ') = prod sigma_i^2
-  double sigma_min = 0.0;   ///< smallest singular value of J_GJ
-  double cTc = std::numeric_limits<double>::quiet_NaN();  ///< c'c for the null-space laws, NaN otherwise
-  bool sigma_saturated = false;  ///< Eq. (13): the sigma_c bound was active
-  double lambda2 = 0.0;     ///< DLS damping lambda^2 used
+  double det_JJt = 0.0;    ///< det(J_GJ J_GJ') = prod sigma_i^2
+  double sigma_min = 0.0;  ///< smallest singular value of J_GJ
+  double cTc =
+      std::numeric_limits<double>::quiet_NaN();  ///< c'c for the null-space laws, NaN otherwise
+  bool sigma_saturated = false;                  ///< Eq. (13): the sigma_c bound was active
+  double lambda2 = 0.0;                          ///< DLS damping lambda^2 used
   bool ok() const { return code == ControlCode::Ok; }
 };
 
@@ -87,9 +89,9 @@ struct JacobianSvd {
   Matrix6d U = Matrix6d::Identity();
   Eigen::Matrix<double, Eigen::Dynamic, 6> G;
   Vector6d sigma2 = Vector6d::Zero();  ///< squared singular values (unsorted)
-  int sweeps = 0;                      ///< Jacobi sweeps the last compute needed (incl. the checking one)
-  bool warm = false;                   ///< the next compute starts from U
-  bool warm_start = true;              ///< false: always start cold
+  int sweeps = 0;          ///< Jacobi sweeps the last compute needed (incl. the checking one)
+  bool warm = false;       ///< the next compute starts from U
+  bool warm_start = true;  ///< false: always start cold
   Matrix6d M = Matrix6d::Zero();
   Eigen::SelfAdjointEigenSolver<Matrix6d> eig;
   Eigen::Matrix<double, Eigen::Dynamic, 6> GU;  ///< scratch [G; U], (n + 6) x 6
@@ -105,11 +107,11 @@ struct ControllerData {
     svd.reset();
   }
 
-  JacobianSvd svd;            ///< of J_GJ
-  Eigen::VectorXd n;          ///< null vector used (null-space laws)
+  JacobianSvd svd;    ///< of J_GJ
+  Eigen::VectorXd n;  ///< null vector used (null-space laws)
   Eigen::VectorXd n_previous;
   bool has_previous_n = false;
-  Eigen::VectorXd y;          ///< scratch, n
+  Eigen::VectorXd y;                            ///< scratch, n
   Eigen::Vector3d c = Eigen::Vector3d::Zero();  ///< c = Ht_wphi n
   Matrix6d minor = Matrix6d::Zero();            ///< scratch for cofactors
 };
@@ -135,8 +137,8 @@ ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, Controll
 /// `command`; writes the joint rates into qd (size n) and returns the status.
 /// Never throws, never returns NaN rates: on a bad command or an undefined
 /// law the rates are zero and the status says why.
-ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cdata,
-                          const State& state, const Command& command,
-                          const ControllerOptions& options, Eigen::Ref<Eigen::VectorXd> qd);
+ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cdata, const State& state,
+                          const Command& command, const ControllerOptions& options,
+                          Eigen::Ref<Eigen::VectorXd> qd);
 
 }  // namespace spacedyn

@@ -24,13 +24,14 @@ struct UrdfOptions {
 /// One URDF joint that became SpaceDyn joint i (entry i-1).
 struct UrdfJoint {
   std::string name;
-  std::string type;    ///< "revolute", "continuous" or "prismatic"
-  std::string parent;  ///< parent URDF link
-  std::string child;   ///< child URDF link (SpaceDyn link i)
+  std::string type;                                 ///< "revolute", "continuous" or "prismatic"
+  std::string parent;                               ///< parent URDF link
+  std::string child;                                ///< child URDF link (SpaceDyn link i)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the child link frame
   bool has_limits = false;  ///< revolute and prismatic joints; continuous joints have none
-  double lower = 0.0, upper = 0.0, effort = 0.0, velocity = 0.0;  ///< [rad or m], [N m or N], [rad/s or m/s]
-  int line = 0;  ///< line of the <joint> element
+  double lower = 0.0, upper = 0.0, effort = 0.0,
+         velocity = 0.0;  ///< [rad or m], [N m or N], [rad/s or m/s]
+  int line = 0;           ///< line of the <joint> element
 };
 
 /// One URDF link, kept as a frame fixed on a SpaceDyn body.
@@ -40,19 +41,20 @@ struct UrdfFrame {
   bool merged = false;  ///< joined to its body's link by fixed joints
   double mass = 0.0;    ///< this link's own <mass> [kg] (before merging)
   Eigen::Matrix3d R_LF = Eigen::Matrix3d::Identity();  ///< frame axes in the body frame
-  Eigen::Vector3d p_LF = Eigen::Vector3d::Zero();      ///< body centroid -> frame origin, body frame [m]
-  int line = 0;         ///< line of the <link> element
+  Eigen::Vector3d p_LF =
+      Eigen::Vector3d::Zero();  ///< body centroid -> frame origin, body frame [m]
+  int line = 0;                 ///< line of the <link> element
 };
 
 /// The result of importing a URDF file.
 struct UrdfImport {
-  LinkParameters parameters;  ///< passes Model's validation
-  std::string source;         ///< file name (or the source name given)
-  std::string robot_name;     ///< <robot name>
+  LinkParameters parameters;            ///< passes Model's validation
+  std::string source;                   ///< file name (or the source name given)
+  std::string robot_name;               ///< <robot name>
   std::vector<UrdfJoint> joints;        ///< joint i at [i-1]
   std::vector<UrdfFrame> frames;        ///< every URDF link except a dropped world link, file order
   std::vector<std::string> end_points;  ///< URDF link (frame) of end point k
-  std::vector<std::string> notes;       ///< merges and assumptions the loader made, one sentence each
+  std::vector<std::string> notes;  ///< merges and assumptions the loader made, one sentence each
 };
 
 /// Reads a URDF file; see import_urdf_string. Throws ModelError (also when
@@ -69,9 +71,11 @@ UrdfImport import_urdf_string(const std::string& xml, const std::string& source_
 
 /// Names and limits to write with export_urdf (all optional).
 struct UrdfExportOptions {
-  std::string robot_name;                    ///< default: parameters.name, else "robot"
-  std::vector<UrdfJoint> joints;             ///< per joint: name, type, limits; empty: "joint<i>", continuous / prismatic
-  /// per end point: frame link name; default (or when it is the carrying link's own name) "<link>_end_point"
+  std::string robot_name;  ///< default: parameters.name, else "robot"
+  std::vector<UrdfJoint>
+      joints;  ///< per joint: name, type, limits; empty: "joint<i>", continuous / prismatic
+  /// per end point: frame link name; default (or when it is the carrying link's own name)
+  /// "<link>_end_point"
   std::vector<std::string> end_point_names;
 };
 

@@ -14,8 +14,10 @@
 namespace spacedyn {
 
 enum class TeleopMode {
-  Kinematic,  ///< RK4 of (R0, q_WB, q) with qd from the controller at every stage and the base twist from momentum
-  Dynamic,    ///< computed-torque joint-velocity servo, rk4_step of the full dynamics, torque held over a step
+  Kinematic,  ///< RK4 of (R0, q_WB, q) with qd from the controller at every stage and the base
+              ///< twist from momentum
+  Dynamic,    ///< computed-torque joint-velocity servo, rk4_step of the full dynamics, torque held
+              ///< over a step
 };
 
 enum class StopReason { None, Time, Travel, BlowUp, ControllerError };
@@ -24,35 +26,38 @@ struct TeleopOptions {
   ControllerOptions controller;
   Command command;
   TeleopMode mode = TeleopMode::Kinematic;
-  double dt = 1e-3;               ///< step [s] (the largest step when adaptive)
+  double dt = 1e-3;  ///< step [s] (the largest step when adaptive)
   /// > 0: adaptive step, dt shrinks so that no joint moves more than this per
   /// step [rad or m] (for the fast self-motion of Eq. 13). 0: fixed step.
   double max_joint_step = 0.0;
-  double min_dt = 1e-7;           ///< adaptive step floor [s]
-  double t_max = 10.0;            ///< stop after this time [s]
-  double max_travel = std::numeric_limits<double>::infinity();  ///< stop after this end-point travel [m]
-  double blowup_joint_speed = 10.0;  ///< stop when max |qd_i| exceeds this [rad/s]
+  double min_dt = 1e-7;  ///< adaptive step floor [s]
+  double t_max = 10.0;   ///< stop after this time [s]
+  double max_travel =
+      std::numeric_limits<double>::infinity();  ///< stop after this end-point travel [m]
+  double blowup_joint_speed = 10.0;             ///< stop when max |qd_i| exceeds this [rad/s]
   /// Conserved momentum (P; L about the inertial origin) [kg m/s; kg m^2/s];
   /// zero for the paper's scenarios.
   Vector6d momentum = Vector6d::Zero();
-  double servo_gain = 200.0;      ///< dynamic mode: qdd = K (qd_cmd - qd) [1/s]
-  int record_every = 1;           ///< keep every k-th step in the trajectory
+  double servo_gain = 200.0;  ///< dynamic mode: qdd = K (qd_cmd - qd) [1/s]
+  int record_every = 1;       ///< keep every k-th step in the trajectory
 };
 
 /// One recorded instant. Frames inertial; see docs/teleoperation.md.
 struct TeleopSample {
-  double t = 0.0;                   ///< [s]
-  Eigen::VectorXd q, qd;            ///< joint coordinates and rates (qd: commanded in kinematic mode, actual in dynamic)
+  double t = 0.0;  ///< [s]
+  Eigen::VectorXd q,
+      qd;  ///< joint coordinates and rates (qd: commanded in kinematic mode, actual in dynamic)
   Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();  ///< end-point position [m]
-  double base_angle = 0.0;          ///< rotation angle of the base from its initial attitude [rad]
+  double base_angle = 0.0;  ///< rotation angle of the base from its initial attitude [rad]
   Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();  ///< base angular velocity [rad/s]
   double det_JJt = 0.0, sigma_min = 0.0;
   double cTc = std::numeric_limits<double>::quiet_NaN();  ///< NaN where the law has no c
-  double orientation_error = 0.0;   ///< rotation angle of the end-point frame from its initial attitude [rad]
-  double coupling_momentum = 0.0;   ///< |Ht_wphi qd| [kg m^2/s]
-  double travel = 0.0;              ///< end-point displacement along the commanded direction [m]
-  double path_deviation = 0.0;      ///< distance of the end point from the commanded line [m]
-  double momentum_error = 0.0;      ///< |(P; L_origin) - momentum| of the simulated state
+  double orientation_error =
+      0.0;  ///< rotation angle of the end-point frame from its initial attitude [rad]
+  double coupling_momentum = 0.0;  ///< |Ht_wphi qd| [kg m^2/s]
+  double travel = 0.0;             ///< end-point displacement along the commanded direction [m]
+  double path_deviation = 0.0;     ///< distance of the end point from the commanded line [m]
+  double momentum_error = 0.0;     ///< |(P; L_origin) - momentum| of the simulated state
   ControlCode code = ControlCode::Ok;
 };
 
@@ -102,9 +107,9 @@ class TeleopSimulation {
   Eigen::Quaterniond q_WB0_;
   Eigen::Matrix3d R_WE0_;
   Eigen::Vector3d p_WE0_, direction_;
-  Eigen::VectorXd k_[4];   // stage derivatives (R0 3, quat 4, q n)
+  Eigen::VectorXd k_[4];  // stage derivatives (R0 3, quat 4, q n)
   Eigen::VectorXd qd_cmd_, qd_scratch_;
-  Eigen::MatrixXd H_star_; // dynamic mode: joint-space inertia with the base eliminated
+  Eigen::MatrixXd H_star_;  // dynamic mode: joint-space inertia with the base eliminated
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd qdd0_;
   double last_h_ = 0.0;
