@@ -44,7 +44,7 @@ std::vector<Rule> rules_with_values() {
        {"link 3", "mass", "NaN or infinite"}},
       {"inertia not positive definite",
        [](LinkParameters& p) { p.inertia[1] = Eigen::Vector3d(0.2, 0.1, -0.05).asDiagonal(); },
-       {"link 2", "-0.05", "not positive definite"}},
+       {"link 2", "-0.05", "not positive semi-definite"}},
       {"triangle inequality",
        [](LinkParameters& p) { p.inertia[0] = Eigen::Vector3d(1.0, 0.1, 0.1).asDiagonal(); },
        {"link 1", "principal moments", "triangle inequality"}},
@@ -139,7 +139,7 @@ TEST(ErrorMessages, ModelFileErrorsThroughEvalNameTheFile) {
   std::ostringstream out, err;
   EXPECT_EQ(cli::run_eval({case_file.string(), "--model", model_file.string()}, out, err), 2);
   EXPECT_TRUE(test::contains_all(err.str(), {model_file.string(), "invalid model", "link 2",
-                                             "-0.05", "not positive definite"}));
+                                             "-0.05", "not positive semi-definite"}));
   EXPECT_TRUE(out.str().empty());
   // the file's own model, broken: the case file is named
   cases["model"]["BB"][1] = 2;

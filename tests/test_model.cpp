@@ -1,8 +1,10 @@
 // Model (model.hpp): every validation rule of model.cpp throws ModelError
 // naming the link (or field) and the rule; derived constants and end-point
 // chains on a tree.
+#include <Eigen/Eigenvalues>
 #include <limits>
 
+#include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/model.hpp"
 #include "test_support.hpp"
 
@@ -180,8 +182,45 @@ TEST(ModelValidation, LinkInertiaMustBeAPhysicalInertia) {
   for (const InertiaCase& c : bad_inertias()) {
     LinkParameters p = valid();
     p.inertia[2] = c.I;
-    EXPECT_TRUE(contains_all(model_error(p), {"link 3", "inertia", c.rule})) << c.rule;
+    // a moving link may be a point mass or a rod: only the base needs a definite inertia
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.I).eigenvalues();
+    if (c.I.allFinite() && c.I.isApprox(c.I.transpose()) && ev(0) >= 0.0) {
+      if (c.rule == std::string("triangle inequality")) {
+        EXPECT_TRUE(contains_all(model_error(p), {"link 3", "inertia", c.rule}));
+      }
+      continue;
+    }
+    const std::string rule =
+        c.rule == std::string("not positive definite") ? "not positive semi-definite" : c.rule;
+    EXPECT_TRUE(contains_all(model_error(p), {"link 3", "inertia", rule})) << rule;
   }
+}
+
+// A point mass (zero inertia) or a rod is a legal moving link as long as its own
+// moment about its revolute axis is positive; then both forward-dynamics algorithms
+// agree. On the axis the mass matrix is singular, which Model refuses.
+TEST(ModelValidation, PointMassLinksAreLegalOffTheirRevoluteAxis) {
+  LinkParameters p = valid();
+  for (int k : {2, 5}) p.inertia[k].setZero();  // links 3 and 6 (revolute, end points)
+  for (int k : {1, 4}) p.inertia[k].setZero();  // links 2 and 5 (prismatic): any mass moves
+  ASSERT_EQ(model_error(p), "<no ModelError>");
+  const Model model(p);
+  Data data(model);
+  State s(model);
+  s.q = Eigen::VectorXd::LinSpaced(model.num_q(), 0.3, -0.4);
+  s.qd = Eigen::VectorXd::LinSpaced(model.num_q(), -0.2, 0.5);
+  s.v_WB = Eigen::Vector3d(0.1, -0.2, 0.05);
+  s.w_WB = Eigen::Vector3d(0.02, 0.03, -0.04);
+  Loads loads(model);
+  loads.tau = Eigen::VectorXd::LinSpaced(model.num_q(), 1.0, -2.0);
+  const Eigen::VectorXd aba = forward_dynamics(model, data, s, loads);
+  const Eigen::VectorXd crba = forward_dynamics_crba(model, data, s, loads);
+  ASSERT_TRUE(aba.allFinite());
+  EXPECT_LE((aba - crba).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + crba.cwiseAbs().maxCoeff()));
+  // the same point mass moved onto the axis of joint 3 (cc(3,3) along z only)
+  p.cc[{3, 3}] = Eigen::Vector3d(0.0, 0.0, p.cc[{3, 3}].norm() + 0.1);
+  EXPECT_TRUE(contains_all(model_error(p),
+                           {"link 3", "moment of inertia about its joint axis", "singular"}));
 }
 
 TEST(ModelValidation, BaseInertiaMustBeAPhysicalInertia) {

@@ -32,12 +32,17 @@ std::string show(const Eigen::Vector3d& v) {
   return "(" + show(v(0)) + ", " + show(v(1)) + ", " + show(v(2)) + ")";
 }
 
-// a rigid body's inertia about its centroid: symmetric, positive definite,
-// principal moments obeying the triangle inequality (relative tolerance 1e-9)
-void check_inertia(const std::string& where, const Eigen::Matrix3d& I) {
+// a rigid body's inertia about its centroid: symmetric, positive definite (the
+// base) or positive semi-definite (a moving link: zero is a point mass, a rank-one
+// inertia a thin rod), principal moments obeying the triangle inequality (relative
+// tolerance 1e-9)
+void check_inertia(const std::string& where, const Eigen::Matrix3d& I, bool point_mass_ok) {
   if (!finite(I)) fail(where, "inertia has a NaN or infinite entry");
   const double scale = I.cwiseAbs().maxCoeff();
-  if (scale == 0.0) fail(where, "inertia is zero (not positive definite)");
+  if (scale == 0.0) {
+    if (point_mass_ok) return;
+    fail(where, "inertia is zero (not positive definite)");
+  }
   Eigen::Index r = 0, c = 0;
   if ((I - I.transpose()).cwiseAbs().maxCoeff(&r, &c) > 1e-9 * scale)
     fail(where, "inertia is not symmetric (I(" + std::to_string(r) + "," + std::to_string(c) +
@@ -45,9 +50,10 @@ void check_inertia(const std::string& where, const Eigen::Matrix3d& I) {
                     std::to_string(r) + ") = " + show(I(c, r)) + ", they differ by " +
                     show(std::abs(I(r, c) - I(c, r))) + ")");
   const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
-  if (ev(0) <= 1e-12 * scale) {
+  if (point_mass_ok ? ev(0) < -1e-12 * scale : ev(0) <= 1e-12 * scale) {
     std::ostringstream os;
-    os << "inertia is not positive definite (principal moments " << ev.transpose() << ")";
+    os << "inertia is not positive " << (point_mass_ok ? "semi-definite" : "definite")
+       << " (principal moments " << ev.transpose() << ")";
     fail(where, os.str());
   }
   if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9)) {
@@ -94,11 +100,11 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   if (fixed) {
     if (lp.m0 < 0.0) fail("base", "mass m0 is negative (m0 = " + show(lp.m0) + ")");
     if (!finite(lp.inertia0)) fail("base", "inertia0 has a NaN or infinite entry");
-    if (lp.m0 > 0.0) check_inertia("base", lp.inertia0);
+    if (lp.m0 > 0.0) check_inertia("base", lp.inertia0, false);
   } else {
     if (!(lp.m0 > 0.0))
       fail("base", "mass m0 must be positive for a free-floating base (m0 = " + show(lp.m0) + ")");
-    check_inertia("base", lp.inertia0);
+    check_inertia("base", lp.inertia0, false);
   }
 
   parent_.assign(n_ + 1, -1);
@@ -153,7 +159,21 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
       fail(where, std::string("joint type '") + jt + "' is not R or P");
     if (!std::isfinite(lp.m[k])) fail(where, "mass is NaN or infinite");
     if (!(lp.m[k] > 0.0)) fail(where, "mass must be positive (m = " + show(lp.m[k]) + ")");
-    check_inertia(where, lp.inertia[k]);
+    check_inertia(where, lp.inertia[k], true);
+    // a revolute link's own moment of inertia about its joint axis (z of its frame
+    // through the joint) bounds S' IA S from below: positive, the articulated-body
+    // recursion never divides by zero and HH stays positive definite
+    if (jt == 'R') {
+      const Eigen::Vector3d r = cc(i, i);
+      const double moment = lp.inertia[k](2, 2) + lp.m[k] * (r(0) * r(0) + r(1) * r(1));
+      const double size = lp.inertia[k].cwiseAbs().maxCoeff() + lp.m[k] * r.squaredNorm();
+      if (!(moment > 1e-12 * size))
+        fail(where,
+             "moment of inertia about its joint axis is zero (a point mass or a rod on "
+             "the axis of a revolute joint: Izz = " +
+                 show(lp.inertia[k](2, 2)) + ", centroid " + show(std::hypot(r(0), r(1))) +
+                 " m from the axis); the mass matrix would be singular");
+    }
     check_finite(where, "c0", lp.c0[k]);
     check_finite(where, "ce", lp.ce[k]);
     check_finite(where, "Qi", lp.Qi[k]);

@@ -671,10 +671,17 @@ Matrix3d axes_for(const Vector3d& a) {
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
 }
 
-// Model's rule for a moving body: inertia positive definite (1e-12 of its scale).
+// Model's rule for the free-floating base: inertia positive definite (1e-12 of its scale).
 bool model_accepts_inertia(const Matrix3d& I) {
   const double scale = I.cwiseAbs().maxCoeff();
   return scale > 0.0 && principal_moments(I)(0) > 1e-12 * scale;
+}
+
+// Model's rule for a revolute body: its own moment of inertia about the joint axis
+// (z of the joint frame C; c = centroid from the joint origin) is positive.
+double moment_about_axis(const Matrix3d& I, const Vector3d& c, double m, const Matrix3d& C) {
+  const Vector3d r = C.transpose() * c;
+  return (C.transpose() * I * C)(2, 2) + m * (r(0) * r(0) + r(1) * r(1));
 }
 
 std::string join(const std::vector<std::string>& names) {
@@ -841,7 +848,7 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     }
   }
 
-  // every moving body needs mass and (for Model) a positive-definite inertia
+  // every moving body needs mass, and a revolute one a moment of inertia about its axis
   const bool fixed = options.fixed_base;
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const Body& b = bodies[k];
@@ -874,14 +881,14 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
                        (lacking.empty() ? std::string(": every mass is 0")
                                         : ": no <inertial> on " + join(lacking)) +
                        "; a moving body needs mass");
-    } else if (!model_accepts_inertia(b.I)) {
+    } else if (robot.joints[b.joint].type != "prismatic" &&
+               !(moment_about_axis(b.I, b.c, b.m, b.C) >
+                 1e-12 * (b.I.cwiseAbs().maxCoeff() + b.m * b.c.squaredNorm()))) {
       problems.add(line, link_label(b.link),
-                   "inertia about its centroid" + with + " is singular (principal moments " +
-                       vec_text(principal_moments(b.I)) +
-                       " kg m^2; a point mass or a thin rod): spacedyn needs a positive-definite "
-                       "inertia on every "
-                       "moving body (" +
-                       moved + ")");
+                   "moment of inertia about the axis of joint " +
+                       named(robot.joints[b.joint].name) + with +
+                       " is zero (a point mass or a rod on the joint axis): the mass matrix "
+                       "would be singular; move the centroid off the axis or give it inertia");
     }
   }
 

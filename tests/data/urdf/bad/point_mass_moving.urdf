@@ -1,4 +1,4 @@
-<!-- expect: link 'arm': inertia about its centroid is singular -->
+<!-- expect: link 'arm': moment of inertia about the axis of joint 'j1' is zero -->
 <robot name="bad">
   <link name="base">
     <inertial>
