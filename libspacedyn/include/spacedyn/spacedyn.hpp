@@ -9,6 +9,7 @@
 #include "spacedyn/integrator.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
 #include "spacedyn/io/model_json.hpp"
+#include "spacedyn/io/urdf.hpp"
 #include "spacedyn/jacobians.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/model.hpp"
