@@ -14,7 +14,9 @@ for t in model_json eval_input urdf; do
   seeds=(fuzz/corpus/$t)
   [ -d tests/data/fuzz_regressions/$t ] && seeds+=(tests/data/fuzz_regressions/$t)
   mkdir -p "$build/corpus/$t"
-  common=(-timeout=10 -rss_limit_mb=2048 -max_len=8192 -artifact_prefix="$build/artifacts/$t-")
+  # a fixed seed (FUZZ_SEED, default 1) and a cap on executions (FUZZ_RUNS, default 1e5) make a
+  # CI run repeatable: the same mutations in the same order, whichever of time and count ends first
+  common=(-seed="${FUZZ_SEED:-1}" -runs="${FUZZ_RUNS:-100000}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -artifact_prefix="$build/artifacts/$t-")
   if ! "$bin" "${common[@]}" -runs=0 "${seeds[@]}" > "$build/fuzz_${t}_seeds.log" 2>&1; then
     tail -n 60 "$build/fuzz_${t}_seeds.log"
     echo "fuzz_$t: a seed or kept regression input fails"
@@ -27,5 +29,5 @@ for t in model_json eval_input urdf; do
     exit 1
   fi
   grep -E "^stat::(number_of_executed_units|peak_rss_mb|new_units_added)|^Done" "$log" || true
-  echo "fuzz_$t: ran ${seconds} s clean"
+  echo "fuzz_$t: clean (at most ${seconds} s or ${FUZZ_RUNS:-100000} executions, seed ${FUZZ_SEED:-1})"
 done

@@ -449,7 +449,9 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   for (int j = 1; j <= p.num_q(); ++j) {
     cc.emplace(std::make_pair(j, j), Eigen::Vector3d::Zero());
     const int parent = p.BB[static_cast<std::size_t>(j - 1)];
-    if (parent > 0) cc.emplace(std::make_pair(parent, j), Eigen::Vector3d::Zero());
+    // only a valid parent (0 < BB[j] < j): an invalid BB is written as given, never
+    // turned into a cc entry the reader would refuse (found by fuzz_model_json)
+    if (parent > 0 && parent < j) cc.emplace(std::make_pair(parent, j), Eigen::Vector3d::Zero());
   }
   Json cc_list = Json::array();
   for (const auto& [key, v] : cc) {
