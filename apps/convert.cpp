@@ -10,25 +10,6 @@
 
 namespace spacedyn::cli {
 
-namespace {
-
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-std::string one_line(const std::string& text) {
-  std::string s;
-  for (char c : text) {
-    if (c == '\n')
-      s += "; ";
-    else if (c != '\r')
-      s += c;
-  }
-  return s;
-}
-
-}  // namespace
-
 std::string convert_usage() {
   return "usage: spacedyn convert IN OUT [--fixed-base] [--end-point NAME]...\n"
          "  Converts a model between URDF, JSON link parameters and the built-in model.\n"

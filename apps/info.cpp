@@ -17,13 +17,10 @@
 
 namespace spacedyn::cli {
 
-namespace {
-
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-// One line: message lines joined by "; ".
 std::string one_line(const std::string& text) {
   std::string s;
   for (char c : text) {
@@ -34,6 +31,8 @@ std::string one_line(const std::string& text) {
   }
   return s;
 }
+
+namespace {
 
 std::string number(double v) {
   std::ostringstream os;

@@ -21,6 +21,12 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options);
 /// Throws std::invalid_argument with a usage message on a missing value.
 bool parse_model_option(const std::vector<std::string>& args, std::size_t& k, UrdfOptions& options);
 
+/// True if s ends with tail (file-extension tests of info and convert).
+bool ends_with(const std::string& s, const std::string& tail);
+
+/// A multi-line message as one line: lines joined by "; " (stderr of info and convert).
+std::string one_line(const std::string& text);
+
 /// `spacedyn info MODEL [--json] [--fixed-base] [--end-point NAME]...`: returns the exit status.
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
