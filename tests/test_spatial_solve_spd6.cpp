@@ -5,7 +5,7 @@
 #include <Eigen/Cholesky>
 #include <random>
 
-#include "../libspacedyn/src/spatial.hpp"
+#include "../libspacedyn/src/cholesky.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 
 namespace spacedyn {
 
-Data::Data(const Model& model) : HH_llt(model.num_v()), rk_state(model) {
+Data::Data(const Model& model) : rk_state(model) {
   const std::size_t nb = static_cast<std::size_t>(model.num_links()) + 1;
   const std::size_t ne = static_cast<std::size_t>(model.num_endpoints());
   const int n = model.num_q();
@@ -31,6 +31,7 @@ Data::Data(const Model& model) : HH_llt(model.num_v()), rk_state(model) {
   D.assign(nb, 0.0);
   u.assign(nb, 0.0);
   HH = Eigen::MatrixXd::Zero(nv, nv);
+  HH_L.setZero(nv, nv);
   tau = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);
   rhs = Eigen::VectorXd::Zero(nv);

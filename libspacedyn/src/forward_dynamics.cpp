@@ -1,6 +1,7 @@
 // Forward dynamics: articulated-body algorithm, and HH + Cholesky (f_dyn).
 #include "spacedyn/forward_dynamics.hpp"
 
+#include "cholesky.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spatial.hpp"
 
@@ -79,9 +80,12 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   }
   d.rhs.tail(model.num_q()) = loads.tau;
   d.rhs -= d.tau;
-  d.HH_llt.compute(d.HH);
+  const int nv = model.num_v();
+  // HH is symmetric: its column-major storage is also its row-major storage
+  Eigen::Map<Eigen::MatrixXd>(d.HH_L.data(), nv, nv) = d.HH;
+  detail::llt_in_place(d.HH_L.data(), nv);
   d.acc = d.rhs;
-  d.HH_llt.solveInPlace(d.acc);
+  detail::llt_solve_in_place(d.HH_L.data(), nv, d.acc.data());
   return d.acc;
 }
 

@@ -1,7 +1,6 @@
 // Generalized Jacobian J_GJ = J_m - J_b H_b^-1 H_bm and its momentum drift.
 #include "spacedyn/generalized_jacobian.hpp"
 
-#include "spacedyn/jacobians.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -9,34 +8,22 @@ namespace detail {
 
 void base_coupling_pass(const Model& model, Data& d) {
   composite_pass(model, d);
-  // H_b (v0, w0 ordering) from the total composite inertia about R0, and its Cholesky
+  // H_b (v0, w0 ordering) from the total composite inertia about R0, and its solver
   base_block(d.Ic[0], d.H_b);
-  d.H_b_llt.compute(d.H_b);
-  // inertia coupling H_bm: column j = swap(Ic_j S_j), the base rows of HH
+  d.H_b_solver.compute(d.Ic[0]);
+  const Eigen::Vector3d& c = d.H_b_solver.c;
+  d.Ht_w = d.H_b_solver.I_G;
   for (int b = 1; b <= model.num_links(); ++b) {
+    // column j of H_bm = swap(Ic_j S_j): the subtree's (linear; angular about R0)
+    // momentum per unit rate of joint j; about G the angular part is Ht_wphi (Eq. 2)
     const Vector6d F = apply(d.Ic[b], d.S[b]);
     d.H_bm.col(b - 1).head<3>() = F.tail<3>();
     d.H_bm.col(b - 1).tail<3>() = F.head<3>();
+    d.Ht_wphi.col(b - 1) = F.head<3>() - c.cross(F.tail<3>());
   }
 }
 
 }  // namespace detail
-
-namespace {
-
-// rows of J_b X for J_b = [[I, -S(r)], [0, I]]: (X_v - r x X_w; X_w)
-template <typename Derived>
-void subtract_base_jacobian_times(const Eigen::Vector3d& r, const Eigen::MatrixBase<Derived>& X,
-                                  Eigen::Ref<Matrix6Xd> J) {
-  for (Eigen::Index j = 0; j < X.cols(); ++j) {
-    const Eigen::Vector3d xv = X.col(j).template head<3>();
-    const Eigen::Vector3d xw = X.col(j).template tail<3>();
-    J.col(j).head<3>() -= xv - r.cross(xw);
-    J.col(j).tail<3>() -= xw;
-  }
-}
-
-}  // namespace
 
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
   detail::kinematics_pass(model, d, s);
@@ -45,12 +32,17 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
   detail::axes_pass(model, d, s);
   detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
-  // J_GJ = J_m - J_b (H_b^-1 H_bm), one fixed-size 6x6 solve per column
+  // J_GJ = J_m - J_b H_b^-1 H_bm. Column j of H_b^-1 H_bm is the base twist
+  // (v; w) that cancels joint j's momentum: w = Ht_w^-1 Ht_wphi_j,
+  // v = P_j / m + c x w; and J_b (v; w) = (v - r_E x w; w), so with r_GE = r_E - c
+  // the column is (P_j / m - r_GE x w; w).
+  const BaseInertiaSolver& B = d.H_b_solver;
+  const Eigen::Vector3d r_GE = d.p_WE[k] - s.p_WB - B.c;
   for (int j = 0; j < model.num_q(); ++j) {
-    const Vector6d h = d.H_bm.col(j);
-    d.X_bm.col(j) = d.H_b_llt.solve(h);
+    const Eigen::Vector3d w = B.I_G_inv * d.Ht_wphi.col(j);
+    d.J_GJ.col(j).head<3>() -= B.inv_m * d.H_bm.col(j).head<3>() - r_GE.cross(w);
+    d.J_GJ.col(j).tail<3>() -= w;
   }
-  subtract_base_jacobian_times(d.p_WE[k] - s.p_WB, d.X_bm, d.J_GJ);
   return d.J_GJ;
 }
 
@@ -62,7 +54,7 @@ Vector6d generalized_jacobian_drift(const Model& model, Data& d, const State& s,
   detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
   // J_b H_b^-1 (P; L)
-  const Vector6d x = d.H_b_llt.solve(PL);
+  const Vector6d x = d.H_b_solver.solve(PL);
   Vector6d drift;
   drift << x.head<3>() - (d.p_WE[k] - s.p_WB).cross(x.tail<3>()), x.tail<3>();
   return drift;

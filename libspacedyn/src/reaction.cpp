@@ -6,19 +6,6 @@
 #include "spatial.hpp"
 
 namespace spacedyn {
-namespace detail {
-
-void reaction_pass(Data& d) {
-  // after base_coupling_pass: H_vw = -w S(r_0g) gives S(r_0g)
-  const double w = d.H_b(0, 0);
-  const Eigen::Matrix3d S_r0g = -d.H_b.topRightCorner<3, 3>() / w;
-  d.Ht_w = d.H_b.bottomRightCorner<3, 3>() + w * S_r0g * S_r0g;
-  d.Ht_wphi = d.H_bm.bottomRows<3>();
-  d.Ht_wphi.noalias() -= S_r0g * d.H_bm.topRows<3>();
-}
-
-}  // namespace detail
-
 void reaction_inertia(const Model& model, Data& d, const State& s) {
   d.Ht_w.setZero();
   d.Ht_wphi.setZero();
@@ -27,7 +14,6 @@ void reaction_inertia(const Model& model, Data& d, const State& s) {
   detail::axes_pass(model, d, s);
   detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
-  detail::reaction_pass(d);
 }
 
 int reaction_null_space(const Model& model, Data& d, const State& s, Eigen::MatrixXd& basis) {

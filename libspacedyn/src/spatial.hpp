@@ -152,37 +152,6 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 /// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
 inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
 
-/// x = A^-1 b for a symmetric positive definite 6x6 A by Cholesky A = L L'
-/// (reads the lower triangle), unrolled for the fixed size: the articulated
-/// base solve IA_0 A_0 = -pA_0 (RBDA 9.2) without Eigen's general LLT.
-inline Vector6d solve_spd6(const Matrix6d& A, const Vector6d& b) {
-  double L[6][6] = {};
-  for (int j = 0; j < 6; ++j) {
-    double djj = A(j, j);
-    for (int k = 0; k < j; ++k) djj -= L[j][k] * L[j][k];
-    L[j][j] = std::sqrt(djj);
-    const double inv = 1.0 / L[j][j];
-    for (int i = j + 1; i < 6; ++i) {
-      double sij = A(i, j);
-      for (int k = 0; k < j; ++k) sij -= L[i][k] * L[j][k];
-      L[i][j] = sij * inv;
-    }
-  }
-  // L y = b, then L' x = y
-  Vector6d x;
-  for (int i = 0; i < 6; ++i) {
-    double si = b(i);
-    for (int k = 0; k < i; ++k) si -= L[i][k] * x(k);
-    x(i) = si / L[i][i];
-  }
-  for (int i = 5; i >= 0; --i) {
-    double si = x(i);
-    for (int k = i + 1; k < 6; ++k) si -= L[k][i] * x(k);
-    x(i) = si / L[i][i];
-  }
-  return x;
-}
-
 /// Link poses, joint axes and end-point poses (the body of forward_kinematics).
 void kinematics_pass(const Model& model, Data& data, const State& state);
 
@@ -201,12 +170,9 @@ void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::
 /// After inertia_pass: composite inertias Ic_b (subtree of b) about O.
 void composite_pass(const Model& model, Data& data);
 
-/// After axes_pass and inertia_pass: data.H_b, its Cholesky data.H_b_llt, and
-/// data.H_bm (the base rows of HH) in O(n).
+/// After axes_pass and inertia_pass: data.H_b and its solver, data.H_bm (the
+/// base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
-
-/// After base_coupling_pass: data.Ht_w, data.Ht_wphi (Eq. 2).
-void reaction_pass(Data& data);
 
 /// After velocity_pass and inertia_pass: Newton-Euler for the generalized
 /// acceleration acc into data.tau and data.f_base (see inverse_dynamics).

@@ -25,6 +25,34 @@ struct RigidInertia {
   Eigen::Matrix3d Ibar = Eigen::Matrix3d::Zero();
 };
 
+/// Solver of H_b x = y for the base block of HH, H_b = [[m 1, -S(h)], [S(h), Ibar]]
+/// in (v0, w0) ordering, i.e. the whole system as one rigid body (mass m, first
+/// moment h = m c, rotational inertia Ibar, all about R0). Through the system
+/// centroid G (c = r_G - R0): I_G w = y_w - c x y_v, v = y_v / m + c x w, with
+/// I_G = Ibar - m (c.c 1 - c c') the centroidal inertia (Eq. 2's Ht_w).
+struct BaseInertiaSolver {
+  double inv_m = 0.0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();    ///< r_G - R0, inertial [m]
+  Eigen::Matrix3d I_G = Eigen::Matrix3d::Zero();  ///< inertia about G, inertial [kg m^2]
+  Eigen::Matrix3d I_G_inv = Eigen::Matrix3d::Zero();
+
+  void compute(const RigidInertia& I) {
+    inv_m = 1.0 / I.m;
+    c = I.h * inv_m;
+    I_G = I.Ibar;
+    I_G.noalias() += I.h * c.transpose();
+    I_G.diagonal().array() -= I.h.dot(c);
+    I_G_inv = I_G.inverse();
+  }
+  /// x = H_b^-1 y, y and x in (linear; angular) order.
+  Vector6d solve(const Vector6d& y) const {
+    Vector6d x;
+    x.tail<3>().noalias() = I_G_inv * (y.tail<3>() - c.cross(y.head<3>()));
+    x.head<3>() = inv_m * y.head<3>() + c.cross(x.tail<3>());
+    return x;
+  }
+};
+
 /// Workspace for one model. Per-body arrays are indexed 0..n (0 = base).
 /// Spatial vectors are (angular; linear), expressed in the inertial frame about
 /// the point O that coincides with the base centroid R0 at the current instant.
@@ -63,7 +91,8 @@ struct Data {
 
   // --- generalized quantities (size num_v) -------------------------------
   Eigen::MatrixXd HH;  ///< system inertia matrix, num_v x num_v
-  Eigen::LLT<Eigen::MatrixXd> HH_llt;
+  /// forward_dynamics_crba: Cholesky factor L of HH = L L' (lower triangle, row-major)
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> HH_L;
   Eigen::VectorXd tau;  ///< inverse_dynamics result (F0, T0, tau) or tau
   Eigen::VectorXd acc;  ///< forward_dynamics result (vd0, wd0, qdd) or qdd
   Eigen::VectorXd rhs;  ///< scratch, num_v
@@ -75,8 +104,8 @@ struct Data {
   Matrix6Xd J_GJ;                   ///< generalized Jacobian (6 x n)
   Matrix6Xd H_bm;                   ///< inertia coupling HH[0:6, 6:] (6 x n)
   Matrix6d H_b = Matrix6d::Zero();  ///< base inertia HH[0:6, 0:6]
-  Eigen::LLT<Matrix6d> H_b_llt;
-  Matrix6Xd X_bm;  ///< scratch H_b^-1 H_bm (6 x n)
+  BaseInertiaSolver H_b_solver;     ///< H_b^-1 through the system centroid
+  Matrix6Xd X_bm;                   ///< scratch H_b^-1 H_bm (6 x n)
 
   // --- reaction (Eq. 2) ----------------------------------------------------
   Eigen::Matrix3d Ht_w =

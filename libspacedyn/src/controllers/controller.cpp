@@ -272,10 +272,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     cd.has_previous_n = true;
   }
   // c = Ht_wphi n (Eq. 2 terms from the base coupling of generalized_jacobian)
-  if (model.free_base())
-    detail::reaction_pass(data);
-  else
-    data.Ht_wphi.setZero();
+  if (!model.free_base()) data.Ht_wphi.setZero();
   cd.c.noalias() = data.Ht_wphi * cd.n;
   st.cTc = cd.c.squaredNorm();
 

@@ -86,7 +86,7 @@ void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, 
   // base twist from (P; L about R0) = H_b (v0; w0) + H_bm qd, with L_R0 = L_origin - R0 x P
   Vector6d PL = opt_.momentum;
   PL.tail<3>() -= x.p_WB.cross(PL.head<3>());
-  const Vector6d twist = data_.H_b_llt.solve(PL - data_.H_bm * qd);
+  const Vector6d twist = data_.H_b_solver.solve(PL - data_.H_bm * qd);
   v0 = twist.head<3>();
   w0 = twist.tail<3>();
 }
@@ -106,7 +106,6 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.cTc = status.cTc;
   s.code = status.code;
   if (model_.free_base()) {
-    detail::reaction_pass(data_);
     s.coupling_momentum = (data_.Ht_wphi * state_.qd).norm();
   }
   // travel along the commanded direction and distance from the commanded line
@@ -194,9 +193,9 @@ StopReason TeleopSimulation::dynamic_step(double h) {
   H_star_ = data_.HH.bottomRightCorner(n, n);
   if (nb == 6) {
     data_.H_b = data_.HH.topLeftCorner<6, 6>();
-    data_.H_b_llt.compute(data_.H_b);
-    data_.X_bm = data_.HH.topRightCorner(6, n);
-    data_.H_b_llt.solveInPlace(data_.X_bm);
+    data_.H_b_solver.compute(data_.Ic[0]);
+    for (int j = 0; j < n; ++j)
+      data_.X_bm.col(j) = data_.H_b_solver.solve(data_.HH.block<6, 1>(0, 6 + j));
     H_star_.noalias() -= data_.HH.topRightCorner(6, n).transpose() * data_.X_bm;
   }
   // computed torque for qdd = K (qd_cmd - qd), held over the step
