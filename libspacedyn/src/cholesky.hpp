@@ -1,59 +1,63 @@
 #pragma once
-// Internal: Cholesky factorisation A = L L' of a symmetric positive definite
-// matrix and the two triangular solves, as plain column-major loops. Eigen's
-// general LLT spends most of its time on blocking and dispatch at the sizes of
-// a robot's HH (13 x 13 for rrc7); these loops are the textbook left-looking
-// algorithm (Golub & Van Loan 4.2) on row-major storage.
+// Internal: square-root-free Cholesky factorisation A = L D L' of a symmetric
+// positive definite matrix (L unit lower triangular, D diagonal) and its solve,
+// as plain column-major loops (Golub & Van Loan 4.1.2). Right-looking: each
+// step updates the trailing columns by independent axpys, which keeps the
+// floating-point pipelines full at a robot's sizes (13 x 13 for rrc7), where
+// Eigen's general LLT spends its time on blocking and dispatch and a
+// dot-product (Crout) form waits on one accumulation chain; no square root,
+// and the pivots' reciprocals are kept so the solve only multiplies.
 #include <Eigen/Core>
-#include <cmath>
 
 #include "spacedyn/data.hpp"
 
 namespace spacedyn::detail {
 
-/// In place: on entry the lower triangle of the n x n SPD matrix at L
-/// (row-major, leading dimension n), on exit its Cholesky factor there, by the
-/// row-by-row (Cholesky-Crout) dot-product form, whose inner loops run along
-/// contiguous rows and accumulate in registers. The strict upper triangle is
-/// not read or written. A matrix that is not positive definite yields NaN
-/// (never an exception).
-inline void llt_in_place(double* L, int n) {
-  for (int i = 0; i < n; ++i) {
-    double* Li = L + i * n;
-    for (int j = 0; j <= i; ++j) {
-      const double* Lj = L + j * n;
-      double s = Li[j];
-      for (int k = 0; k < j; ++k) s -= Li[k] * Lj[k];
-      Li[j] = j < i ? s / Lj[j] : std::sqrt(s);
+/// In place: on entry the lower triangle of the n x n SPD matrix at A
+/// (column-major, leading dimension n); on exit L below the diagonal and D on
+/// it, with inv_d[j] = 1 / D(j, j). The strict upper triangle is not read or
+/// written. A matrix that is not positive definite yields Inf/NaN (never an
+/// exception).
+inline void ldlt_in_place(double* A, int n, double* inv_d) {
+  for (int j = 0; j < n; ++j) {
+    double* Aj = A + j * n;
+    const double r = 1.0 / Aj[j];
+    inv_d[j] = r;
+    // trailing columns i > j: A(i:, i) -= (A(i:, j) / d_j) A(i, j)
+    for (int i = j + 1; i < n; ++i) {
+      const double w = Aj[i] * r;
+      double* Ai = A + i * n;
+      for (int k = i; k < n; ++k) Ai[k] -= Aj[k] * w;
     }
+    for (int i = j + 1; i < n; ++i) Aj[i] *= r;
   }
 }
 
-/// x = (L L')^-1 x in place for the factor of llt_in_place.
-inline void llt_solve_in_place(const double* L, int n, double* x) {
-  // L y = x, by rows
-  for (int i = 0; i < n; ++i) {
-    const double* Li = L + i * n;
-    double s = x[i];
-    for (int k = 0; k < i; ++k) s -= Li[k] * x[k];
-    x[i] = s / Li[i];
+/// x = (L D L')^-1 x in place, for the factors of ldlt_in_place.
+inline void ldlt_solve_in_place(const double* LD, int n, const double* inv_d, double* x) {
+  // L y = x by columns, then z = D^-1 y, then L' x = z by columns of L
+  for (int j = 0; j < n; ++j) {
+    const double* Lj = LD + j * n;
+    const double xj = x[j];
+    for (int i = j + 1; i < n; ++i) x[i] -= Lj[i] * xj;
   }
-  // L' x = y: the rows of L are the columns of L'
-  for (int i = n - 1; i >= 0; --i) {
-    const double* Li = L + i * n;
-    const double xi = x[i] / Li[i];
-    x[i] = xi;
-    for (int k = 0; k < i; ++k) x[k] -= Li[k] * xi;
+  for (int j = 0; j < n; ++j) x[j] *= inv_d[j];
+  for (int j = n - 1; j >= 0; --j) {
+    const double* Lj = LD + j * n;
+    double s = x[j];
+    for (int i = j + 1; i < n; ++i) s -= Lj[i] * x[i];
+    x[j] = s;
   }
 }
 
 /// x = A^-1 b for a symmetric positive definite 6x6 A (reads the lower
 /// triangle): the articulated base solve IA_0 A_0 = -pA_0 (RBDA 9.2).
 inline Vector6d solve_spd6(const Matrix6d& A, const Vector6d& b) {
-  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> L = A;
-  llt_in_place(L.data(), 6);
+  Matrix6d LD = A;
+  double inv_d[6];
+  ldlt_in_place(LD.data(), 6, inv_d);
   Vector6d x = b;
-  llt_solve_in_place(L.data(), 6, x.data());
+  ldlt_solve_in_place(LD.data(), 6, inv_d, x.data());
   return x;
 }
 

@@ -31,7 +31,8 @@ Data::Data(const Model& model) : rk_state(model) {
   D.assign(nb, 0.0);
   u.assign(nb, 0.0);
   HH = Eigen::MatrixXd::Zero(nv, nv);
-  HH_L.setZero(nv, nv);
+  HH_LD = Eigen::MatrixXd::Zero(nv, nv);
+  HH_inv_d = Eigen::VectorXd::Zero(nv);
   tau = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);
   rhs = Eigen::VectorXd::Zero(nv);

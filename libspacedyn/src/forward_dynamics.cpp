@@ -81,11 +81,10 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   d.rhs.tail(model.num_q()) = loads.tau;
   d.rhs -= d.tau;
   const int nv = model.num_v();
-  // HH is symmetric: its column-major storage is also its row-major storage
-  Eigen::Map<Eigen::MatrixXd>(d.HH_L.data(), nv, nv) = d.HH;
-  detail::llt_in_place(d.HH_L.data(), nv);
+  d.HH_LD = d.HH;
+  detail::ldlt_in_place(d.HH_LD.data(), nv, d.HH_inv_d.data());
   d.acc = d.rhs;
-  detail::llt_solve_in_place(d.HH_L.data(), nv, d.acc.data());
+  detail::ldlt_solve_in_place(d.HH_LD.data(), nv, d.HH_inv_d.data(), d.acc.data());
   return d.acc;
 }
 

@@ -13,10 +13,12 @@ void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref
   // one column per joint on the chain
   for (int b : e.chain) {
     const Eigen::Vector3d& z = d.z_WJ[b];
-    if (model.joint_type(b) == JointType::Revolute)
-      J.col(b - 1) << z.cross(pe - d.p_WJ[b]), z;
-    else
-      J.col(b - 1) << z, Eigen::Vector3d::Zero();
+    if (model.joint_type(b) == JointType::Revolute) {
+      J.col(b - 1).head<3>() = z.cross(pe - d.p_WJ[b]);
+      J.col(b - 1).tail<3>() = z;
+    } else {
+      J.col(b - 1).head<3>() = z;
+    }
   }
 }
 

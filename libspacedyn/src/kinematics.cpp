@@ -20,7 +20,7 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
     const bool revolute = model.joint_type(b) == JointType::Revolute;
     // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute]: Rz(q) mixes columns 0 and 1
     Eigen::Matrix3d& R = d.R_WL[b];
-    R.noalias() = R_WP * model.R_PJ(b);
+    rotate_by(R_WP, model.R_PJ(b), model.R_PJ_axes(b), R);
     if (revolute) {
       double sq, cq;
       sin_cos(qb, sq, cq);
@@ -42,7 +42,7 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
     const int b = eps[k].link;
     d.p_WE[k] = d.p_WL[b];
     d.p_WE[k].noalias() += d.R_WL[b] * eps[k].p_LE;
-    d.R_WE[k].noalias() = d.R_WL[b] * eps[k].R_LE;
+    rotate_by(d.R_WL[b], eps[k].R_LE, eps[k].R_LE_axes, d.R_WE[k]);
   }
 }
 
@@ -69,7 +69,8 @@ void velocity_pass(const Model& model, Data& d, const State& s) {
 void inertia_pass(const Model& model, Data& d, const State& s) {
   // I_b about O from mass, centroid offset and R I_c R'
   for (int b = 0; b <= model.num_links(); ++b)
-    d.I[b] = rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b));
+    d.I[b] = rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b),
+                           model.inertia_diagonal(b));
 }
 
 }  // namespace detail

@@ -70,6 +70,25 @@ void check_finite(const std::string& where, const char* field, const Eigen::Vect
 
 }  // namespace
 
+SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
+  SignedAxes a;
+  for (int j = 0; j < 3; ++j) {
+    int count = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(R(i, j)) <= 1e-15) continue;
+      if (std::abs(std::abs(R(i, j)) - 1.0) > 1e-15) return SignedAxes{};
+      a.axis[j] = i;
+      a.sign[j] = R(i, j) > 0.0 ? 1.0 : -1.0;
+      ++count;
+    }
+    if (count != 1) return SignedAxes{};
+  }
+  R.setZero();
+  for (int j = 0; j < 3; ++j) R(a.axis[j], j) = a.sign[j];
+  a.valid = true;
+  return a;
+}
+
 Model::Model(LinkParameters p) : params_(std::move(p)) {
   const LinkParameters& lp = params_;
   n_ = lp.num_q();
@@ -205,6 +224,16 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
       endpoint_of_link_[i] = static_cast<int>(endpoints_.size());
       endpoints_.push_back(std::move(e));
     }
+  }
+  // quarter-turn joint mounts and end-point frames as signed axes
+  R_PJ_axes_.assign(n_ + 1, SignedAxes{});
+  for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);
+  for (EndPoint& e : endpoints_) e.R_LE_axes = round_to_signed_axes(e.R_LE);
+  // inertias given in principal axes rotate to the inertial frame in fewer flops
+  inertia_diagonal_.assign(n_ + 1, false);
+  for (int b = 0; b <= n_; ++b) {
+    const Eigen::Matrix3d& I = inertia_[b];
+    inertia_diagonal_[b] = I(0, 1) == 0.0 && I(0, 2) == 0.0 && I(1, 2) == 0.0;
   }
 }
 

@@ -74,6 +74,16 @@ inline Vector6d stack(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return r;
 }
 
+/// out = R_A R for R given as signed axes (a column reordering) or in full.
+inline void rotate_by(const Eigen::Matrix3d& R_A, const Eigen::Matrix3d& R, const SignedAxes& axes,
+                      Eigen::Matrix3d& out) {
+  if (axes.valid) {
+    for (int j = 0; j < 3; ++j) out.col(j) = axes.sign[j] * R_A.col(axes.axis[j]);
+  } else {
+    out.noalias() = R_A * R;
+  }
+}
+
 /// Motion cross product V x m (RBDA 2.31).
 inline Vector6d cross_motion(const Vector6d& V, const Vector6d& m) {
   const Eigen::Vector3d w = V.head<3>(), v = V.tail<3>();
@@ -88,19 +98,21 @@ inline Vector6d cross_force(const Vector6d& V, const Vector6d& f) {
 
 /// Rigid-body inertia about O of a body of mass m, centroid c (relative to O)
 /// and rotational inertia Ic_L about its centroid in body axes R_WL:
-/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'.
+/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'. A diagonal Ic_L
+/// (principal body axes) costs 9 multiplications for R Ic_L instead of 27.
 inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
-                                  const Eigen::Matrix3d& Ic_L) {
+                                  const Eigen::Matrix3d& Ic_L, bool diagonal) {
   RigidInertia I;
   I.m = m;
   I.h = m * c;
-  // symmetric: the six entries on and above the diagonal, then mirror
-  const Eigen::Matrix3d RI = R_WL * Ic_L;
-  const double hc = I.h.dot(c);
-  for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j)
-      I.Ibar(i, j) = I.Ibar(j, i) =
-          RI.row(i).dot(R_WL.row(j)) - I.h(i) * c(j) + (i == j ? hc : 0.0);
+  Eigen::Matrix3d RI;
+  if (diagonal)
+    RI = R_WL * Ic_L.diagonal().asDiagonal();
+  else
+    RI.noalias() = R_WL * Ic_L;
+  I.Ibar.noalias() = RI * R_WL.transpose();
+  I.Ibar.noalias() -= I.h * c.transpose();
+  I.Ibar.diagonal().array() += I.h.dot(c);
   return I;
 }
 
@@ -174,7 +186,7 @@ void composite_pass(const Model& model, Data& data);
 /// base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
-/// After velocity_pass and inertia_pass: Newton-Euler for the generalized
+/// After velocity_pass: Newton-Euler for the generalized
 /// acceleration acc into data.tau and data.f_base (see inverse_dynamics).
 /// wrench_E has one column per end point, or none for no end-point loads.
 void rnea_pass(const Model& model, Data& data, const State& state,

@@ -48,12 +48,27 @@ struct LinkParameters {
   int num_q() const { return static_cast<int>(BB.size()); }
 };
 
+/// A rotation made of quarter turns (a signed permutation): column j is
+/// sign[j] times unit axis axis[j]. Lets kinematics compose R_A R by reordering
+/// the columns of R_A instead of multiplying.
+struct SignedAxes {
+  bool valid = false;  ///< the rotation is a signed permutation
+  int axis[3] = {0, 1, 2};
+  double sign[3] = {1.0, 1.0, 1.0};
+};
+
+/// The signed axes of R if every entry is within 1e-15 of 0 or +-1 (then R is
+/// rounded to those exact values in place, a change of at most 1e-15), else
+/// an invalid SignedAxes and R unchanged.
+SignedAxes round_to_signed_axes(Eigen::Matrix3d& R);
+
 /// One end point (SpaceDyn's SE/ce/Qe), numbered by increasing link index.
 struct EndPoint {
   int link = 0;  ///< carrying link, 1..n
   Eigen::Vector3d p_LE =
       Eigen::Vector3d::Zero();  ///< link centroid -> end point, link frame [m] (ce)
   Eigen::Matrix3d R_LE = Eigen::Matrix3d::Identity();  ///< end-point frame in link frame (from Qe)
+  SignedAxes R_LE_axes;    ///< R_LE as signed axes, when Qe is made of quarter turns
   std::vector<int> chain;  ///< links from the base to `link`, 1-based (j_num)
 };
 
@@ -84,6 +99,8 @@ class Model {
   const Eigen::Matrix3d& inertia(int b) const {
     return inertia_[b];
   }  ///< about centroid, body frame [kg m^2]
+  /// inertia(b) is diagonal (the body frame is a principal frame).
+  bool inertia_diagonal(int b) const { return inertia_diagonal_[b]; }
   const Eigen::Vector3d& p_PJ(int b) const {
     return p_PJ_[b];
   }  ///< parent centroid -> joint b, parent frame [m]
@@ -91,7 +108,10 @@ class Model {
     return p_LJ_[b];
   }  ///< centroid b -> joint b, body frame [m] (cc(b,b))
   /// Rotation of body b's frame in its parent's at q = 0: Rx Ry Rz(Qi), x_P = R_PJ x_b.
+  /// When Qi is made of quarter turns, R_PJ is a signed permutation (entries rounded
+  /// to exactly 0 and +-1, a change of at most 1e-15) and R_PJ_axes says which.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
+  const SignedAxes& R_PJ_axes(int b) const { return R_PJ_axes_[b]; }
   const std::string& body_name(int b) const { return names_[b]; }
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
@@ -111,8 +131,10 @@ class Model {
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
   std::vector<Eigen::Matrix3d> inertia_;
+  std::vector<bool> inertia_diagonal_;
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
+  std::vector<SignedAxes> R_PJ_axes_;
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
