@@ -350,6 +350,41 @@ TEST(Controller, JacobianSvdKeepsSmallSingularValues) {
   }
 }
 
+// The warm-started Jacobi SVD along a path of J (each step a small rotation of the last), at
+// distinct, equal (a 2 x 2 block with a = b), near-singular and exactly rank-5 and rank-4
+// singular values, against Eigen::JacobiSVD: sigma to eps sigma_max, J' U = G, U orthogonal.
+TEST(Controller, JacobianSvdWarmStartMatchesJacobiSvd) {
+  const std::vector<std::pair<std::string, Vector6d>> cases = {
+      {"distinct", (Vector6d() << 2.0, 1.5, 1.1, 0.7, 0.3, 0.1).finished()},
+      {"equal pairs", (Vector6d() << 1.0, 1.0, 0.5, 0.5, 0.5, 0.2).finished()},
+      {"near singular", (Vector6d() << 2.0, 1.5, 1.1, 0.7, 0.3, 1e-9).finished()},
+      {"rank 5", (Vector6d() << 2.0, 1.5, 1.1, 0.7, 0.3, 0.0).finished()},
+      {"rank 4", (Vector6d() << 2.0, 1.5, 1.1, 0.7, 0.0, 0.0).finished()}};
+  // small rotations of both sides (Cayley transforms of small skew matrices), so that U moves
+  auto small_rotation = [](int size, unsigned seed) {
+    const Eigen::MatrixXd A = random_orthogonal(size, seed);
+    const Eigen::MatrixXd K = 1e-3 * (A - A.transpose());
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(size, size);
+    return Eigen::MatrixXd((I - K).lu().solve(I + K));
+  };
+  const Eigen::MatrixXd left = small_rotation(6, 76), right = small_rotation(7, 77);
+  for (const auto& [name, s] : cases) {
+    SCOPED_TRACE(name);
+    Matrix6Xd J = jacobian_with_singular_values(s, 41);
+    JacobianSvd svd(7);
+    for (int k = 0; k < 20; ++k, J = left * J * right) {
+      svd.compute(J);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> ref(J);
+      Vector6d sigma = svd.sigma2.cwiseSqrt();
+      std::sort(sigma.data(), sigma.data() + 6, std::greater<double>());
+      EXPECT_LE((sigma - ref.singularValues()).cwiseAbs().maxCoeff(), 1e-14 * s(0)) << k;
+      EXPECT_LE((J.transpose() * svd.U - svd.G).cwiseAbs().maxCoeff(), 1e-14 * s(0)) << k;
+      // (the warm start carries U over: its round-off accumulates over the 20 steps)
+      EXPECT_LE((svd.U.transpose() * svd.U - Matrix6d::Identity()).cwiseAbs().maxCoeff(), 1e-13);
+    }
+  }
+}
+
 TEST(Controller, AdjugateProductWithReferenceDeterminant) {
   // with d_ref = det(J J') the product is the pseudoinverse, even for arms whose
   // det under- or overflows the unscaled products (sigma^11 ~ 1e-220 .. 1e+220)

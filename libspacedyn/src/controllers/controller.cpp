@@ -19,6 +19,11 @@ JacobianSvd::JacobianSvd(int n)
 
 namespace {
 
+// the 15 column pairs of a sweep in round-robin order: five rounds of three
+// disjoint pairs, whose rotations are independent (the CPU overlaps them)
+constexpr int kPairs[15][2] = {{0, 1}, {2, 5}, {3, 4}, {0, 2}, {1, 3}, {4, 5}, {0, 3}, {2, 4},
+                               {1, 5}, {0, 4}, {3, 5}, {1, 2}, {0, 5}, {1, 4}, {2, 3}};
+
 // One-sided Jacobi (Golub & Van Loan 8.6.3) on the columns of GU = [G; U]
 // ((n + 6) x 6): pairs of columns of G are rotated until orthogonal to 1e-15
 // relative, the same rotations applied to U. Column norms of G are
@@ -33,39 +38,37 @@ int jacobi_sweeps(double* GU, int n) {
   for (int sweep = 1; sweep <= 30; ++sweep) {
     double norm2[6];
     for (int i = 0; i < 6; ++i) norm2[i] = gcol(i).squaredNorm();
-    bool rotated = false;
-    double largest = 0.0;  // largest |g| / sqrt(a b) rotated away in this sweep
-    for (int i = 0; i < 5; ++i) {
-      for (int j = i + 1; j < 6; ++j) {
-        const double g = gcol(i).dot(gcol(j));
-        const double a = norm2[i], b = norm2[j];
-        const double ab = std::sqrt(a * b);
-        if (!(std::abs(g) > 1e-15 * ab)) continue;
-        rotated = true;
-        largest = std::max(largest, std::abs(g) / ab);
-        // the rotation zeroing g
-        const double zeta = (b - a) / (2.0 * g);
-        const double t =
-            (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
-        const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
-        if constexpr (N > 0) {
-          const Column x = col(i), y = col(j);
-          col(i) = c * x - s * y;
-          col(j) = s * x + c * y;
-        } else {
-          for (int r = 0; r < rows; ++r) {
-            const double x = GU[i * rows + r], y = GU[j * rows + r];
-            GU[i * rows + r] = c * x - s * y;
-            GU[j * rows + r] = s * x + c * y;
-          }
+    bool rotated = false, large = false;  // large: a rotation of |g| / sqrt(a b) >= 1e-9
+    for (const auto& pair : kPairs) {
+      const int i = pair[0], j = pair[1];
+      const double g = gcol(i).dot(gcol(j));
+      const double a = norm2[i], b = norm2[j];
+      if (!(g * g > 1e-30 * (a * b))) continue;
+      rotated = true;
+      large = large || g * g >= 1e-18 * (a * b);
+      // the rotation zeroing g: t = sign(d) 2g / (|d| + r) (the root of
+      // t^2 + 2 zeta t - 1 = 0 of least modulus, zeta = d / 2g), c = 1 / sqrt(1 + t^2)
+      const double d = b - a, r = std::sqrt(d * d + 4.0 * g * g), p = std::abs(d) + r;
+      const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * g * g);
+      const double c = p * inv_q, s = (d >= 0.0 ? 2.0 : -2.0) * g * inv_q;
+      if constexpr (N > 0) {
+        const Column x = col(i), y = col(j);
+        col(i) = c * x - s * y;
+        col(j) = s * x + c * y;
+      } else {
+        for (int k = 0; k < rows; ++k) {
+          const double x = GU[i * rows + k], y = GU[j * rows + k];
+          GU[i * rows + k] = c * x - s * y;
+          GU[j * rows + k] = s * x + c * y;
         }
-        norm2[i] = a - t * g;
-        norm2[j] = b + t * g;
       }
+      const double tg = (d >= 0.0 ? 2.0 : -2.0) * g * g / p;  // t g
+      norm2[i] = a - tg;
+      norm2[j] = b + tg;
     }
     // done; or converged quadratically: after rotations below 1e-9 the pairs
     // are orthogonal to ~1e-18, no checking sweep needed
-    if (!rotated || largest < 1e-9) return sweep;
+    if (!rotated || !large) return sweep;
   }
   return 30;
 }
