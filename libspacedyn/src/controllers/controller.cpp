@@ -39,32 +39,47 @@ int jacobi_sweeps(double* GU, int n) {
     double norm2[6];
     for (int i = 0; i < 6; ++i) norm2[i] = gcol(i).squaredNorm();
     bool rotated = false, large = false;  // large: a rotation of |g| / sqrt(a b) >= 1e-9
-    for (const auto& pair : kPairs) {
-      const int i = pair[0], j = pair[1];
-      const double g = gcol(i).dot(gcol(j));
-      const double a = norm2[i], b = norm2[j];
-      if (!(g * g > 1e-30 * (a * b))) continue;
+    for (int round = 0; round < 5; ++round) {
+      // the three rotations of a round, formed together (independent sqrt and div chains)
+      double g[3], c[3], s[3];
+      bool rotate[3];
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        g[q] = gcol(i).dot(gcol(j));
+        const double ab = norm2[i] * norm2[j];
+        rotate[q] = g[q] * g[q] > 1e-30 * ab;
+        large = large || g[q] * g[q] >= 1e-18 * ab;
+      }
+      if (!(rotate[0] || rotate[1] || rotate[2])) continue;
       rotated = true;
-      large = large || g * g >= 1e-18 * (a * b);
-      // the rotation zeroing g: t = sign(d) 2g / (|d| + r) (the root of
-      // t^2 + 2 zeta t - 1 = 0 of least modulus, zeta = d / 2g), c = 1 / sqrt(1 + t^2)
-      const double d = b - a, r = std::sqrt(d * d + 4.0 * g * g), p = std::abs(d) + r;
-      const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * g * g);
-      const double c = p * inv_q, s = (d >= 0.0 ? 2.0 : -2.0) * g * inv_q;
-      if constexpr (N > 0) {
-        const Column x = col(i), y = col(j);
-        col(i) = c * x - s * y;
-        col(j) = s * x + c * y;
-      } else {
-        for (int k = 0; k < rows; ++k) {
-          const double x = GU[i * rows + k], y = GU[j * rows + k];
-          GU[i * rows + k] = c * x - s * y;
-          GU[j * rows + k] = s * x + c * y;
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        // the rotation zeroing g: t = sign(d) 2g / (|d| + r) (the root of
+        // t^2 + 2 zeta t - 1 = 0 of least modulus, zeta = d / 2g), c = 1 / sqrt(1 + t^2)
+        const double a = norm2[i], b = norm2[j], gq = g[q];
+        const double d = b - a, r = std::sqrt(d * d + 4.0 * gq * gq), p = std::abs(d) + r;
+        const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * gq * gq), sign = d >= 0.0 ? 2.0 : -2.0;
+        c[q] = rotate[q] ? p * inv_q : 1.0;
+        s[q] = rotate[q] ? sign * gq * inv_q : 0.0;
+        const double tg = rotate[q] ? sign * gq * gq / p : 0.0;  // t g
+        norm2[i] = a - tg;
+        norm2[j] = b + tg;
+      }
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        if (s[q] == 0.0) continue;
+        if constexpr (N > 0) {
+          const Column x = col(i), y = col(j);
+          col(i) = c[q] * x - s[q] * y;
+          col(j) = s[q] * x + c[q] * y;
+        } else {
+          for (int k = 0; k < rows; ++k) {
+            const double x = GU[i * rows + k], y = GU[j * rows + k];
+            GU[i * rows + k] = c[q] * x - s[q] * y;
+            GU[j * rows + k] = s[q] * x + c[q] * y;
+          }
         }
       }
-      const double tg = (d >= 0.0 ? 2.0 : -2.0) * g * g / p;  // t g
-      norm2[i] = a - tg;
-      norm2[j] = b + tg;
     }
     // done; or converged quadratically: after rotations below 1e-9 the pairs
     // are orthogonal to ~1e-18, no checking sweep needed
