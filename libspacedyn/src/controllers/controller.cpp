@@ -143,9 +143,12 @@ void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen:
   }
 }
 
-// the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: Gram-
-// Schmidt, twice, of the unit vector e_k least in their span
-void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n) {
+// the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: one
+// Gram-Schmidt pass of `previous` (the last null vector, which a tick moves
+// little) if at least half of it survives; else Gram-Schmidt, twice, of the
+// unit vector e_k least in their span
+void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previous,
+                           Eigen::Ref<Eigen::VectorXd> n) {
   // directions with sigma_j < 1e-15 sigma_max are round-off, i.e. null directions
   // (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
   const Vector6d& lambda = svd.sigma2;
@@ -153,6 +156,19 @@ void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n
   Vector6d inv = Vector6d::Zero();
   for (int j = 0; j < 6; ++j)
     if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
+  auto project_out = [&] {
+    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
+    n.noalias() -= svd.G * proj;
+  };
+  if (previous) {
+    n = *previous;
+    project_out();
+    const double norm2 = n.squaredNorm();
+    if (norm2 >= 0.25) {
+      n /= std::sqrt(norm2);
+      return;
+    }
+  }
   Eigen::Index k = 0;
   double least = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < n.size(); ++i) {
@@ -161,10 +177,8 @@ void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n
   }
   n.setZero();
   n(k) = 1.0;
-  for (int pass = 0; pass < 2; ++pass) {
-    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
-    n.noalias() -= svd.G * proj;
-  }
+  project_out();
+  project_out();
   n.normalize();
 }
 
@@ -183,7 +197,7 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
     return;
   }
   // prod_{j != i} lambda_j = s^5 prod (lambda_j / s); with d_ref = s^6 divide by it
-  const double factor = d_ref > 0.0 ? 1.0 / s : std::pow(s, 5);
+  const double factor = d_ref > 0.0 ? 1.0 / s : s * s * s * s * s;
   spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
 }
 
@@ -245,7 +259,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
   const Vector6d& lambda = cd.svd.sigma2;
   const double lmax = lambda.maxCoeff();
   st.sigma_min = std::sqrt(lambda.minCoeff());
-  st.det_JJt = lmax > 0.0 ? std::pow(lmax, 6) * (lambda / lmax).prod() : 0.0;
+  st.det_JJt = lmax > 0.0 ? lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod() : 0.0;
   const bool singular = !(lambda.minCoeff() > 1e-28 * lmax);
   const Vector6d xd = command.l * command.S;
 
@@ -284,7 +298,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     if (!cd.has_previous_n && norm > 1e-150 && !singular)
       cd.n /= norm;
     else
-      orthogonal_complement(cd.svd, cd.n);
+      orthogonal_complement(cd.svd, cd.has_previous_n ? &cd.n_previous : nullptr, cd.n);
     if (cd.has_previous_n && cd.n.dot(cd.n_previous) < 0.0) cd.n = -cd.n;
     cd.n_previous = cd.n;
     cd.has_previous_n = true;
