@@ -56,7 +56,7 @@ int jacobi_sweeps(double* GU, int n) {
         const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
         // the rotation zeroing g: t = sign(d) 2g / (|d| + r) (the root of
         // t^2 + 2 zeta t - 1 = 0 of least modulus, zeta = d / 2g), c = 1 / sqrt(1 + t^2)
-        const double a = norm2[i], b = norm2[j], gq = g[q];
+        const double a = norm2[i], b = norm2[j], gq = rotate[q] ? g[q] : 1.0;  // finite if unused
         const double d = b - a, r = std::sqrt(d * d + 4.0 * gq * gq), p = std::abs(d) + r;
         const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * gq * gq), sign = d >= 0.0 ? 2.0 : -2.0;
         c[q] = rotate[q] ? p * inv_q : 1.0;
