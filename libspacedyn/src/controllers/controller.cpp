@@ -19,6 +19,11 @@ JacobianSvd::JacobianSvd(int n)
 
 namespace {
 
+// the 15 column pairs of a sweep in round-robin order: five rounds of three
+// disjoint pairs, whose rotations are independent (the CPU overlaps them)
+constexpr int kPairs[15][2] = {{0, 1}, {2, 5}, {3, 4}, {0, 2}, {1, 3}, {4, 5}, {0, 3}, {2, 4},
+                               {1, 5}, {0, 4}, {3, 5}, {1, 2}, {0, 5}, {1, 4}, {2, 3}};
+
 // One-sided Jacobi (Golub & Van Loan 8.6.3) on the columns of GU = [G; U]
 // ((n + 6) x 6): pairs of columns of G are rotated until orthogonal to 1e-15
 // relative, the same rotations applied to U. Column norms of G are
@@ -33,39 +38,52 @@ int jacobi_sweeps(double* GU, int n) {
   for (int sweep = 1; sweep <= 30; ++sweep) {
     double norm2[6];
     for (int i = 0; i < 6; ++i) norm2[i] = gcol(i).squaredNorm();
-    bool rotated = false;
-    double largest = 0.0;  // largest |g| / sqrt(a b) rotated away in this sweep
-    for (int i = 0; i < 5; ++i) {
-      for (int j = i + 1; j < 6; ++j) {
-        const double g = gcol(i).dot(gcol(j));
-        const double a = norm2[i], b = norm2[j];
-        const double ab = std::sqrt(a * b);
-        if (!(std::abs(g) > 1e-15 * ab)) continue;
-        rotated = true;
-        largest = std::max(largest, std::abs(g) / ab);
-        // the rotation zeroing g
-        const double zeta = (b - a) / (2.0 * g);
-        const double t =
-            (zeta >= 0.0 ? 1.0 : -1.0) / (std::abs(zeta) + std::sqrt(1.0 + zeta * zeta));
-        const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
+    bool rotated = false, large = false;  // large: a rotation of |g| / sqrt(a b) >= 1e-9
+    for (int round = 0; round < 5; ++round) {
+      // the three rotations of a round, formed together (independent sqrt and div chains)
+      double g[3], c[3], s[3];
+      bool rotate[3];
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        g[q] = gcol(i).dot(gcol(j));
+        const double ab = norm2[i] * norm2[j];
+        rotate[q] = g[q] * g[q] > 1e-30 * ab;
+        large = large || g[q] * g[q] >= 1e-18 * ab;
+      }
+      if (!(rotate[0] || rotate[1] || rotate[2])) continue;
+      rotated = true;
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        // the rotation zeroing g: t = sign(d) 2g / (|d| + r) (the root of
+        // t^2 + 2 zeta t - 1 = 0 of least modulus, zeta = d / 2g), c = 1 / sqrt(1 + t^2)
+        const double a = norm2[i], b = norm2[j], gq = rotate[q] ? g[q] : 1.0;  // finite if unused
+        const double d = b - a, r = std::sqrt(d * d + 4.0 * gq * gq), p = std::abs(d) + r;
+        const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * gq * gq), sign = d >= 0.0 ? 2.0 : -2.0;
+        c[q] = rotate[q] ? p * inv_q : 1.0;
+        s[q] = rotate[q] ? sign * gq * inv_q : 0.0;
+        const double tg = rotate[q] ? sign * gq * gq / p : 0.0;  // t g
+        norm2[i] = a - tg;
+        norm2[j] = b + tg;
+      }
+      for (int q = 0; q < 3; ++q) {
+        const int i = kPairs[3 * round + q][0], j = kPairs[3 * round + q][1];
+        if (s[q] == 0.0) continue;
         if constexpr (N > 0) {
           const Column x = col(i), y = col(j);
-          col(i) = c * x - s * y;
-          col(j) = s * x + c * y;
+          col(i) = c[q] * x - s[q] * y;
+          col(j) = s[q] * x + c[q] * y;
         } else {
-          for (int r = 0; r < rows; ++r) {
-            const double x = GU[i * rows + r], y = GU[j * rows + r];
-            GU[i * rows + r] = c * x - s * y;
-            GU[j * rows + r] = s * x + c * y;
+          for (int k = 0; k < rows; ++k) {
+            const double x = GU[i * rows + k], y = GU[j * rows + k];
+            GU[i * rows + k] = c[q] * x - s[q] * y;
+            GU[j * rows + k] = s[q] * x + c[q] * y;
           }
         }
-        norm2[i] = a - t * g;
-        norm2[j] = b + t * g;
       }
     }
     // done; or converged quadratically: after rotations below 1e-9 the pairs
     // are orthogonal to ~1e-18, no checking sweep needed
-    if (!rotated || largest < 1e-9) return sweep;
+    if (!rotated || !large) return sweep;
   }
   return 30;
 }
@@ -125,9 +143,12 @@ void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen:
   }
 }
 
-// the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: Gram-
-// Schmidt, twice, of the unit vector e_k least in their span
-void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n) {
+// the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: one
+// Gram-Schmidt pass of `previous` (the last null vector, which a tick moves
+// little) if at least half of it survives; else Gram-Schmidt, twice, of the
+// unit vector e_k least in their span
+void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previous,
+                           Eigen::Ref<Eigen::VectorXd> n) {
   // directions with sigma_j < 1e-15 sigma_max are round-off, i.e. null directions
   // (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
   const Vector6d& lambda = svd.sigma2;
@@ -135,6 +156,19 @@ void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n
   Vector6d inv = Vector6d::Zero();
   for (int j = 0; j < 6; ++j)
     if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
+  auto project_out = [&] {
+    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
+    n.noalias() -= svd.G * proj;
+  };
+  if (previous) {
+    n = *previous;
+    project_out();
+    const double norm2 = n.squaredNorm();
+    if (norm2 >= 0.25) {
+      n /= std::sqrt(norm2);
+      return;
+    }
+  }
   Eigen::Index k = 0;
   double least = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < n.size(); ++i) {
@@ -143,10 +177,8 @@ void orthogonal_complement(const JacobianSvd& svd, Eigen::Ref<Eigen::VectorXd> n
   }
   n.setZero();
   n(k) = 1.0;
-  for (int pass = 0; pass < 2; ++pass) {
-    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
-    n.noalias() -= svd.G * proj;
-  }
+  project_out();
+  project_out();
   n.normalize();
 }
 
@@ -165,7 +197,7 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
     return;
   }
   // prod_{j != i} lambda_j = s^5 prod (lambda_j / s); with d_ref = s^6 divide by it
-  const double factor = d_ref > 0.0 ? 1.0 / s : std::pow(s, 5);
+  const double factor = d_ref > 0.0 ? 1.0 / s : s * s * s * s * s;
   spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
 }
 
@@ -227,7 +259,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
   const Vector6d& lambda = cd.svd.sigma2;
   const double lmax = lambda.maxCoeff();
   st.sigma_min = std::sqrt(lambda.minCoeff());
-  st.det_JJt = lmax > 0.0 ? std::pow(lmax, 6) * (lambda / lmax).prod() : 0.0;
+  st.det_JJt = lmax > 0.0 ? lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod() : 0.0;
   const bool singular = !(lambda.minCoeff() > 1e-28 * lmax);
   const Vector6d xd = command.l * command.S;
 
@@ -266,7 +298,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     if (!cd.has_previous_n && norm > 1e-150 && !singular)
       cd.n /= norm;
     else
-      orthogonal_complement(cd.svd, cd.n);
+      orthogonal_complement(cd.svd, cd.has_previous_n ? &cd.n_previous : nullptr, cd.n);
     if (cd.has_previous_n && cd.n.dot(cd.n_previous) < 0.0) cd.n = -cd.n;
     cd.n_previous = cd.n;
     cd.has_previous_n = true;
