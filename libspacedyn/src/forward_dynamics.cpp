@@ -41,8 +41,7 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
     const Vector6d Ud = U / d.D[b];
     d.pA[p] += d.pA[b] + Ud * (d.u[b] - U.dot(d.c[b]));
     d.pA[p].noalias() += d.IA[b] * d.c[b];
-    d.IA[p] += d.IA[b];
-    d.IA[p].noalias() -= Ud * U.transpose();
+    d.IA[p] += d.IA[b] - Ud.lazyProduct(U.transpose());
   }
   // base: IA_0 A_0 + pA_0 = 0 (A_0 carries the fictitious -g); a fixed base has A_0 = (0; -g)
   if (nb == 6) {
