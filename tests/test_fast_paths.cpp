@@ -1,0 +1,102 @@
+// The Model's structure fast paths (quarter-turn joint mounts and end-point
+// frames composed by column reordering, principal-axis inertias rotated with
+// fewer multiplications) against the general path on the same robot: the
+// general path is forced by perturbing Qi/Qe by 1e-12 rad and the inertias'
+// off-diagonal by 1e-300, so both models describe the same robot to 1e-12.
+#include <gtest/gtest.h>
+
+#include "spacedyn/spacedyn.hpp"
+#include "test_support.hpp"
+
+namespace spacedyn {
+namespace {
+
+using test::near;
+
+TEST(SignedAxes, QuarterTurnsRoundToExactSignedPermutations) {
+  int count = 0;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -2; b <= 2; ++b)
+      for (int c = -2; c <= 2; ++c) {
+        const Eigen::Matrix3d R0 = rpy_to_rotation(Eigen::Vector3d(a, b, c) * test::kPi / 2.0);
+        Eigen::Matrix3d R = R0;
+        const SignedAxes s = round_to_signed_axes(R);
+        ASSERT_TRUE(s.valid) << a << b << c;
+        EXPECT_LE((R - R0).cwiseAbs().maxCoeff(), 1e-15);
+        // every entry exactly 0 or +-1, and the columns are the signed axes
+        for (int j = 0; j < 3; ++j) {
+          Eigen::Vector3d e = Eigen::Vector3d::Zero();
+          e(s.axis[j]) = s.sign[j];
+          EXPECT_EQ(R.col(j), e);
+        }
+        EXPECT_EQ(R.transpose() * R, Eigen::Matrix3d::Identity());
+        ++count;
+      }
+  EXPECT_EQ(count, 125);
+  // anything else is left alone
+  for (double angle : {1e-12, 0.1, test::kPi / 2.0 + 1e-12}) {
+    const Eigen::Matrix3d R0 = rpy_to_rotation(Eigen::Vector3d(angle, 0.0, 0.0));
+    Eigen::Matrix3d R = R0;
+    EXPECT_FALSE(round_to_signed_axes(R).valid) << angle;
+    EXPECT_EQ(R, R0);
+  }
+}
+
+// the same random tree with quarter-turn mounts and principal inertias, exactly
+// (fast paths) or perturbed off them (general paths)
+LinkParameters structured(unsigned seed, bool perturbed) {
+  LinkParameters p = test::random_parameters(seed, {});
+  std::mt19937 rng(seed + 100);
+  const double eps = perturbed ? 1e-12 : 0.0;
+  const double tiny = perturbed ? 1e-300 : 0.0;
+  auto quarter = [&] {
+    Eigen::Vector3d q;
+    for (int i = 0; i < 3; ++i)
+      q(i) = std::uniform_int_distribution<int>(-2, 2)(rng) * test::kPi / 2.0 + eps;
+    return q;
+  };
+  auto principal = [&](const Eigen::Matrix3d& I) {
+    Eigen::Matrix3d D = I.diagonal().asDiagonal();
+    D(0, 1) = D(1, 0) = tiny;
+    return D;
+  };
+  p.inertia0 = principal(p.inertia0);
+  for (std::size_t k = 0; k < p.BB.size(); ++k) {
+    p.Qi[k] = quarter();
+    if (p.SE[k]) p.Qe[k] = quarter();
+    p.inertia[k] = principal(p.inertia[k]);
+  }
+  return p;
+}
+
+TEST(FastPaths, AgreeWithTheGeneralPath) {
+  for (unsigned seed : {3u, 4u, 5u}) {
+    const Model fast(structured(seed, false)), general(structured(seed, true));
+    ASSERT_TRUE(fast.R_PJ_axes(1).valid && fast.inertia_diagonal(1));
+    ASSERT_FALSE(general.R_PJ_axes(1).valid || general.inertia_diagonal(1));
+    Data df(fast), dg(general);
+    const State s = test::random_state(fast, seed);
+    const Eigen::VectorXd acc = test::random_vector(fast.num_v(), seed + 1);
+    const Loads loads = test::random_loads(fast, seed + 2);
+    forward_kinematics(fast, df, s);
+    forward_kinematics(general, dg, s);
+    for (int b = 0; b <= fast.num_links(); ++b) {
+      EXPECT_TRUE(near(df.R_WL[b], dg.R_WL[b], 1e-10)) << b;
+      EXPECT_TRUE(near(df.p_WL[b], dg.p_WL[b], 1e-10)) << b;
+    }
+    for (int k = 0; k < fast.num_endpoints(); ++k) {
+      EXPECT_TRUE(near(df.R_WE[k], dg.R_WE[k], 1e-10)) << k;
+      EXPECT_TRUE(near(df.p_WE[k], dg.p_WE[k], 1e-10)) << k;
+    }
+    EXPECT_TRUE(
+        near(inverse_dynamics(fast, df, s, acc), inverse_dynamics(general, dg, s, acc), 1e-9));
+    EXPECT_TRUE(near(inertia_matrix(fast, df, s), inertia_matrix(general, dg, s), 1e-9));
+    EXPECT_TRUE(
+        near(forward_dynamics(fast, df, s, loads), forward_dynamics(general, dg, s, loads), 1e-8));
+    EXPECT_TRUE(
+        near(generalized_jacobian(fast, df, s, 0), generalized_jacobian(general, dg, s, 0), 1e-9));
+  }
+}
+
+}  // namespace
+}  // namespace spacedyn
