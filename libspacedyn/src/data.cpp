@@ -31,8 +31,9 @@ Data::Data(const Model& model) : rk_state(model) {
   D.assign(nb, 0.0);
   u.assign(nb, 0.0);
   HH = Eigen::MatrixXd::Zero(nv, nv);
-  HH_LD = Eigen::MatrixXd::Zero(nv, nv);
-  HH_inv_d = Eigen::VectorXd::Zero(nv);
+  H_star = Eigen::MatrixXd::Zero(n, n);
+  H_star_LD = Eigen::MatrixXd::Zero(n, n);
+  H_star_inv_d = Eigen::VectorXd::Zero(n);
   tau = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);
   rhs = Eigen::VectorXd::Zero(nv);

@@ -79,11 +79,31 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   }
   d.rhs.tail(model.num_q()) = loads.tau;
   d.rhs -= d.tau;
-  const int nv = model.num_v();
-  d.HH_LD = d.HH;
-  detail::ldlt_in_place(d.HH_LD.data(), nv, d.HH_inv_d.data());
-  d.acc = d.rhs;
-  detail::ldlt_solve_in_place(d.HH_LD.data(), nv, d.HH_inv_d.data(), d.acc.data());
+  // base eliminated (Schur complement): with X = H_b^-1 H_bm (H_b solved through the
+  // system centroid), H* qdd = r_m - X' r_b, H* = H_m - H_bm' X; then
+  // a_b = H_b^-1 (r_b - H_bm qdd). H* = H_m for a fixed base.
+  const int n = model.num_q();
+  d.H_star = d.HH.bottomRightCorner(n, n);
+  d.acc.tail(n) = d.rhs.tail(n);
+  if (nb == 6) {
+    d.H_b_solver.compute(d.Ic[0]);
+    const Vector6d r_b = d.rhs.head<6>();
+    for (int j = 0; j < n; ++j) {
+      d.X_bm.col(j) = d.H_b_solver.solve(d.HH.block<6, 1>(0, 6 + j));
+      d.acc(6 + j) -= d.X_bm.col(j).dot(r_b);
+    }
+    for (int j = 0; j < n; ++j)
+      for (int i = j; i < n; ++i)
+        d.H_star(i, j) = d.H_star(j, i) -= d.HH.block<6, 1>(0, 6 + i).dot(d.X_bm.col(j));
+  }
+  d.H_star_LD = d.H_star;
+  detail::ldlt_in_place(d.H_star_LD.data(), n, d.H_star_inv_d.data());
+  detail::ldlt_solve_in_place(d.H_star_LD.data(), n, d.H_star_inv_d.data(), d.acc.data() + nb);
+  if (nb == 6) {
+    Vector6d r = d.rhs.head<6>();
+    r.noalias() -= d.HH.topRightCorner(6, n) * d.acc.tail(n);
+    d.acc.head<6>() = d.H_b_solver.solve(r);
+  }
   return d.acc;
 }
 

@@ -91,12 +91,15 @@ struct Data {
 
   // --- generalized quantities (size num_v) -------------------------------
   Eigen::MatrixXd HH;  ///< system inertia matrix, num_v x num_v
-  /// forward_dynamics_crba: HH = L D L', L (unit) below the diagonal, D on it
-  Eigen::MatrixXd HH_LD;
-  Eigen::VectorXd HH_inv_d;  ///< 1 / D
-  Eigen::VectorXd tau;       ///< inverse_dynamics result (F0, T0, tau) or tau
-  Eigen::VectorXd acc;       ///< forward_dynamics result (vd0, wd0, qdd) or qdd
-  Eigen::VectorXd rhs;       ///< scratch, num_v
+  /// forward_dynamics_crba: the joint-space inertia with the base eliminated,
+  /// H* = H_m - H_bm' H_b^-1 H_bm (n x n; H_m for a fixed base) ...
+  Eigen::MatrixXd H_star;
+  /// ... its factors H* = L D L' (L unit, below the diagonal; D on it) and 1 / D
+  Eigen::MatrixXd H_star_LD;
+  Eigen::VectorXd H_star_inv_d;
+  Eigen::VectorXd tau;  ///< inverse_dynamics result (F0, T0, tau) or tau
+  Eigen::VectorXd acc;  ///< forward_dynamics result (vd0, wd0, qdd) or qdd
+  Eigen::VectorXd rhs;  ///< scratch, num_v
   Vector6d f_base =
       Vector6d::Zero();  ///< inverse_dynamics: (F0; T0) the base needs (also for a fixed base)
 

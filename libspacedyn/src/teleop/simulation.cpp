@@ -41,8 +41,6 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
       loads_(model),
       qd_cmd_(Eigen::VectorXd::Zero(model.num_q())),
       qd_scratch_(Eigen::VectorXd::Zero(model.num_q())),
-      H_star_(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
-      llt_(model.num_q()),
       qdd0_(Eigen::VectorXd::Zero(model.num_q())) {
   // options and state are checked once, here
   const std::string bad_state = check_state(model, initial);
@@ -184,23 +182,15 @@ StopReason TeleopSimulation::kinematic_step(double h) {
 
 StopReason TeleopSimulation::dynamic_step(double h) {
   const int n = model_.num_q();
-  const int nb = model_.base_dofs();
   ControlStatus status;
   Eigen::Vector3d v0, w0;
   // joint-space dynamics with the base eliminated: qdd = qdd0 + H*^-1 tau
   loads_.tau.setZero();
+  // (forward_dynamics_crba leaves H* in data_)
   qdd0_ = forward_dynamics_crba(model_, data_, state_, loads_).tail(n);
-  H_star_ = data_.HH.bottomRightCorner(n, n);
-  if (nb == 6) {
-    data_.H_b = data_.HH.topLeftCorner<6, 6>();
-    data_.H_b_solver.compute(data_.Ic[0]);
-    for (int j = 0; j < n; ++j)
-      data_.X_bm.col(j) = data_.H_b_solver.solve(data_.HH.block<6, 1>(0, 6 + j));
-    H_star_.noalias() -= data_.HH.topRightCorner(6, n).transpose() * data_.X_bm;
-  }
   // computed torque for qdd = K (qd_cmd - qd), held over the step
   qd_scratch_ = opt_.servo_gain * (qd_cmd_ - state_.qd) - qdd0_;
-  loads_.tau.noalias() = H_star_ * qd_scratch_;
+  loads_.tau.noalias() = data_.H_star * qd_scratch_;
   rk4_step(model_, data_, state_, loads_, h);
   // commanded rates at the new state (used by the next step) and diagnostics
   evaluate(state_, qd_cmd_, v0, w0, status);

@@ -109,8 +109,6 @@ class TeleopSimulation {
   Eigen::Vector3d p_WE0_, direction_;
   Eigen::VectorXd k_[4];  // stage derivatives (R0 3, quat 4, q n)
   Eigen::VectorXd qd_cmd_, qd_scratch_;
-  Eigen::MatrixXd H_star_;  // dynamic mode: joint-space inertia with the base eliminated
-  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd qdd0_;
   double last_h_ = 0.0;
 };
