@@ -230,7 +230,7 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);
   for (EndPoint& e : endpoints_) e.R_LE_axes = round_to_signed_axes(e.R_LE);
   // inertias given in principal axes rotate to the inertial frame in fewer flops
-  inertia_diagonal_.assign(n_ + 1, false);
+  inertia_diagonal_.assign(n_ + 1, 0);
   for (int b = 0; b <= n_; ++b) {
     const Eigen::Matrix3d& I = inertia_[b];
     inertia_diagonal_[b] = I(0, 1) == 0.0 && I(0, 2) == 0.0 && I(1, 2) == 0.0;

@@ -131,7 +131,7 @@ class Model {
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
   std::vector<Eigen::Matrix3d> inertia_;
-  std::vector<bool> inertia_diagonal_;
+  std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
