@@ -42,25 +42,13 @@ inline void sin_cos(double x, double& s, double& c) {
                  z * (2.48015872894767294178e-05 +
                       z * (-2.75573143513906633035e-07 +
                            z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))))));
-  // quadrant k mod 4 rotates (sin r, cos r) by k quarter turns
-  switch (static_cast<long>(kf) & 3) {
-    case 0:
-      s = sr;
-      c = cr;
-      break;
-    case 1:
-      s = cr;
-      c = -sr;
-      break;
-    case 2:
-      s = -sr;
-      c = -cr;
-      break;
-    default:
-      s = -cr;
-      c = sr;
-      break;
-  }
+  // quadrant k mod 4 rotates (sin r, cos r) by k quarter turns; a table of 0/+-1
+  // weights (exact) instead of a switch, so random angles cost no mispredicted branch
+  static constexpr double kTurn[4][4] = {
+      {1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
+  const double* t = kTurn[static_cast<long>(kf) & 3];
+  s = t[0] * sr + t[1] * cr;
+  c = t[2] * sr + t[3] * cr;
 }
 
 inline Eigen::Vector3d ang(const Vector6d& x) { return x.head<3>(); }
