@@ -30,6 +30,11 @@ Data::Data(const Model& model) : rk_state(model) {
   U.assign(nb, Vector6d::Zero());
   D.assign(nb, 0.0);
   u.assign(nb, 0.0);
+  V_L.assign(nb, Vector6d::Zero());
+  A_L.assign(nb, Vector6d::Zero());
+  f_L.assign(nb, Vector6d::Zero());
+  cos_q.assign(nb, 1.0);
+  sin_q.assign(nb, 0.0);
   HH = Eigen::MatrixXd::Zero(nv, nv);
   H_star = Eigen::MatrixXd::Zero(n, n);
   H_star_LD = Eigen::MatrixXd::Zero(n, n);

@@ -67,7 +67,6 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
 const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const State& s,
                                              const Loads& loads) {
   inertia_matrix(model, d, s);
-  detail::velocity_pass(model, d, s);
   const int nb = model.base_dofs();
   // bias = r_ne at zero acceleration with the end-point wrenches (kinematics are current)
   d.acc.setZero();

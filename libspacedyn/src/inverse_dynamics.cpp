@@ -1,4 +1,4 @@
-// Recursive Newton-Euler inverse dynamics with a moving base.
+// Recursive Newton-Euler inverse dynamics with a moving base, in body frames.
 #include "spacedyn/inverse_dynamics.hpp"
 
 #include "spatial.hpp"
@@ -8,31 +8,105 @@ namespace detail {
 
 namespace {
 
-// Newton-Euler of one body as a spatial force about O (RBDA 5.9, f = I A + V x* I V,
-// evaluated at the centroid so the body inertia is never rotated to the inertial
-// frame): centroid acceleration a_c = A_lin + wd x c + w x v_c, F = m a_c,
-// N = R (Ic wd_L + w_L x Ic w_L) with w_L = R' w, f = (N + c x F; F).
-Vector6d body_force(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Ic, bool diagonal, double m,
-                    const Eigen::Vector3d& c, const Vector6d& V, const Vector6d& A) {
-  const Eigen::Vector3d w = V.head<3>(), wd = A.head<3>();
-  const Eigen::Vector3d v_c = V.tail<3>() + w.cross(c);
-  const Eigen::Vector3d F = m * (A.tail<3>() + wd.cross(c) + w.cross(v_c));
-  Eigen::Vector3d w_L, wd_L;
-  w_L.noalias() = R.transpose() * w;
-  wd_L.noalias() = R.transpose() * wd;
-  Eigen::Vector3d N_L;
-  if (diagonal) {
-    const Eigen::Vector3d Id = Ic.diagonal();
-    N_L = Id.cwiseProduct(wd_L) + w_L.cross(Id.cwiseProduct(w_L));
-  } else {
-    N_L.noalias() = Ic * wd_L;
-    N_L += w_L.cross(Ic * w_L);
+// Body b's frame: axes R_WL[b], origin at joint point b (moved along z by q for a
+// prismatic joint); the base's origin is its centroid R0. From the parent's frame it
+// is the rotation R_pb = R_PJ Rz(q_b) and the offset r_b (parent axes), constants but
+// for q. In these frames the body inertias are the model's constants, and the joint
+// rotation costs a column reordering and one plane rotation instead of a 3x3 product.
+struct JointFrame {
+  const Eigen::Matrix3d& R_PJ;
+  const SignedAxes& axes;
+  double c, s;  // cos, sin of q (1, 0 for prismatic)
+
+  // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes)
+  void to_child(const double* x, double* y) const {
+    if (axes.valid) {
+      for (int j = 0; j < 3; ++j) y[j] = axes.sign[j] * x[axes.axis[j]];
+    } else {
+      for (int j = 0; j < 3; ++j) y[j] = R_PJ(0, j) * x[0] + R_PJ(1, j) * x[1] + R_PJ(2, j) * x[2];
+    }
+    const double y0 = y[0];
+    y[0] = c * y0 + s * y[1];
+    y[1] = c * y[1] - s * y0;
   }
-  Vector6d f;
-  f.head<3>().noalias() = R * N_L;
-  f.head<3>() += c.cross(F);
-  f.tail<3>() = F;
-  return f;
+  // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes)
+  void to_parent(const double* x, double* y) const {
+    const double t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
+    if (axes.valid) {
+      for (int j = 0; j < 3; ++j) y[axes.axis[j]] = axes.sign[j] * t[j];
+    } else {
+      for (int i = 0; i < 3; ++i) y[i] = R_PJ(i, 0) * t[0] + R_PJ(i, 1) * t[1] + R_PJ(i, 2) * t[2];
+    }
+  }
+};
+
+JointFrame joint_frame(const Model& model, const Data& d, int b) {
+  return {model.R_PJ(b), model.R_PJ_axes(b), d.cos_q[b], d.sin_q[b]};
+}
+
+// r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
+// along the joint axis R_PJ e_z for a prismatic joint.
+void joint_offset(const Model& model, int b, double q, double* r) {
+  const Eigen::Vector3d& p = model.p_JJ(b);
+  for (int i = 0; i < 3; ++i) r[i] = p(i);
+  if (model.joint_type(b) == JointType::Prismatic)
+    for (int i = 0; i < 3; ++i) r[i] += q * model.R_PJ(b)(i, 2);
+}
+
+// x + w x r for a spatial vector x = (w; v) moved by r (the same for velocities and
+// accelerations): the parent-axes vector at the child's origin, before rotating.
+void shift(const double* x, const double* r, double* y) {
+  y[0] = x[0];
+  y[1] = x[1];
+  y[2] = x[2];
+  y[3] = x[3] + x[1] * r[2] - x[2] * r[1];
+  y[4] = x[4] + x[2] * r[0] - x[0] * r[2];
+  y[5] = x[5] + x[0] * r[1] - x[1] * r[0];
+}
+
+// Newton-Euler of one body about its frame origin (RBDA 5.9, f = I A + V x* I V, at
+// the centroid c so the body-axes inertia Ic is used as it is): centroid acceleration
+// a_c = A_lin + wd x c + w x (v + w x c), F = m a_c, N = Ic wd + w x Ic w,
+// f = (N + c x F; F).
+void body_force(const Eigen::Matrix3d& Ic, bool diagonal, double m, const Eigen::Vector3d& c,
+                const double* V, const double* A, double* f) {
+  // plain scalars: Eigen's 3-vectors mix a packet with a scalar lane, and the
+  // shuffles would cost more than the arithmetic here
+  const double wx = V[0], wy = V[1], wz = V[2];
+  const double cx = c(0), cy = c(1), cz = c(2);
+  const double ax = A[0], ay = A[1], az = A[2];
+  // v_c = v + w x c
+  const double vx = V[3] + wy * cz - wz * cy;
+  const double vy = V[4] + wz * cx - wx * cz;
+  const double vz = V[5] + wx * cy - wy * cx;
+  // F = m (A_lin + wd x c + w x v_c)
+  const double Fx = m * (A[3] + ay * cz - az * cy + wy * vz - wz * vy);
+  const double Fy = m * (A[4] + az * cx - ax * cz + wz * vx - wx * vz);
+  const double Fz = m * (A[5] + ax * cy - ay * cx + wx * vy - wy * vx);
+  // L = Ic w, N = Ic wd + w x L
+  double Lx, Ly, Lz, Nx, Ny, Nz;
+  if (diagonal) {
+    Lx = Ic(0, 0) * wx;
+    Ly = Ic(1, 1) * wy;
+    Lz = Ic(2, 2) * wz;
+    Nx = Ic(0, 0) * ax;
+    Ny = Ic(1, 1) * ay;
+    Nz = Ic(2, 2) * az;
+  } else {
+    Lx = Ic(0, 0) * wx + Ic(0, 1) * wy + Ic(0, 2) * wz;
+    Ly = Ic(1, 0) * wx + Ic(1, 1) * wy + Ic(1, 2) * wz;
+    Lz = Ic(2, 0) * wx + Ic(2, 1) * wy + Ic(2, 2) * wz;
+    Nx = Ic(0, 0) * ax + Ic(0, 1) * ay + Ic(0, 2) * az;
+    Ny = Ic(1, 0) * ax + Ic(1, 1) * ay + Ic(1, 2) * az;
+    Nz = Ic(2, 0) * ax + Ic(2, 1) * ay + Ic(2, 2) * az;
+  }
+  // f = (N + w x L + c x F; F)
+  f[0] = Nx + wy * Lz - wz * Ly + cy * Fz - cz * Fy;
+  f[1] = Ny + wz * Lx - wx * Lz + cz * Fx - cx * Fz;
+  f[2] = Nz + wx * Ly - wy * Lx + cx * Fy - cy * Fx;
+  f[3] = Fx;
+  f[4] = Fy;
+  f[5] = Fz;
 }
 
 }  // namespace
@@ -40,34 +114,95 @@ Vector6d body_force(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Ic, bool di
 void rnea_pass(const Model& model, Data& d, const State& s,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
                const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+  const int n = model.num_links();
   const int nb = model.base_dofs();
-  const Eigen::Vector3d& g = model.gravity();
-  // base acceleration about the fixed point O, gravity as a fictitious -g
-  if (nb == 6)
-    d.A[0] = stack(acc.segment<3>(3), acc.head<3>() - s.w_WB.cross(s.v_WB) - g);
-  else
-    d.A[0] = stack(Eigen::Vector3d::Zero(), -g);
-  // outward pass: A_b = A_p + S_b qdd_b + V_b x S_b qd_b, f_b = I_b A_b + V_b x* I_b V_b
-  for (int b = 0; b <= model.num_links(); ++b) {
-    if (b > 0) {
-      const Vector6d& Sb = d.S[b];
-      d.A[b] = d.A[model.parent(b)] + Sb * acc(nb + b - 1) + cross_motion(d.V[b], Sb) * s.qd(b - 1);
+  // base: velocity and acceleration (gravity as a fictitious -g) in base axes,
+  // A_0 = R0' (wd0; vd0 - w0 x v0 - g)
+  const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
+  Eigen::Vector3d wd0 = Eigen::Vector3d::Zero(), a0 = -model.gravity();
+  d.V_L[0].setZero();
+  if (nb == 6) {
+    d.V_L[0].head<3>().noalias() = R0.transpose() * s.w_WB;
+    d.V_L[0].tail<3>().noalias() = R0.transpose() * s.v_WB;
+    wd0 = acc.segment<3>(3);
+    a0 += acc.head<3>() - s.w_WB.cross(s.v_WB);
+  }
+  d.A_L[0].head<3>().noalias() = R0.transpose() * wd0;
+  d.A_L[0].tail<3>().noalias() = R0.transpose() * a0;
+  body_force(model.inertia(0), model.inertia_diagonal(0), model.mass(0), Eigen::Vector3d::Zero(),
+             d.V_L[0].data(), d.A_L[0].data(), d.f_L[0].data());
+  // outward pass (RBDA 5.3 in body coordinates): V_b = X_b V_p + S_b qd_b,
+  // A_b = X_b A_p + S_b qdd_b + V_b x S_b qd_b, f_b = body force; with X_b (w; v) =
+  // (R_pb' w; R_pb' (v + w x r_b)) and S_b = (e_z; 0) (revolute) or (0; e_z) (prismatic)
+  for (int b = 1; b <= n; ++b) {
+    const double q = s.q(b - 1), qd = s.qd(b - 1), qdd = acc(nb + b - 1);
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    if (revolute) {
+      sin_cos(q, d.sin_q[b], d.cos_q[b]);
+    } else {
+      d.sin_q[b] = 0.0;
+      d.cos_q[b] = 1.0;
     }
-    d.f[b] = body_force(d.R_WL[b], model.inertia(b), model.inertia_diagonal(b), model.mass(b),
-                        d.p_WL[b] - s.p_WB, d.V[b], d.A[b]);
+    const JointFrame X = joint_frame(model, d, b);
+    double r[3], Vs[6], As[6];
+    joint_offset(model, b, q, r);
+    shift(d.V_L[model.parent(b)].data(), r, Vs);
+    shift(d.A_L[model.parent(b)].data(), r, As);
+    double* V = d.V_L[b].data();
+    double* A = d.A_L[b].data();
+    X.to_child(Vs, V);
+    X.to_child(Vs + 3, V + 3);
+    X.to_child(As, A);
+    X.to_child(As + 3, A + 3);
+    // V x S qd with S qd = qd e_z on the angular (revolute) or linear (prismatic)
+    // part: (w x e_z, v x e_z) qd resp. (0, w x e_z) qd, where u x e_z = (u_y, -u_x, 0)
+    if (revolute) {
+      A[0] += V[1] * qd;
+      A[1] -= V[0] * qd;
+      A[2] += qdd;
+      A[3] += V[4] * qd;
+      A[4] -= V[3] * qd;
+      V[2] += qd;
+    } else {
+      A[3] += V[1] * qd;
+      A[4] -= V[0] * qd;
+      A[5] += qdd;
+      V[5] += qd;
+    }
+    body_force(model.inertia(b), model.inertia_diagonal(b), model.mass(b), -model.p_LJ(b), V, A,
+               d.f_L[b].data());
   }
-  // end-point wrenches act on the robot: subtract them from the carrying link
+  // end-point wrenches (F; T) at p_WE, inertial, act on the robot: subtract them
+  // from the carrying link in its axes, about its origin (end point at p_LE - p_LJ)
   for (Eigen::Index k = 0; k < wrench_E.cols(); ++k) {
-    const Vector6d w = wrench_E.col(k);
-    d.f[model.endpoints()[k].link] -= wrench_at(d.p_WE[k] - s.p_WB, w.head<3>(), w.tail<3>());
+    const EndPoint& e = model.endpoints()[static_cast<std::size_t>(k)];
+    const Eigen::Matrix3d& R = d.R_WL[e.link];
+    const Eigen::Vector3d F = R.transpose() * wrench_E.col(k).head<3>();
+    const Eigen::Vector3d T = R.transpose() * wrench_E.col(k).tail<3>();
+    d.f_L[e.link].head<3>() -= T + (e.p_LE - model.p_LJ(e.link)).cross(F);
+    d.f_L[e.link].tail<3>() -= F;
   }
-  // inward pass: tau_b = S_b' f_b, f_p += f_b
-  for (int b = model.num_links(); b >= 1; --b) {
-    d.tau(nb + b - 1) = d.S[b].dot(d.f[b]);
-    d.f[model.parent(b)] += d.f[b];
+  // inward pass: tau_b = S_b' f_b, f_p += X_b' f_b = (R_pb n + r_b x R_pb F; R_pb F)
+  for (int b = n; b >= 1; --b) {
+    const double* f = d.f_L[b].data();
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    d.tau(nb + b - 1) = revolute ? f[2] : f[5];
+    const JointFrame X = joint_frame(model, d, b);
+    double r[3], N[3], F[3];
+    joint_offset(model, b, s.q(b - 1), r);
+    X.to_parent(f, N);
+    X.to_parent(f + 3, F);
+    double* fp = d.f_L[model.parent(b)].data();
+    fp[0] += N[0] + r[1] * F[2] - r[2] * F[1];
+    fp[1] += N[1] + r[2] * F[0] - r[0] * F[2];
+    fp[2] += N[2] + r[0] * F[1] - r[1] * F[0];
+    fp[3] += F[0];
+    fp[4] += F[1];
+    fp[5] += F[2];
   }
-  // base wrench (F0; T0) at the base centroid
-  d.f_base = swap_halves(d.f[0]);
+  // base wrench (F0; T0) at the base centroid, inertial
+  d.f_base.head<3>().noalias() = R0 * d.f_L[0].tail<3>();
+  d.f_base.tail<3>().noalias() = R0 * d.f_L[0].head<3>();
   if (nb == 6) d.tau.head<6>() = d.f_base;
 }
 
@@ -76,9 +211,8 @@ void rnea_pass(const Model& model, Data& d, const State& s,
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State& s,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E) {
-  detail::kinematics_pass(model, d, s);
-  detail::axes_pass(model, d, s);
-  detail::velocity_pass(model, d, s);
+  // link axes are needed only to bring end-point wrenches into body coordinates
+  if (wrench_E.cols() > 0) detail::kinematics_pass(model, d, s);
   detail::rnea_pass(model, d, s, acc, wrench_E);
   return d.tau;
 }

@@ -225,6 +225,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
       endpoints_.push_back(std::move(e));
     }
   }
+  p_JJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
+  for (int b = 1; b <= n_; ++b) p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);

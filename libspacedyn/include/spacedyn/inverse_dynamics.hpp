@@ -11,10 +11,13 @@ namespace spacedyn {
 /// end-point wrenches `wrench_E` (6 x num_endpoints, applied TO the robot, see
 /// Loads). Equals HH acc + bias - sum_k [J_b,k J_m,k]' wrench_k (the full
 /// Jacobian of end point k, base columns included). data.f_base holds
-/// (F0; T0) in both base modes. Featherstone RBDA 5.3 in world coordinates:
-///   V_i = V_p + S_i qd_i,  A_i = A_p + S_i qdd_i + V_i x S_i qd_i,
-///   f_i = I_i A_i + V_i x* I_i V_i - f_ext_i,  tau_i = S_i' f_i (after f_p += f_i),
-/// with A_0 = (wd0; vd0 - w0 x v0 - g).
+/// (F0; T0) in both base modes. Featherstone RBDA 5.3 in body coordinates (body i's
+/// axes, origin at joint point i; the base at its centroid), where the inertias are
+/// the model's constants and X_i = (R_PJ Rz(q_i), r_i) is the parent-to-body transform:
+///   V_i = X_i V_p + S_i qd_i,  A_i = X_i A_p + S_i qdd_i + V_i x S_i qd_i,
+///   f_i = I_i A_i + V_i x* I_i V_i - f_ext_i,  tau_i = S_i' f_i (after f_p += X_i' f_i),
+/// with A_0 = R0' (wd0; vd0 - w0 x v0 - g). Fills data.V_L, A_L, f_L, cos_q, sin_q, tau,
+/// f_base; with end-point wrenches also the kinematics (forward_kinematics).
 /// Units: acc as in forward_accelerations; F0 [N], T0 [N m] (inertial), tau [N m or N]. Reads
 /// the whole state (configuration and velocities). O(n).
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,

@@ -107,6 +107,9 @@ class Model {
   const Eigen::Vector3d& p_LJ(int b) const {
     return p_LJ_[b];
   }  ///< centroid b -> joint b, body frame [m] (cc(b,b))
+  /// Parent's joint point (the centroid R0 for the base) -> joint point b, parent frame [m]:
+  /// p_PJ(b) - p_LJ(parent), the offset between the body frames of inverse_dynamics.
+  const Eigen::Vector3d& p_JJ(int b) const { return p_JJ_[b]; }
   /// Rotation of body b's frame in its parent's at q = 0: Rx Ry Rz(Qi), x_P = R_PJ x_b.
   /// When Qi is made of quarter turns, R_PJ is a signed permutation (entries rounded
   /// to exactly 0 and +-1, a change of at most 1e-15) and R_PJ_axes says which.
@@ -132,7 +135,7 @@ class Model {
   std::vector<double> mass_;
   std::vector<Eigen::Matrix3d> inertia_;
   std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
-  std::vector<Eigen::Vector3d> p_PJ_, p_LJ_;
+  std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
   std::vector<std::string> names_;
