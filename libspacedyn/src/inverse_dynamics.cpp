@@ -53,15 +53,12 @@ void joint_offset(const Model& model, int b, double q, double* r) {
     for (int i = 0; i < 3; ++i) r[i] += q * model.R_PJ(b)(i, 2);
 }
 
-// x + w x r for a spatial vector x = (w; v) moved by r (the same for velocities and
-// accelerations): the parent-axes vector at the child's origin, before rotating.
+// v + w x r for a spatial vector (w; v) moved by r (the same for velocities and
+// accelerations): the linear part at the child's origin, parent axes, before rotating.
 void shift(const double* x, const double* r, double* y) {
-  y[0] = x[0];
-  y[1] = x[1];
-  y[2] = x[2];
-  y[3] = x[3] + x[1] * r[2] - x[2] * r[1];
-  y[4] = x[4] + x[2] * r[0] - x[0] * r[2];
-  y[5] = x[5] + x[0] * r[1] - x[1] * r[0];
+  y[0] = x[3] + x[1] * r[2] - x[2] * r[1];
+  y[1] = x[4] + x[2] * r[0] - x[0] * r[2];
+  y[2] = x[5] + x[0] * r[1] - x[1] * r[0];
 }
 
 // Newton-Euler of one body about its frame origin (RBDA 5.9, f = I A + V x* I V, at
@@ -144,16 +141,18 @@ void rnea_pass(const Model& model, Data& d, const State& s,
       d.cos_q[b] = 1.0;
     }
     const JointFrame X = joint_frame(model, d, b);
-    double r[3], Vs[6], As[6];
+    const double* Vp = d.V_L[model.parent(b)].data();
+    const double* Ap = d.A_L[model.parent(b)].data();
+    double r[3], v[3], a[3];
     joint_offset(model, b, q, r);
-    shift(d.V_L[model.parent(b)].data(), r, Vs);
-    shift(d.A_L[model.parent(b)].data(), r, As);
+    shift(Vp, r, v);
+    shift(Ap, r, a);
     double* V = d.V_L[b].data();
     double* A = d.A_L[b].data();
-    X.to_child(Vs, V);
-    X.to_child(Vs + 3, V + 3);
-    X.to_child(As, A);
-    X.to_child(As + 3, A + 3);
+    X.to_child(Vp, V);
+    X.to_child(v, V + 3);
+    X.to_child(Ap, A);
+    X.to_child(a, A + 3);
     // V x S qd with S qd = qd e_z on the angular (revolute) or linear (prismatic)
     // part: (w x e_z, v x e_z) qd resp. (0, w x e_z) qd, where u x e_z = (u_y, -u_x, 0)
     if (revolute) {
