@@ -15,7 +15,6 @@ set(SPACEDYN_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefi
 option(BUILD_SHARED_LIBS "Build libspacedyn as a shared library (default: static)" OFF)
 option(SPACEDYN_INSTALL "Generate the install rules (cmake --install)" ${PROJECT_IS_TOP_LEVEL})
 option(SPACEDYN_EIGEN_NO_MALLOC_CHECK "Build with EIGEN_RUNTIME_NO_MALLOC (test_no_alloc then forbids Eigen heap use; Debug)" OFF)
-option(SPACEDYN_X86_DISPATCH "On x86-64, also build the hot passes for AVX2 + FMA and pick them at run time on CPUs that have both" ON)
 option(SPACEDYN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
 
 # Warnings are errors in every target of this project.

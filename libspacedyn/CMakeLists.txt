@@ -3,7 +3,6 @@ add_library(spacedyn
   src/rotation.cpp
   src/state.cpp
   src/data.cpp
-  src/dispatch.cpp
   src/kinematics.cpp
   src/jacobians.cpp
   src/inertia_matrix.cpp
@@ -33,10 +32,6 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
-if(SPACEDYN_X86_DISPATCH)
-  # hot passes also built for AVX2 + FMA, chosen at run time (src/dispatch.hpp)
-  target_compile_definitions(spacedyn PRIVATE SPACEDYN_X86_DISPATCH)
-endif()
 if(SPACEDYN_EIGEN_NO_MALLOC_CHECK)
   # PUBLIC: the library and every consumer must agree on Eigen's malloc check
   target_compile_definitions(spacedyn PUBLIC EIGEN_RUNTIME_NO_MALLOC)

@@ -22,11 +22,3 @@ if(TARGET test_urdf_oracles)
   target_include_directories(test_urdf_oracles PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_urdf_oracles PRIVATE ${SPACEDYN_KDL_PARSER} ${orocos_kdl_LIBRARIES} ${SPACEDYN_MUJOCO})
 endif()
-
-# The portable build of the hot passes (libspacedyn/src/dispatch.hpp) on a CPU that runs the
-# AVX2 + FMA copies: the numerical tests once more with SPACEDYN_NO_DISPATCH set.
-foreach(name test_golden_parity test_inverse_dynamics test_forward_dynamics test_inertia_matrix
-        test_fast_paths test_kinematics test_generalized_jacobian test_no_alloc)
-  add_test(NAME ${name}.portable COMMAND ${name})
-  set_tests_properties(${name}.portable PROPERTIES ENVIRONMENT SPACEDYN_NO_DISPATCH=1)
-endforeach()

@@ -1,7 +1,6 @@
 // Recursive Newton-Euler inverse dynamics with a moving base, in body frames.
 #include "spacedyn/inverse_dynamics.hpp"
 
-#include "dispatch.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -47,7 +46,7 @@ JointFrame joint_frame(const Model& model, const Data& d, int b) {
 
 // r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
 // along the joint axis R_PJ e_z for a prismatic joint.
-SPACEDYN_ALWAYS_INLINE void joint_offset(const Model& model, int b, double q, double* r) {
+[[gnu::always_inline]] inline void joint_offset(const Model& model, int b, double q, double* r) {
   const Eigen::Vector3d& p = model.p_JJ(b);
   for (int i = 0; i < 3; ++i) r[i] = p(i);
   if (model.joint_type(b) == JointType::Prismatic)
@@ -56,7 +55,7 @@ SPACEDYN_ALWAYS_INLINE void joint_offset(const Model& model, int b, double q, do
 
 // v + w x r for a spatial vector (w; v) moved by r (the same for velocities and
 // accelerations): the linear part at the child's origin, parent axes, before rotating.
-SPACEDYN_ALWAYS_INLINE void shift(const double* x, const double* r, double* y) {
+[[gnu::always_inline]] inline void shift(const double* x, const double* r, double* y) {
   y[0] = x[3] + x[1] * r[2] - x[2] * r[1];
   y[1] = x[4] + x[2] * r[0] - x[0] * r[2];
   y[2] = x[5] + x[0] * r[1] - x[1] * r[0];
@@ -66,9 +65,10 @@ SPACEDYN_ALWAYS_INLINE void shift(const double* x, const double* r, double* y) {
 // the centroid c so the body-axes inertia Ic is used as it is): centroid acceleration
 // a_c = A_lin + wd x c + w x (v + w x c), F = m a_c, N = Ic wd + w x Ic w,
 // f = (N + c x F; F).
-SPACEDYN_ALWAYS_INLINE void body_force(const Eigen::Matrix3d& Ic, bool diagonal, double m,
-                                       const Eigen::Vector3d& c, const double* V, const double* A,
-                                       double* f) {
+// forced inline, like the other per-body helpers: out of line it costs 6 % of the pass
+[[gnu::always_inline]] inline void body_force(const Eigen::Matrix3d& Ic, bool diagonal, double m,
+                                              const Eigen::Vector3d& c, const double* V,
+                                              const double* A, double* f) {
   // plain scalars: Eigen's 3-vectors mix a packet with a scalar lane, and the
   // shuffles would cost more than the arithmetic here
   const double wx = V[0], wy = V[1], wz = V[2];
@@ -108,9 +108,11 @@ SPACEDYN_ALWAYS_INLINE void body_force(const Eigen::Matrix3d& Ic, bool diagonal,
   f[5] = Fz;
 }
 
-SPACEDYN_ALWAYS_INLINE void rnea(const Model& model, Data& d, const State& s,
-                                 const Eigen::Ref<const Eigen::VectorXd>& acc,
-                                 const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+}  // namespace
+
+void rnea_pass(const Model& model, Data& d, const State& s,
+               const Eigen::Ref<const Eigen::VectorXd>& acc,
+               const Eigen::Ref<const Matrix6Xd>& wrench_E) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
   // base: velocity and acceleration (gravity as a fictitious -g) in base axes,
@@ -203,25 +205,6 @@ SPACEDYN_ALWAYS_INLINE void rnea(const Model& model, Data& d, const State& s,
   d.f_base.head<3>().noalias() = R0 * d.f_L[0].tail<3>();
   d.f_base.tail<3>().noalias() = R0 * d.f_L[0].head<3>();
   if (nb == 6) d.tau.head<6>() = d.f_base;
-}
-
-#ifdef SPACEDYN_TARGET_V3
-SPACEDYN_TARGET_V3 void rnea_v3(const Model& model, Data& d, const State& s,
-                                const Eigen::Ref<const Eigen::VectorXd>& acc,
-                                const Eigen::Ref<const Matrix6Xd>& wrench_E) {
-  rnea(model, d, s, acc, wrench_E);
-}
-#endif
-
-}  // namespace
-
-void rnea_pass(const Model& model, Data& d, const State& s,
-               const Eigen::Ref<const Eigen::VectorXd>& acc,
-               const Eigen::Ref<const Matrix6Xd>& wrench_E) {
-#ifdef SPACEDYN_TARGET_V3
-  if (x86_v3) return rnea_v3(model, d, s, acc, wrench_E);
-#endif
-  rnea(model, d, s, acc, wrench_E);
 }
 
 }  // namespace detail
