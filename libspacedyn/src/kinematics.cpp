@@ -9,33 +9,7 @@ namespace spacedyn {
 namespace detail {
 
 void kinematics_pass(const Model& model, Data& d, const State& s) {
-  // base pose
-  d.R_WL[0] = s.q_WB.toRotationMatrix();
-  d.p_WL[0] = s.p_WB;
-  const int n = model.num_links();
-  for (int b = 1; b <= n; ++b) {
-    const int p = model.parent(b);
-    const Eigen::Matrix3d& R_WP = d.R_WL[p];
-    const double qb = s.q(b - 1);
-    const bool revolute = model.joint_type(b) == JointType::Revolute;
-    // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute]: Rz(q) mixes columns 0 and 1
-    Eigen::Matrix3d& R = d.R_WL[b];
-    rotate_by(R_WP, model.R_PJ(b), model.R_PJ_axes(b), R);
-    if (revolute) {
-      double sq, cq;
-      sin_cos(qb, sq, cq);
-      const Eigen::Vector3d x = R.col(0);
-      R.col(0) = cq * x + sq * R.col(1);
-      R.col(1) = cq * R.col(1) - sq * x;
-    }
-    // joint point fixed on the parent, axis, and the link centroid
-    d.p_WJ[b] = d.p_WL[p];
-    d.p_WJ[b].noalias() += R_WP * model.p_PJ(b);
-    d.z_WJ[b] = R.col(2);
-    d.p_WL[b] = d.p_WJ[b];
-    d.p_WL[b].noalias() -= R * model.p_LJ(b);
-    if (!revolute) d.p_WL[b] += d.z_WJ[b] * qb;
-  }
+  link_poses(model, d, s, [](int) {});
   // end-point poses
   const auto& eps = model.endpoints();
   for (std::size_t k = 0; k < eps.size(); ++k) {
@@ -47,17 +21,7 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
 }
 
 void axes_pass(const Model& model, Data& d, const State& s) {
-  // joint axis as a spatial motion vector about O: (z; (p_J - O) x z) or (0; z)
-  for (int b = 1; b <= model.num_links(); ++b) {
-    const Eigen::Vector3d& z = d.z_WJ[b];
-    if (model.joint_type(b) == JointType::Revolute) {
-      d.S[b].head<3>() = z;
-      d.S[b].tail<3>() = (d.p_WJ[b] - s.p_WB).cross(z);
-    } else {
-      d.S[b].head<3>().setZero();
-      d.S[b].tail<3>() = z;
-    }
-  }
+  for (int b = 1; b <= model.num_links(); ++b) joint_axis(model, d, s, b);
 }
 
 void velocity_pass(const Model& model, Data& d, const State& s) {
@@ -68,9 +32,7 @@ void velocity_pass(const Model& model, Data& d, const State& s) {
 
 void inertia_pass(const Model& model, Data& d, const State& s) {
   // I_b about O from mass, centroid offset and R I_c R'
-  for (int b = 0; b <= model.num_links(); ++b)
-    d.I[b] = rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b),
-                           model.inertia_diagonal(b));
+  for (int b = 0; b <= model.num_links(); ++b) body_inertia(model, d, s, b, d.I[b]);
 }
 
 }  // namespace detail

@@ -86,22 +86,28 @@ inline Vector6d cross_force(const Vector6d& V, const Vector6d& f) {
 
 /// Rigid-body inertia about O of a body of mass m, centroid c (relative to O)
 /// and rotational inertia Ic_L about its centroid in body axes R_WL:
-/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'. A diagonal Ic_L
-/// (principal body axes) costs 9 multiplications for R Ic_L instead of 27.
-inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
-                                  const Eigen::Matrix3d& Ic_L, bool diagonal) {
-  RigidInertia I;
-  I.m = m;
-  I.h = m * c;
+/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'. Ibar is symmetric:
+/// its 6 unique entries are Ibar_ij = (R Ic_L)_i . R_j - h_i c_j (+ h.c on the
+/// diagonal), rows i, j, and the mirror is copied. A diagonal Ic_L (principal
+/// body axes) costs 9 multiplications for R Ic_L instead of 27.
+inline void rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
+                          const Eigen::Matrix3d& Ic_L, bool diagonal, RigidInertia& I) {
   Eigen::Matrix3d RI;
   if (diagonal)
     RI = R_WL * Ic_L.diagonal().asDiagonal();
   else
     RI.noalias() = R_WL * Ic_L;
-  I.Ibar.noalias() = RI * R_WL.transpose();
-  I.Ibar.noalias() -= I.h * c.transpose();
-  I.Ibar.diagonal().array() += I.h.dot(c);
-  return I;
+  const Eigen::Vector3d h = m * c;
+  const double hc = h.dot(c);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double e =
+          RI(i, 0) * R_WL(j, 0) + RI(i, 1) * R_WL(j, 1) + RI(i, 2) * R_WL(j, 2) - h(i) * c(j);
+      if (i == j) e += hc;
+      I.Ibar(i, j) = I.Ibar(j, i) = e;
+    }
+  I.m = m;
+  I.h = h;
 }
 
 /// Spatial inertia times a motion vector: I (w; v) = (Ibar w + h x v; m v - h x w).
@@ -151,6 +157,60 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 
 /// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
 inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
+
+/// Link poses R_WL, p_WL, p_WJ, z_WJ of bodies 0..n, without end points (the
+/// loop of kinematics_pass); per_link(b) runs right after link b's pose, so a
+/// caller can fuse its per-body work into the same loop.
+template <class PerLink>
+void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link) {
+  d.R_WL[0] = s.q_WB.toRotationMatrix();
+  d.p_WL[0] = s.p_WB;
+  const int n = model.num_links();
+  for (int b = 1; b <= n; ++b) {
+    const int p = model.parent(b);
+    const Eigen::Matrix3d& R_WP = d.R_WL[p];
+    const double qb = s.q(b - 1);
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute]: Rz(q) mixes columns 0 and 1
+    Eigen::Matrix3d& R = d.R_WL[b];
+    rotate_by(R_WP, model.R_PJ(b), model.R_PJ_axes(b), R);
+    if (revolute) {
+      double sq, cq;
+      sin_cos(qb, sq, cq);
+      const Eigen::Vector3d x = R.col(0);
+      R.col(0) = cq * x + sq * R.col(1);
+      R.col(1) = cq * R.col(1) - sq * x;
+    }
+    // joint point fixed on the parent, axis, and the link centroid
+    d.p_WJ[b] = d.p_WL[p];
+    d.p_WJ[b].noalias() += R_WP * model.p_PJ(b);
+    d.z_WJ[b] = R.col(2);
+    d.p_WL[b] = d.p_WJ[b];
+    d.p_WL[b].noalias() -= R * model.p_LJ(b);
+    if (!revolute) d.p_WL[b] += d.z_WJ[b] * qb;
+    per_link(b);
+  }
+}
+
+/// Joint b's axis as a spatial motion vector about O (axes_pass, one body):
+/// S_b = (z; (p_J - O) x z) revolute, (0; z) prismatic.
+inline void joint_axis(const Model& model, Data& d, const State& s, int b) {
+  const Eigen::Vector3d& z = d.z_WJ[b];
+  if (model.joint_type(b) == JointType::Revolute) {
+    d.S[b].head<3>() = z;
+    d.S[b].tail<3>() = (d.p_WJ[b] - s.p_WB).cross(z);
+  } else {
+    d.S[b].head<3>().setZero();
+    d.S[b].tail<3>() = z;
+  }
+}
+
+/// Body b's rigid inertia about O in inertial axes into I (inertia_pass, one body).
+inline void body_inertia(const Model& model, const Data& d, const State& s, int b,
+                         RigidInertia& I) {
+  rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b),
+                model.inertia_diagonal(b), I);
+}
 
 /// Link poses, joint axes and end-point poses (the body of forward_kinematics).
 void kinematics_pass(const Model& model, Data& data, const State& state);
