@@ -171,23 +171,35 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     const Eigen::Matrix3d& R_WP = d.R_WL[p];
     const double qb = s.q(b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
-    // link rotation R_p Rx Ry Rz(Qi) [Rz(q) for revolute]: Rz(q) mixes columns 0 and 1
-    Eigen::Matrix3d& R = d.R_WL[b];
-    rotate_by(R_WP, model.R_PJ(b), model.R_PJ_axes(b), R);
-    if (revolute) {
-      double sq, cq;
-      sin_cos(qb, sq, cq);
-      const Eigen::Vector3d x = R.col(0);
-      R.col(0) = cq * x + sq * R.col(1);
-      R.col(1) = cq * R.col(1) - sq * x;
+    // link rotation R_WP Rx Ry Rz(Qi) Rz(q) (no Rz(q) for prismatic): Rz(q) mixes the
+    // first two columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2)
+    double sq = 0.0, cq = 1.0;
+    if (revolute) sin_cos(qb, sq, cq);
+    const SignedAxes& ax = model.R_PJ_axes(b);
+    Eigen::Matrix3d Rb;  // local: the stores below cannot alias R_WP
+    if (ax.valid) {
+      // a_j = sign_j R_WP.col(axis_j): fold the signs into c and s
+      const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+      Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+      Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+      Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+    } else {
+      const Eigen::Matrix3d A = R_WP * model.R_PJ(b);
+      Rb.col(0) = cq * A.col(0) + sq * A.col(1);
+      Rb.col(1) = cq * A.col(1) - sq * A.col(0);
+      Rb.col(2) = A.col(2);
     }
-    // joint point fixed on the parent, axis, and the link centroid
-    d.p_WJ[b] = d.p_WL[p];
-    d.p_WJ[b].noalias() += R_WP * model.p_PJ(b);
-    d.z_WJ[b] = R.col(2);
-    d.p_WL[b] = d.p_WJ[b];
-    d.p_WL[b].noalias() -= R * model.p_LJ(b);
-    if (!revolute) d.p_WL[b] += d.z_WJ[b] * qb;
+    // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
+    // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
+    Eigen::Vector3d J = d.p_WL[p];
+    J.noalias() += R_WP * model.p_PJ(b);
+    Eigen::Vector3d L = J;
+    L.noalias() -= Rb * model.p_LJ(b);
+    if (!revolute) L += Rb.col(2) * qb;
+    d.R_WL[b] = Rb;
+    d.p_WJ[b] = J;
+    d.z_WJ[b] = Rb.col(2);
+    d.p_WL[b] = L;
     per_link(b);
   }
 }
