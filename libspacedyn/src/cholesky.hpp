@@ -1,12 +1,13 @@
 #pragma once
 // Internal: square-root-free Cholesky factorisation A = L D L' of a symmetric
 // positive definite matrix (L unit lower triangular, D diagonal) and its solve,
-// as plain column-major loops (Golub & Van Loan 4.1.2). Right-looking: each
-// step updates the trailing columns by independent axpys, which keeps the
-// floating-point pipelines full at a robot's sizes (13 x 13 for rrc7), where
-// Eigen's general LLT spends its time on blocking and dispatch and a
-// dot-product (Crout) form waits on one accumulation chain; no square root,
-// and the pivots' reciprocals are kept so the solve only multiplies.
+// as plain column-major loops (Golub & Van Loan 4.1.2). Left-looking dot-product
+// (Crout) form: column j of L is one short dot product per row against
+// w_k = L(j, k) d_k, which is kept in the strict upper triangle of column j. At a
+// robot's sizes (6 to 13) this beats the right-looking axpy form, whose short
+// vectorised inner loops spend more on set-up than on arithmetic, and Eigen's
+// LLT (blocking and dispatch); no square root, and the pivots' reciprocals are
+// kept so the solve only multiplies.
 #include <Eigen/Core>
 
 #include "spacedyn/data.hpp"
@@ -15,34 +16,42 @@ namespace spacedyn::detail {
 
 /// In place: on entry the lower triangle of the n x n SPD matrix at A
 /// (column-major, leading dimension n); on exit L below the diagonal and D on
-/// it, with inv_d[j] = 1 / D(j, j). The strict upper triangle is not read or
-/// written. A matrix that is not positive definite yields Inf/NaN (never an
-/// exception).
+/// it, with inv_d[j] = 1 / D(j, j). The strict upper triangle is scratch (written
+/// before it is read: it holds L' D on exit). A matrix that is not positive
+/// definite yields Inf/NaN (never an exception).
 inline void ldlt_in_place(double* A, int n, double* inv_d) {
   for (int j = 0; j < n; ++j) {
     double* Aj = A + j * n;
-    const double r = 1.0 / Aj[j];
-    inv_d[j] = r;
-    // trailing columns i > j: A(i:, i) -= (A(i:, j) / d_j) A(i, j)
-    for (int i = j + 1; i < n; ++i) {
-      const double w = Aj[i] * r;
-      double* Ai = A + i * n;
-      for (int k = i; k < n; ++k) Ai[k] -= Aj[k] * w;
+    // w_k = L(j, k) d_k into A(k, j), k < j, and d_j = A(j, j) - sum_k L(j, k) w_k
+    double dj = Aj[j];
+    for (int k = 0; k < j; ++k) {
+      const double l = A[k * n + j];
+      const double w = l * A[k * n + k];
+      Aj[k] = w;
+      dj -= l * w;
     }
-    for (int i = j + 1; i < n; ++i) Aj[i] *= r;
+    Aj[j] = dj;
+    const double r = 1.0 / dj;
+    inv_d[j] = r;
+    // L(i, j) = (A(i, j) - sum_k L(i, k) w_k) / d_j, i > j
+    for (int i = j + 1; i < n; ++i) {
+      double s = Aj[i];
+      for (int k = 0; k < j; ++k) s -= A[k * n + i] * Aj[k];
+      Aj[i] = s * r;
+    }
   }
 }
 
 /// x = (L D L')^-1 x in place, for the factors of ldlt_in_place.
 inline void ldlt_solve_in_place(const double* LD, int n, const double* inv_d, double* x) {
-  // L y = x by columns, then z = D^-1 y, then L' x = z by columns of L
-  for (int j = 0; j < n; ++j) {
-    const double* Lj = LD + j * n;
-    const double xj = x[j];
-    for (int i = j + 1; i < n; ++i) x[i] -= Lj[i] * xj;
+  // L y = x by rows (dot products), then z = D^-1 y, then L' x = z by columns of L
+  for (int j = 1; j < n; ++j) {
+    double s = x[j];
+    for (int k = 0; k < j; ++k) s -= LD[k * n + j] * x[k];
+    x[j] = s;
   }
   for (int j = 0; j < n; ++j) x[j] *= inv_d[j];
-  for (int j = n - 1; j >= 0; --j) {
+  for (int j = n - 2; j >= 0; --j) {
     const double* Lj = LD + j * n;
     double s = x[j];
     for (int i = j + 1; i < n; ++i) s -= Lj[i] * x[i];

@@ -81,27 +81,34 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   d.rhs -= d.tau;
   // base eliminated (Schur complement): with X = H_b^-1 H_bm (H_b solved through the
   // system centroid), H* qdd = r_m - X' r_b, H* = H_m - H_bm' X; then
-  // a_b = H_b^-1 (r_b - H_bm qdd). H* = H_m for a fixed base.
+  // a_b = H_b^-1 (r_b - H_bm qdd). H* = H_m for a fixed base. Column j of H_bm is
+  // the top of column 6 + j of HH. H* goes to d.H_star (both triangles) and its lower
+  // triangle straight to d.H_star_LD, which is factored in place.
   const int n = model.num_q();
-  d.H_star = d.HH.bottomRightCorner(n, n);
+  const int nv = model.num_v();
+  const double* HH = d.HH.data();
   d.acc.tail(n) = d.rhs.tail(n);
   if (nb == 6) {
     d.H_b_solver.compute(d.Ic[0]);
     const Vector6d r_b = d.rhs.head<6>();
     for (int j = 0; j < n; ++j) {
-      d.X_bm.col(j) = d.H_b_solver.solve(d.HH.block<6, 1>(0, 6 + j));
+      d.X_bm.col(j) = d.H_b_solver.solve(Eigen::Map<const Vector6d>(HH + (6 + j) * nv));
       d.acc(6 + j) -= d.X_bm.col(j).dot(r_b);
     }
-    for (int j = 0; j < n; ++j)
-      for (int i = j; i < n; ++i)
-        d.H_star(i, j) = d.H_star(j, i) -= d.HH.block<6, 1>(0, 6 + i).dot(d.X_bm.col(j));
   }
-  d.H_star_LD = d.H_star;
+  for (int j = 0; j < n; ++j) {
+    const double* Hj = HH + (nb + j) * nv;  // column nb + j of HH
+    for (int i = j; i < n; ++i) {
+      double h = Hj[nb + i];
+      if (nb == 6) h -= Eigen::Map<const Vector6d>(HH + (6 + i) * nv).dot(d.X_bm.col(j));
+      d.H_star(i, j) = d.H_star(j, i) = d.H_star_LD(i, j) = h;
+    }
+  }
   detail::ldlt_in_place(d.H_star_LD.data(), n, d.H_star_inv_d.data());
   detail::ldlt_solve_in_place(d.H_star_LD.data(), n, d.H_star_inv_d.data(), d.acc.data() + nb);
   if (nb == 6) {
     Vector6d r = d.rhs.head<6>();
-    r.noalias() -= d.HH.topRightCorner(6, n) * d.acc.tail(n);
+    for (int j = 0; j < n; ++j) r -= Eigen::Map<const Vector6d>(HH + (6 + j) * nv) * d.acc(6 + j);
     d.acc.head<6>() = d.H_b_solver.solve(r);
   }
   return d.acc;
