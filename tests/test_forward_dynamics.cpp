@@ -58,6 +58,30 @@ TEST_P(ForwardDynamics, InverseDynamicsOfResultReproducesLoads) {
   }
 }
 
+// forward_dynamics_crba leaves H* = H_m - H_bm' H_b^-1 H_bm (H_m for a fixed base) and
+// its L D L' factors: against the dense elimination of the returned HH with Eigen's LLT
+TEST_P(ForwardDynamics, SchurComplementMatchesDenseElimination) {
+  for (unsigned seed : {9u, 10u, 11u}) {
+    const Model m = model(seed);
+    const State s = test::random_state(m, 60 + seed, 1.5);
+    Data d(m);
+    d.H_star_LD.setConstant(1e300);  // the strict upper triangle is scratch, never read
+    forward_dynamics_crba(m, d, s, test::random_loads(m, 70 + seed));
+    const int n = m.num_q(), nb = m.base_dofs();
+    const Eigen::MatrixXd H_m = d.HH.bottomRightCorner(n, n);
+    Eigen::MatrixXd H_star = H_m;
+    if (nb == 6) {
+      const Eigen::MatrixXd H_bm = d.HH.topRightCorner(6, n);
+      const Eigen::MatrixXd H_b = d.HH.topLeftCorner(6, 6);
+      H_star -= H_bm.transpose() * H_b.llt().solve(H_bm);
+    }
+    EXPECT_TRUE(near(d.H_star, H_star, 1e-12)) << "seed " << seed;
+    const Eigen::MatrixXd L = d.H_star_LD.triangularView<Eigen::UnitLower>();
+    const Eigen::MatrixXd LDLt = L * d.H_star_LD.diagonal().asDiagonal() * L.transpose();
+    EXPECT_TRUE(near(LDLt, H_star, 1e-12)) << "seed " << seed;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Base, ForwardDynamics, ::testing::Values(BaseType::Free, BaseType::Fixed),
                          [](const auto& info) {
                            return info.param == BaseType::Free ? std::string("Free")

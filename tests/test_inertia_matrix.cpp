@@ -2,6 +2,7 @@
 // differences, kinetic energy and momenta summed by hand over the bodies,
 // the fixed-base block, and the rrc7 numpy reference of Eq. (2).
 #include <Eigen/Eigenvalues>
+#include <limits>
 
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
@@ -126,6 +127,24 @@ TEST_P(InertiaMatrix, EqualsSumOverBodiesOfJacobianProducts) {
     H += m.mass(b) * Jv[ub].transpose() * Jv[ub] + Jw[ub].transpose() * I_W * Jw[ub];
   }
   EXPECT_TRUE(near(inertia_matrix(m, d, s0), H, kTol));
+}
+
+// HH writes every entry on each call (no setZero): a Data whose HH holds NaN, or
+// the HH of another state, gives the same matrix as a fresh Data, on a branched tree
+// (entries between joints on different branches must come out exactly zero)
+TEST_P(InertiaMatrix, ReusedDataIsOverwrittenEverywhere) {
+  const Model m(test::two_arm_parameters(21, GetParam()));
+  const State s = test::random_state(m, 22);
+  Data fresh(m), reused(m);
+  const Eigen::MatrixXd HH = inertia_matrix(m, fresh, s);
+  reused.HH.setConstant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(near(inertia_matrix(m, reused, s), HH, 0.0));
+  inertia_matrix(m, reused, test::random_state(m, 23));
+  EXPECT_TRUE(near(inertia_matrix(m, reused, s), HH, 0.0));
+  // links 2 (arm A) and 4 (arm B) share no path
+  const int nb = m.base_dofs();
+  EXPECT_EQ(HH(nb + 1, nb + 3), 0.0);
+  EXPECT_EQ(HH(nb + 3, nb + 1), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Base, InertiaMatrix, ::testing::Values(BaseType::Free, BaseType::Fixed),
