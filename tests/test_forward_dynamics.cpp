@@ -37,9 +37,9 @@ TEST_P(ForwardDynamics, ArticulatedBodyMatchesCompositeRigidBody) {
     const Model m = model(seed);
     const State s = test::random_state(m, 10 + seed, 1.5);
     const Loads l = test::random_loads(m, 20 + seed);
-    Data d(m);
+    Data d(m), d_crba(m);  // separate workspaces: neither may rely on the other's kinematics
     const Eigen::VectorXd aba = forward_dynamics(m, d, s, l);
-    const Eigen::VectorXd crba = forward_dynamics_crba(m, d, s, l);
+    const Eigen::VectorXd crba = forward_dynamics_crba(m, d_crba, s, l);
     ASSERT_EQ(aba.size(), m.num_v());
     EXPECT_TRUE(near(aba, crba, kTol)) << "seed " << seed;
   }

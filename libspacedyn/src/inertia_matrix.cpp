@@ -17,12 +17,14 @@ void composite_pass(const Model& model, Data& d) {
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
-  // outward: link poses (no end points), joint axes S_b about O, and Ic_b = I_b
+  // outward: link poses, joint axes S_b about O, and Ic_b = I_b; then the end points
+  // (HH does not need them; forward_dynamics_crba's end-point loads do)
   detail::link_poses(model, d, s, [&](int b) {
     detail::joint_axis(model, d, s, b);
     detail::body_inertia(model, d, s, b, d.Ic[b]);
   });
   detail::body_inertia(model, d, s, 0, d.Ic[0]);
+  detail::endpoint_poses(model, d);
   // inward: Ic_b is complete when b is reached (children have larger indices)
   for (int b = n; b >= 1; --b) {
     // F = Ic_b S_b, projected on the joint itself and on every ancestor joint (RBDA 6.2);

@@ -10,7 +10,11 @@ namespace detail {
 
 void kinematics_pass(const Model& model, Data& d, const State& s) {
   link_poses(model, d, s, [](int) {});
-  // end-point poses
+  endpoint_poses(model, d);
+}
+
+void endpoint_poses(const Model& model, Data& d) {
+  // p_WE = p_WL + R_WL p_LE, R_WE = R_WL R_LE
   const auto& eps = model.endpoints();
   for (std::size_t k = 0; k < eps.size(); ++k) {
     const int b = eps[k].link;

@@ -230,6 +230,9 @@ void kinematics_pass(const Model& model, Data& data, const State& state);
 /// After kinematics_pass: joint motion axes S_b about O.
 void axes_pass(const Model& model, Data& data, const State& state);
 
+/// After link_poses: end-point poses p_WE, R_WE (the end of kinematics_pass).
+void endpoint_poses(const Model& model, Data& data);
+
 /// After axes_pass: body spatial velocities V_b.
 void velocity_pass(const Model& model, Data& data, const State& state);
 
