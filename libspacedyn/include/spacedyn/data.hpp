@@ -81,7 +81,7 @@ struct Data {
       A;  ///< body spatial acceleration (gravity as a fictitious base acceleration)
   std::vector<Vector6d> f;       ///< body / subtree spatial force
   std::vector<Vector6d> c;       ///< velocity-product acceleration V x S qd
-  std::vector<RigidInertia> I;   ///< body spatial inertia about O
+  std::vector<RigidInertia> I;   ///< body spatial inertia about O (not filled by CRBA or RNEA)
   std::vector<RigidInertia> Ic;  ///< composite (subtree) inertia about O
   std::vector<Matrix6d> IA;      ///< articulated inertia about O
   std::vector<Vector6d> pA;      ///< articulated bias force
@@ -94,7 +94,8 @@ struct Data {
   /// forward_dynamics_crba: the joint-space inertia with the base eliminated,
   /// H* = H_m - H_bm' H_b^-1 H_bm (n x n; H_m for a fixed base) ...
   Eigen::MatrixXd H_star;
-  /// ... its factors H* = L D L' (L unit, below the diagonal; D on it) and 1 / D
+  /// ... its factors H* = L D L' (L unit, below the diagonal; D on it; the strict
+  /// upper triangle is scratch) and 1 / D
   Eigen::MatrixXd H_star_LD;
   Eigen::VectorXd H_star_inv_d;
   Eigen::VectorXd tau;  ///< inverse_dynamics result (F0, T0, tau) or tau
