@@ -86,22 +86,28 @@ inline Vector6d cross_force(const Vector6d& V, const Vector6d& f) {
 
 /// Rigid-body inertia about O of a body of mass m, centroid c (relative to O)
 /// and rotational inertia Ic_L about its centroid in body axes R_WL:
-/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'. A diagonal Ic_L
-/// (principal body axes) costs 9 multiplications for R Ic_L instead of 27.
-inline RigidInertia rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
-                                  const Eigen::Matrix3d& Ic_L, bool diagonal) {
-  RigidInertia I;
-  I.m = m;
-  I.h = m * c;
+/// Ibar = R Ic_L R' - m S(c)^2, with -S(c)^2 = (c.c) 1 - c c'. Ibar is symmetric:
+/// its 6 unique entries are Ibar_ij = (R Ic_L)_i . R_j - h_i c_j (+ h.c on the
+/// diagonal), rows i, j, and the mirror is copied. A diagonal Ic_L (principal
+/// body axes) costs 9 multiplications for R Ic_L instead of 27.
+inline void rigid_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& R_WL,
+                          const Eigen::Matrix3d& Ic_L, bool diagonal, RigidInertia& I) {
   Eigen::Matrix3d RI;
   if (diagonal)
     RI = R_WL * Ic_L.diagonal().asDiagonal();
   else
     RI.noalias() = R_WL * Ic_L;
-  I.Ibar.noalias() = RI * R_WL.transpose();
-  I.Ibar.noalias() -= I.h * c.transpose();
-  I.Ibar.diagonal().array() += I.h.dot(c);
-  return I;
+  const Eigen::Vector3d h = m * c;
+  const double hc = h.dot(c);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double e =
+          RI(i, 0) * R_WL(j, 0) + RI(i, 1) * R_WL(j, 1) + RI(i, 2) * R_WL(j, 2) - h(i) * c(j);
+      if (i == j) e += hc;
+      I.Ibar(i, j) = I.Ibar(j, i) = e;
+    }
+  I.m = m;
+  I.h = h;
 }
 
 /// Spatial inertia times a motion vector: I (w; v) = (Ibar w + h x v; m v - h x w).
@@ -152,11 +158,80 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 /// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
 inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
 
+/// Link poses R_WL, p_WL, p_WJ, z_WJ of bodies 0..n, without end points (the
+/// loop of kinematics_pass); per_link(b) runs right after link b's pose, so a
+/// caller can fuse its per-body work into the same loop.
+template <class PerLink>
+void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link) {
+  d.R_WL[0] = s.q_WB.toRotationMatrix();
+  d.p_WL[0] = s.p_WB;
+  const int n = model.num_links();
+  for (int b = 1; b <= n; ++b) {
+    const int p = model.parent(b);
+    const Eigen::Matrix3d& R_WP = d.R_WL[p];
+    const double qb = s.q(b - 1);
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation R_WP Rx Ry Rz(Qi) Rz(q) (no Rz(q) for prismatic): Rz(q) mixes the
+    // first two columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2)
+    double sq = 0.0, cq = 1.0;
+    if (revolute) sin_cos(qb, sq, cq);
+    const SignedAxes& ax = model.R_PJ_axes(b);
+    Eigen::Matrix3d Rb;  // local: the stores below cannot alias R_WP
+    if (ax.valid) {
+      // a_j = sign_j R_WP.col(axis_j): fold the signs into c and s
+      const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+      Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+      Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+      Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+    } else {
+      const Eigen::Matrix3d A = R_WP * model.R_PJ(b);
+      Rb.col(0) = cq * A.col(0) + sq * A.col(1);
+      Rb.col(1) = cq * A.col(1) - sq * A.col(0);
+      Rb.col(2) = A.col(2);
+    }
+    // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
+    // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
+    Eigen::Vector3d J = d.p_WL[p];
+    J.noalias() += R_WP * model.p_PJ(b);
+    Eigen::Vector3d L = J;
+    L.noalias() -= Rb * model.p_LJ(b);
+    if (!revolute) L += Rb.col(2) * qb;
+    d.R_WL[b] = Rb;
+    d.p_WJ[b] = J;
+    d.z_WJ[b] = Rb.col(2);
+    d.p_WL[b] = L;
+    per_link(b);
+  }
+}
+
+/// Joint b's axis as a spatial motion vector about O (axes_pass, one body):
+/// S_b = (z; (p_J - O) x z) revolute, (0; z) prismatic.
+inline void joint_axis(const Model& model, Data& d, const State& s, int b) {
+  const Eigen::Vector3d& z = d.z_WJ[b];
+  if (model.joint_type(b) == JointType::Revolute) {
+    d.S[b].head<3>() = z;
+    d.S[b].tail<3>() = (d.p_WJ[b] - s.p_WB).cross(z);
+  } else {
+    d.S[b].head<3>().setZero();
+    d.S[b].tail<3>() = z;
+  }
+}
+
+/// Body b's rigid inertia about O in inertial axes into I (inertia_pass, one body).
+inline void body_inertia(const Model& model, const Data& d, const State& s, int b,
+                         RigidInertia& I) {
+  rigid_inertia(model.mass(b), d.p_WL[b] - s.p_WB, d.R_WL[b], model.inertia(b),
+                model.inertia_diagonal(b), I);
+}
+
 /// Link poses, joint axes and end-point poses (the body of forward_kinematics).
 void kinematics_pass(const Model& model, Data& data, const State& state);
 
 /// After kinematics_pass: joint motion axes S_b about O.
 void axes_pass(const Model& model, Data& data, const State& state);
+
+/// After link_poses: end-point poses p_WE, R_WE (the end of kinematics_pass).
+void endpoint_poses(const Model& model, Data& data);
 
 /// After axes_pass: body spatial velocities V_b.
 void velocity_pass(const Model& model, Data& data, const State& state);
