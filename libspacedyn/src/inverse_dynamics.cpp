@@ -136,12 +136,6 @@ void rnea_pass(const Model& model, Data& d, const State& s,
   for (int b = 1; b <= n; ++b) {
     const double q = s.q(b - 1), qd = s.qd(b - 1), qdd = acc(nb + b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
-    if (revolute) {
-      sin_cos(q, d.sin_q[b], d.cos_q[b]);
-    } else {
-      d.sin_q[b] = 0.0;
-      d.cos_q[b] = 1.0;
-    }
     const JointFrame X = joint_frame(model, d, b);
     const double* Vp = d.V_L[model.parent(b)].data();
     const double* Ap = d.A_L[model.parent(b)].data();
@@ -213,7 +207,10 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E) {
   // link axes are needed only to bring end-point wrenches into body coordinates
-  if (wrench_E.cols() > 0) detail::kinematics_pass(model, d, s);
+  if (wrench_E.cols() > 0)
+    detail::kinematics_pass(model, d, s);
+  else
+    detail::joint_angles_pass(model, d, s);
   detail::rnea_pass(model, d, s, acc, wrench_E);
   return d.tau;
 }

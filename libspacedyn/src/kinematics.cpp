@@ -13,6 +13,21 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
   endpoint_poses(model, d);
 }
 
+void joint_angles_pass(const Model& model, Data& d, const State& s) {
+  // two at a time (prismatic joints' values are overwritten below)
+  const int n = model.num_links();
+  int b = 1;
+  for (; b + 1 <= n; b += 2)
+    sin_cos(s.q(b - 1), s.q(b), d.sin_q[b], d.cos_q[b], d.sin_q[b + 1], d.cos_q[b + 1]);
+  if (b == n) sin_cos(s.q(b - 1), d.sin_q[b], d.cos_q[b]);
+  for (b = 1; b <= n; ++b) {
+    if (model.joint_type(b) == JointType::Prismatic) {
+      d.sin_q[b] = 0.0;
+      d.cos_q[b] = 1.0;
+    }
+  }
+}
+
 void endpoint_poses(const Model& model, Data& d) {
   // p_WE = p_WL + R_WL p_LE, R_WE = R_WL R_LE
   const auto& eps = model.endpoints();

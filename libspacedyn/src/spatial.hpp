@@ -10,45 +10,73 @@
 
 namespace spacedyn::detail {
 
+/// The core of sin_cos for one double or a pair (a GCC/Clang vector of two, one SSE2
+/// register): Cody-Waite reduction x = kf pi/2 + r, |r| <= pi/4 (fdlibm's two-part
+/// pi/2, kf rounded to nearest by adding 1.5 * 2^52), and fdlibm's minimax kernels
+/// __kernel_sin / __kernel_cos for sr = sin r, cr = cos r.
+template <class T>
+inline void sin_cos_reduced(T x, T& kf, T& sr, T& cr) {
+  constexpr double kRound = 6755399441055744.0;
+  kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
+  const T r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
+  const T z = r * r;
+  sr = r +
+       r * z *
+           (-1.66666666666666324348e-01 +
+            z * (8.33333333332248946124e-03 +
+                 z * (-1.98412698298579493134e-04 +
+                      z * (2.75573137070700676789e-06 +
+                           z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const T hz = 0.5 * z;
+  const T w = 1.0 - hz;
+  cr = w +
+       (((1.0 - w) - hz) +
+        z * z *
+            (4.16666666666666019037e-02 +
+             z * (-1.38888888888741095749e-03 +
+                  z * (2.48015872894767294178e-05 +
+                       z * (-2.75573143513906633035e-07 +
+                            z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))))));
+}
+
+/// (sin x, cos x) from the reduced pair: quadrant kf mod 4 rotates (sr, cr) by kf
+/// quarter turns, through a table of 0/+-1 weights (exact) instead of a switch, so
+/// random angles cost no mispredicted branch.
+inline void sin_cos_quadrant(double kf, double sr, double cr, double& s, double& c) {
+  static constexpr double kTurn[4][4] = {
+      {1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
+  const double* t = kTurn[static_cast<long>(kf) & 3];
+  s = t[0] * sr + t[1] * cr;
+  c = t[2] * sr + t[3] * cr;
+}
+
 /// sin and cos of x at once, within an ulp or two of libm and about three times
-/// cheaper than glibc's sincos: Cody-Waite reduction by pi/2 (fdlibm's two-part
-/// pi/2) and fdlibm's minimax kernels __kernel_sin / __kernel_cos on
-/// [-pi/4, pi/4]. Falls back to std::sin/std::cos for |x| > 1e5 or non-finite x.
+/// cheaper than glibc's sincos. Falls back to std::sin/std::cos for |x| > 1e5 or
+/// non-finite x.
 inline void sin_cos(double x, double& s, double& c) {
   if (!(std::abs(x) <= 1e5)) {
     s = std::sin(x);
     c = std::cos(x);
     return;
   }
-  // x = k pi/2 + r, |r| <= pi/4 (round to nearest by adding 1.5 * 2^52)
-  constexpr double kRound = 6755399441055744.0;
-  const double kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
-  const double r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
-  const double z = r * r;
-  const double sr =
-      r + r * z *
-              (-1.66666666666666324348e-01 +
-               z * (8.33333333332248946124e-03 +
-                    z * (-1.98412698298579493134e-04 +
-                         z * (2.75573137070700676789e-06 + z * (-2.50507602534068634195e-08 +
-                                                                z * 1.58969099521155010221e-10)))));
-  const double hz = 0.5 * z, w = 1.0 - hz;
-  const double cr =
-      w +
-      (((1.0 - w) - hz) +
-       z * z *
-           (4.16666666666666019037e-02 +
-            z * (-1.38888888888741095749e-03 +
-                 z * (2.48015872894767294178e-05 +
-                      z * (-2.75573143513906633035e-07 +
-                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))))));
-  // quadrant k mod 4 rotates (sin r, cos r) by k quarter turns; a table of 0/+-1
-  // weights (exact) instead of a switch, so random angles cost no mispredicted branch
-  static constexpr double kTurn[4][4] = {
-      {1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
-  const double* t = kTurn[static_cast<long>(kf) & 3];
-  s = t[0] * sr + t[1] * cr;
-  c = t[2] * sr + t[3] * cr;
+  double kf, sr, cr;
+  sin_cos_reduced(x, kf, sr, cr);
+  sin_cos_quadrant(kf, sr, cr, s, c);
+}
+
+/// sin_cos of a and b at once: the same operations on both lanes of a vector.
+inline void sin_cos(double a, double b, double& sa, double& ca, double& sb, double& cb) {
+  typedef double Pair __attribute__((vector_size(16)));
+  if (!(std::abs(a) <= 1e5 && std::abs(b) <= 1e5)) {
+    sin_cos(a, sa, ca);
+    sin_cos(b, sb, cb);
+    return;
+  }
+  const Pair x = {a, b};
+  Pair kf, sr, cr;
+  sin_cos_reduced(x, kf, sr, cr);
+  sin_cos_quadrant(kf[0], sr[0], cr[0], sa, ca);
+  sin_cos_quadrant(kf[1], sr[1], cr[1], sb, cb);
 }
 
 inline Eigen::Vector3d ang(const Vector6d& x) { return x.head<3>(); }
@@ -158,11 +186,17 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 /// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
 inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
 
-/// Link poses R_WL, p_WL, p_WJ, z_WJ of bodies 0..n, without end points (the
-/// loop of kinematics_pass); per_link(b) runs right after link b's pose, so a
-/// caller can fuse its per-body work into the same loop.
+/// data.cos_q, data.sin_q of every joint angle (1, 0 for prismatic joints). A pass of
+/// its own, before the poses: the sines and cosines are independent of each other, so
+/// they overlap instead of waiting in the chain of link rotations.
+void joint_angles_pass(const Model& model, Data& data, const State& state);
+
+/// Joint angles (joint_angles_pass), then link poses R_WL, p_WL, p_WJ, z_WJ of
+/// bodies 0..n, without end points (the loop of kinematics_pass); per_link(b) runs
+/// right after link b's pose, so a caller can fuse its per-body work into the same loop.
 template <class PerLink>
 void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link) {
+  joint_angles_pass(model, d, s);
   d.R_WL[0] = s.q_WB.toRotationMatrix();
   d.p_WL[0] = s.p_WB;
   const int n = model.num_links();
@@ -173,8 +207,7 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     const bool revolute = model.joint_type(b) == JointType::Revolute;
     // link rotation R_WP Rx Ry Rz(Qi) Rz(q) (no Rz(q) for prismatic): Rz(q) mixes the
     // first two columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2)
-    double sq = 0.0, cq = 1.0;
-    if (revolute) sin_cos(qb, sq, cq);
+    const double cq = d.cos_q[b], sq = d.sin_q[b];
     const SignedAxes& ax = model.R_PJ_axes(b);
     Eigen::Matrix3d Rb;  // local: the stores below cannot alias R_WP
     if (ax.valid) {
@@ -249,9 +282,9 @@ void composite_pass(const Model& model, Data& data);
 /// base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
-/// After velocity_pass: Newton-Euler for the generalized
-/// acceleration acc into data.tau and data.f_base (see inverse_dynamics).
-/// wrench_E has one column per end point, or none for no end-point loads.
+/// After joint_angles_pass (or link_poses; with wrench_E columns, after kinematics_pass):
+/// Newton-Euler in body coordinates for the generalized acceleration acc into data.tau and
+/// data.f_base (see inverse_dynamics). wrench_E has one column per end point, or none.
 void rnea_pass(const Model& model, Data& data, const State& state,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
                const Eigen::Ref<const Matrix6Xd>& wrench_E);
