@@ -91,10 +91,12 @@ struct Data {
 
   // --- inverse dynamics in body coordinates (internal) --------------------
   // Body b's axes R_WL[b], origin at joint point b (the centroid for the base).
-  std::vector<Vector6d> V_L;         ///< body spatial velocity
-  std::vector<Vector6d> A_L;         ///< body spatial acceleration (gravity as a fictitious -g)
-  std::vector<Vector6d> f_L;         ///< body / subtree spatial force
-  std::vector<double> cos_q, sin_q;  ///< of joint b's angle (1, 0 for prismatic)
+  std::vector<Vector6d> V_L;  ///< body spatial velocity
+  std::vector<Vector6d> A_L;  ///< body spatial acceleration (gravity as a fictitious -g)
+  std::vector<Vector6d> f_L;  ///< body / subtree spatial force
+  /// cos and sin of joint b's angle (1, 0 for prismatic): filled with the link poses and by
+  /// inverse_dynamics
+  std::vector<double> cos_q, sin_q;
 
   // --- generalized quantities (size num_v) -------------------------------
   Eigen::MatrixXd HH;  ///< system inertia matrix, num_v x num_v
