@@ -183,9 +183,6 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
   return stack(p.cross(F) + T, F);
 }
 
-/// Swap (a; b) <-> (b; a): spatial (angular; linear) <-> SpaceDyn (linear; angular).
-inline Vector6d swap_halves(const Vector6d& x) { return stack(x.tail<3>(), x.head<3>()); }
-
 /// data.cos_q, data.sin_q of every joint angle (1, 0 for prismatic joints). A pass of
 /// its own, before the poses: the sines and cosines are independent of each other, so
 /// they overlap instead of waiting in the chain of link rotations.
