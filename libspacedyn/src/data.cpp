@@ -25,6 +25,7 @@ Data::Data(const Model& model) : rk_state(model) {
   c.assign(nb, Vector6d::Zero());
   I.assign(nb, RigidInertia{});
   Ic.assign(nb, RigidInertia{});
+  Ic_L = Eigen::Matrix<double, 10, Eigen::Dynamic>::Zero(10, nb);
   IA.assign(nb, Matrix6d::Zero());
   pA.assign(nb, Vector6d::Zero());
   U.assign(nb, Vector6d::Zero());

@@ -68,8 +68,9 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
                                              const Loads& loads) {
   inertia_matrix(model, d, s);
   const int nb = model.base_dofs();
-  // bias = r_ne at zero acceleration with the end-point wrenches (link poses and joint
-  // angles are current)
+  // bias = r_ne at zero acceleration with the end-point wrenches (the joint angles are
+  // current; the wrenches need the link axes)
+  if (loads.wrench_E.cols() > 0) detail::link_rotations(model, d, s);
   d.acc.setZero();
   detail::rnea_pass(model, d, s, d.acc, loads.wrench_E);
   // HH acc = applied - bias

@@ -14,44 +14,150 @@ void composite_pass(const Model& model, Data& d) {
 
 }  // namespace detail
 
+namespace {
+
+// Ic_L column layout: mass, first moment h = m c, rotational inertia about the origin
+enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
+
+// out += X' I X: the spatial inertia I of body b's subtree (its frame) in its parent's
+// frame, RBDA 2.66, I and out packed as Ic_L columns. Rotation R_pb = R_PJ Rz(q) first,
+// then the move of the origin by r (parent axes) with the parallel-axis theorem:
+//   h' = R h + m r,  Ibar' = R Ibar R' - (r g' + g r') + 2 (g.r) 1,  g = R h + m r / 2.
+[[gnu::always_inline]] inline void add_inertia_to_parent(const detail::JointFrame& X,
+                                                         const double* r, const double* I,
+                                                         double* out) {
+  const double m = I[kM];
+  // B = Rz Ibar Rz' in double-angle form (c2 = cos 2q, s2 = sin 2q), hz = Rz h
+  const double c2 = X.c * X.c - X.s * X.s, s2 = 2.0 * X.c * X.s;
+  const double mean = 0.5 * (I[kXX] + I[kYY]), half = 0.5 * (I[kXX] - I[kYY]);
+  const double t = c2 * half - s2 * I[kXY];
+  double B[3][3];
+  B[0][0] = mean + t;
+  B[1][1] = mean - t;
+  B[2][2] = I[kZZ];
+  B[0][1] = B[1][0] = s2 * half + c2 * I[kXY];
+  B[0][2] = B[2][0] = X.c * I[kXZ] - X.s * I[kYZ];
+  B[1][2] = B[2][1] = X.s * I[kXZ] + X.c * I[kYZ];
+  // C = R_PJ B R_PJ', hp = R_PJ hz. For a signed permutation (C(a_i, a_j) = s_i s_j B_ij)
+  // the diagonal is reordered, the off-diagonal entry missing index k (B_12, B_02, B_01)
+  // moves to the one missing a_k with the sign s_i s_j = s_0 s_1 s_2 s_k
+  double C[3][3], hp[3];
+  X.to_parent(I + kHx, hp);
+  if (X.axes.valid) {
+    const double* sg = X.axes.sign;
+    const double S = sg[0] * sg[1] * sg[2];
+    const double Bd[3] = {B[0][0], B[1][1], B[2][2]};
+    const double Bo[3] = {S * sg[0] * B[1][2], S * sg[1] * B[0][2], S * sg[2] * B[0][1]};
+    double Cd[3], Co[3];
+    detail::scatter(X.axes, Bd, Cd);
+    detail::scatter(X.axes, Bo, Co);
+    C[0][0] = Cd[0], C[1][1] = Cd[1], C[2][2] = Cd[2];
+    C[1][2] = Co[0], C[0][2] = Co[1], C[0][1] = Co[2];
+  } else {
+    using Map3 = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+    Map3 Cm(&C[0][0]);
+    Cm.noalias() = X.R_PJ * Map3(&B[0][0]) * X.R_PJ.transpose();
+  }
+  // origin moved by r
+  const double g[3] = {hp[0] + 0.5 * m * r[0], hp[1] + 0.5 * m * r[1], hp[2] + 0.5 * m * r[2]};
+  const double gr2 = 2.0 * (g[0] * r[0] + g[1] * r[1] + g[2] * r[2]);
+  out[kM] += m;
+  out[kHx] += hp[0] + m * r[0];
+  out[kHy] += hp[1] + m * r[1];
+  out[kHz] += hp[2] + m * r[2];
+  out[kXX] += C[0][0] - 2.0 * r[0] * g[0] + gr2;
+  out[kYY] += C[1][1] - 2.0 * r[1] * g[1] + gr2;
+  out[kZZ] += C[2][2] - 2.0 * r[2] * g[2] + gr2;
+  out[kXY] += C[0][1] - r[0] * g[1] - g[0] * r[1];
+  out[kXZ] += C[0][2] - r[0] * g[2] - g[0] * r[2];
+  out[kYZ] += C[1][2] - r[1] * g[2] - g[1] * r[2];
+}
+
+}  // namespace
+
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
-  // outward: link poses, joint axes S_b about O, and Ic_b = I_b; then the end points
-  // (HH does not need them; forward_dynamics_crba's end-point loads do)
-  detail::link_poses(model, d, s, [&](int b) {
-    detail::joint_axis(model, d, s, b);
-    detail::body_inertia(model, d, s, b, d.Ic[b]);
-  });
-  detail::body_inertia(model, d, s, 0, d.Ic[0]);
-  detail::endpoint_poses(model, d);
-  // inward: Ic_b is complete when b is reached (children have larger indices)
+  detail::joint_angles_pass(model, d, s);
+  // Ic_b starts as body b's own inertia, a constant in its frame: mass m, first moment
+  // m c with the centroid at c = -p_LJ (0 for the base), inertia_at_joint
+  for (int b = 0; b <= n; ++b) {
+    double* I = d.Ic_L.col(b).data();
+    const double m = model.mass(b);
+    const Eigen::Vector3d& p_LJ = model.p_LJ(b);
+    const Eigen::Matrix3d& Ib = model.inertia_at_joint(b);
+    I[kM] = m;
+    for (int i = 0; i < 3; ++i) I[kHx + i] = b == 0 ? 0.0 : -m * p_LJ(i);
+    I[kXX] = Ib(0, 0);
+    I[kYY] = Ib(1, 1);
+    I[kZZ] = Ib(2, 2);
+    I[kXY] = Ib(0, 1);
+    I[kXZ] = Ib(0, 2);
+    I[kYZ] = Ib(1, 2);
+  }
+  const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
+  // inward (RBDA 6.2 in body coordinates): Ic_b is complete when b is reached (children
+  // have larger indices)
   for (int b = n; b >= 1; --b) {
-    // F = Ic_b S_b, projected on the joint itself and on every ancestor joint (RBDA 6.2);
-    // joints off b's path to the base couple through zero. Each entry is written once.
-    const Vector6d F = detail::apply(d.Ic[b], d.S[b]);
+    const double* I = d.Ic_L.col(b).data();
+    // F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
+    // Ic (w; v) = (Ibar w + h x v; m v - h x w); H_bb = S_b' F
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    double F[6];
+    if (revolute) {
+      F[0] = I[kXZ], F[1] = I[kYZ], F[2] = I[kZZ], F[3] = -I[kHy], F[4] = I[kHx], F[5] = 0.0;
+    } else {
+      F[0] = I[kHy], F[1] = -I[kHx], F[2] = 0.0, F[3] = 0.0, F[4] = 0.0, F[5] = I[kM];
+    }
     const int jb = nb + b - 1;
-    d.HH(jb, jb) = d.S[b].dot(F);
-    int ancestor = model.parent(b);
+    d.HH(jb, jb) = revolute ? F[2] : F[5];
+    // F carried up b's path, H_ab = S_a' X' F in a's frame; joints off the path couple
+    // through zero. Each entry is written once.
+    int j = b;  // the frame F is in
     for (int a = b - 1; a >= 1; --a) {
       double h = 0.0;
-      if (a == ancestor) {
-        h = d.S[a].dot(F);
-        ancestor = model.parent(a);
+      if (a == model.parent(j)) {
+        double r[3], Fp[6];
+        detail::joint_offset(model, j, s.q(j - 1), r);
+        detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
+        for (int i = 0; i < 6; ++i) F[i] = Fp[i];
+        j = a;
+        h = model.joint_type(a) == JointType::Revolute ? F[2] : F[5];
       }
       d.HH(nb + a - 1, jb) = d.HH(jb, nb + a - 1) = h;
     }
-    // base rows (P; L about R0) = swap of the spatial force (n_O; f), and their mirror
     if (nb == 6) {
-      for (int r = 0; r < 3; ++r) {
-        d.HH(r, jb) = d.HH(jb, r) = F(3 + r);
-        d.HH(3 + r, jb) = d.HH(jb, 3 + r) = F(r);
+      // base rows (P; L about R0) = the spatial force (n; f) at the base centroid in
+      // inertial axes, swapped, and their mirror
+      double r[3], Fp[6];
+      detail::joint_offset(model, j, s.q(j - 1), r);
+      detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
+      for (int i = 0; i < 3; ++i) {
+        const double N = R0(i, 0) * Fp[0] + R0(i, 1) * Fp[1] + R0(i, 2) * Fp[2];
+        const double P = R0(i, 0) * Fp[3] + R0(i, 1) * Fp[4] + R0(i, 2) * Fp[5];
+        d.HH(i, jb) = d.HH(jb, i) = P;
+        d.HH(3 + i, jb) = d.HH(jb, 3 + i) = N;
       }
     }
-    detail::add_to(d.Ic[model.parent(b)], d.Ic[b]);
+    const int p = model.parent(b);
+    if (p != 0 || nb == 6) {
+      double r[3];
+      detail::joint_offset(model, b, s.q(b - 1), r);
+      add_inertia_to_parent(detail::joint_frame(model, d, b), r, I, d.Ic_L.col(p).data());
+    }
   }
-  // base block: (v0, w0) ordering of the total composite inertia
-  if (nb == 6) detail::base_block(d.Ic[0], d.HH.topLeftCorner<6, 6>());
+  // base block: the whole system about R0 in inertial axes, Ic_0 = (m, R0 h, R0 Ibar R0'),
+  // in (v0, w0) ordering
+  if (nb == 6) {
+    const double* I = d.Ic_L.col(0).data();
+    Eigen::Matrix3d Ibar;
+    Ibar << I[kXX], I[kXY], I[kXZ], I[kXY], I[kYY], I[kYZ], I[kXZ], I[kYZ], I[kZZ];
+    RigidInertia& Ic0 = d.Ic[0];
+    Ic0.m = I[kM];
+    Ic0.h.noalias() = R0 * Eigen::Map<const Eigen::Vector3d>(I + kHx);
+    Ic0.Ibar.noalias() = R0 * Ibar * R0.transpose();
+    detail::base_block(Ic0, d.HH.topLeftCorner<6, 6>());
+  }
   return d.HH;
 }
 

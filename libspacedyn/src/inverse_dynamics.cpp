@@ -8,51 +8,6 @@ namespace detail {
 
 namespace {
 
-// Body b's frame: axes R_WL[b], origin at joint point b (moved along z by q for a
-// prismatic joint); the base's origin is its centroid R0. From the parent's frame it
-// is the rotation R_pb = R_PJ Rz(q_b) and the offset r_b (parent axes), constants but
-// for q. In these frames the body inertias are the model's constants, and the joint
-// rotation costs a column reordering and one plane rotation instead of a 3x3 product.
-struct JointFrame {
-  const Eigen::Matrix3d& R_PJ;
-  const SignedAxes& axes;
-  double c, s;  // cos, sin of q (1, 0 for prismatic)
-
-  // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes)
-  void to_child(const double* x, double* y) const {
-    if (axes.valid) {
-      for (int j = 0; j < 3; ++j) y[j] = axes.sign[j] * x[axes.axis[j]];
-    } else {
-      for (int j = 0; j < 3; ++j) y[j] = R_PJ(0, j) * x[0] + R_PJ(1, j) * x[1] + R_PJ(2, j) * x[2];
-    }
-    const double y0 = y[0];
-    y[0] = c * y0 + s * y[1];
-    y[1] = c * y[1] - s * y0;
-  }
-  // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes)
-  void to_parent(const double* x, double* y) const {
-    const double t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
-    if (axes.valid) {
-      for (int j = 0; j < 3; ++j) y[axes.axis[j]] = axes.sign[j] * t[j];
-    } else {
-      for (int i = 0; i < 3; ++i) y[i] = R_PJ(i, 0) * t[0] + R_PJ(i, 1) * t[1] + R_PJ(i, 2) * t[2];
-    }
-  }
-};
-
-JointFrame joint_frame(const Model& model, const Data& d, int b) {
-  return {model.R_PJ(b), model.R_PJ_axes(b), d.cos_q[b], d.sin_q[b]};
-}
-
-// r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
-// along the joint axis R_PJ e_z for a prismatic joint.
-[[gnu::always_inline]] inline void joint_offset(const Model& model, int b, double q, double* r) {
-  const Eigen::Vector3d& p = model.p_JJ(b);
-  for (int i = 0; i < 3; ++i) r[i] = p(i);
-  if (model.joint_type(b) == JointType::Prismatic)
-    for (int i = 0; i < 3; ++i) r[i] += q * model.R_PJ(b)(i, 2);
-}
-
 // v + w x r for a spatial vector (w; v) moved by r (the same for velocities and
 // accelerations): the linear part at the child's origin, parent axes, before rotating.
 [[gnu::always_inline]] inline void shift(const double* x, const double* r, double* y) {
@@ -182,18 +137,11 @@ void rnea_pass(const Model& model, Data& d, const State& s,
     const double* f = d.f_L[b].data();
     const bool revolute = model.joint_type(b) == JointType::Revolute;
     d.tau(nb + b - 1) = revolute ? f[2] : f[5];
-    const JointFrame X = joint_frame(model, d, b);
-    double r[3], N[3], F[3];
+    double r[3], fb[6];
     joint_offset(model, b, s.q(b - 1), r);
-    X.to_parent(f, N);
-    X.to_parent(f + 3, F);
+    force_to_parent(joint_frame(model, d, b), r, f, fb);
     double* fp = d.f_L[model.parent(b)].data();
-    fp[0] += N[0] + r[1] * F[2] - r[2] * F[1];
-    fp[1] += N[1] + r[2] * F[0] - r[0] * F[2];
-    fp[2] += N[2] + r[0] * F[1] - r[1] * F[0];
-    fp[3] += F[0];
-    fp[4] += F[1];
-    fp[5] += F[2];
+    for (int i = 0; i < 6; ++i) fp[i] += fb[i];
   }
   // base wrench (F0; T0) at the base centroid, inertial
   d.f_base.head<3>().noalias() = R0 * d.f_L[0].tail<3>();
@@ -207,10 +155,8 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E) {
   // link axes are needed only to bring end-point wrenches into body coordinates
-  if (wrench_E.cols() > 0)
-    detail::kinematics_pass(model, d, s);
-  else
-    detail::joint_angles_pass(model, d, s);
+  detail::joint_angles_pass(model, d, s);
+  if (wrench_E.cols() > 0) detail::link_rotations(model, d, s);
   detail::rnea_pass(model, d, s, acc, wrench_E);
   return d.tau;
 }

@@ -28,6 +28,15 @@ void joint_angles_pass(const Model& model, Data& d, const State& s) {
   }
 }
 
+void link_rotations(const Model& model, Data& d, const State& s) {
+  d.R_WL[0] = s.q_WB.toRotationMatrix();
+  for (int b = 1; b <= model.num_links(); ++b) {
+    Eigen::Matrix3d Rb;
+    link_rotation(model, d, b, Rb);
+    d.R_WL[b] = Rb;
+  }
+}
+
 void endpoint_poses(const Model& model, Data& d) {
   // p_WE = p_WL + R_WL p_LE, R_WE = R_WL R_LE
   const auto& eps = model.endpoints();

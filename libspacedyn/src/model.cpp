@@ -227,6 +227,12 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   }
   p_JJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
   for (int b = 1; b <= n_; ++b) p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
+  // parallel axis to the joint point (centroid at -p_LJ): I + m ((c.c) 1 - c c')
+  inertia_J_ = inertia_;
+  for (int b = 1; b <= n_; ++b) {
+    const Eigen::Vector3d& c = p_LJ_[b];
+    inertia_J_[b] += mass_[b] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  }
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);

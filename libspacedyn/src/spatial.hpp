@@ -183,10 +183,149 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
   return stack(p.cross(F) + T, F);
 }
 
+// Body b's frame: axes R_WL[b], origin at joint point b (moved along z by q for a
+// prismatic joint); the base's origin is its centroid R0. From the parent's frame it
+// is the rotation R_pb = R_PJ Rz(q_b) and the offset r_b (parent axes), constants but
+// for q. In these frames the body inertias are the model's constants, and the joint
+// rotation costs a column reordering and one plane rotation instead of a 3x3 product.
+// y[axis_j] = x_j and y_j = x[axis_j] for the permutation of signed axes ax, as a switch on
+// the permutation instead of indexed stores and loads, so the values stay in registers
+// (a mount's permutation is fixed, so the branch is predicted).
+[[gnu::always_inline]] inline void scatter(const SignedAxes& ax, const double* x, double* y) {
+  const double x0 = x[0], x1 = x[1], x2 = x[2];
+  switch (ax.axis[0] * 3 + ax.axis[1]) {
+    case 1:
+      y[0] = x0, y[1] = x1, y[2] = x2;
+      return;  // (0 1 2)
+    case 2:
+      y[0] = x0, y[2] = x1, y[1] = x2;
+      return;  // (0 2 1)
+    case 3:
+      y[1] = x0, y[0] = x1, y[2] = x2;
+      return;  // (1 0 2)
+    case 5:
+      y[1] = x0, y[2] = x1, y[0] = x2;
+      return;  // (1 2 0)
+    case 6:
+      y[2] = x0, y[0] = x1, y[1] = x2;
+      return;  // (2 0 1)
+    default:
+      y[2] = x0, y[1] = x1, y[0] = x2;
+      return;  // (2 1 0)
+  }
+}
+[[gnu::always_inline]] inline void gather(const SignedAxes& ax, const double* x, double* y) {
+  const double x0 = x[0], x1 = x[1], x2 = x[2];
+  switch (ax.axis[0] * 3 + ax.axis[1]) {
+    case 1:
+      y[0] = x0, y[1] = x1, y[2] = x2;
+      return;
+    case 2:
+      y[0] = x0, y[1] = x2, y[2] = x1;
+      return;
+    case 3:
+      y[0] = x1, y[1] = x0, y[2] = x2;
+      return;
+    case 5:
+      y[0] = x1, y[1] = x2, y[2] = x0;
+      return;
+    case 6:
+      y[0] = x2, y[1] = x0, y[2] = x1;
+      return;
+    default:
+      y[0] = x2, y[1] = x1, y[2] = x0;
+      return;
+  }
+}
+
+struct JointFrame {
+  const Eigen::Matrix3d& R_PJ;
+  const SignedAxes& axes;
+  double c, s;  // cos, sin of q (1, 0 for prismatic)
+
+  // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes)
+  [[gnu::always_inline]] void to_child(const double* x, double* y) const {
+    double t[3];
+    if (axes.valid) {
+      gather(axes, x, t);
+      for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
+    } else {
+      for (int j = 0; j < 3; ++j) t[j] = R_PJ(0, j) * x[0] + R_PJ(1, j) * x[1] + R_PJ(2, j) * x[2];
+    }
+    y[0] = c * t[0] + s * t[1];
+    y[1] = c * t[1] - s * t[0];
+    y[2] = t[2];
+  }
+  // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes)
+  [[gnu::always_inline]] void to_parent(const double* x, double* y) const {
+    double t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
+    if (axes.valid) {
+      for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
+      scatter(axes, t, y);
+    } else {
+      for (int i = 0; i < 3; ++i) y[i] = R_PJ(i, 0) * t[0] + R_PJ(i, 1) * t[1] + R_PJ(i, 2) * t[2];
+    }
+  }
+};
+
+inline JointFrame joint_frame(const Model& model, const Data& d, int b) {
+  return {model.R_PJ(b), model.R_PJ_axes(b), d.cos_q[b], d.sin_q[b]};
+}
+
+// r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
+// along the joint axis R_PJ e_z for a prismatic joint.
+[[gnu::always_inline]] inline void joint_offset(const Model& model, int b, double q, double* r) {
+  const Eigen::Vector3d& p = model.p_JJ(b);
+  for (int i = 0; i < 3; ++i) r[i] = p(i);
+  if (model.joint_type(b) == JointType::Prismatic)
+    for (int i = 0; i < 3; ++i) r[i] += q * model.R_PJ(b)(i, 2);
+}
+
+// f_p = X_b' f: a spatial force (n; F) about body b's frame origin in its axes, moved to
+// its parent's frame, (R_pb n + r_b x R_pb F; R_pb F).
+[[gnu::always_inline]] inline void force_to_parent(const JointFrame& X, const double* r,
+                                                   const double* f, double* fp) {
+  double N[3], F[3];
+  X.to_parent(f, N);
+  X.to_parent(f + 3, F);
+  fp[0] = N[0] + r[1] * F[2] - r[2] * F[1];
+  fp[1] = N[1] + r[2] * F[0] - r[0] * F[2];
+  fp[2] = N[2] + r[0] * F[1] - r[1] * F[0];
+  fp[3] = F[0];
+  fp[4] = F[1];
+  fp[5] = F[2];
+}
+
 /// data.cos_q, data.sin_q of every joint angle (1, 0 for prismatic joints). A pass of
 /// its own, before the poses: the sines and cosines are independent of each other, so
 /// they overlap instead of waiting in the chain of link rotations.
 void joint_angles_pass(const Model& model, Data& data, const State& state);
+
+/// Link b's rotation R_WP R_PJ Rz(q) (no Rz(q) for prismatic) into Rb, from its parent's
+/// R_WP = d.R_WL[parent] and the joint angles. Rz(q) mixes the first two columns,
+/// col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2).
+[[gnu::always_inline]] inline void link_rotation(const Model& model, const Data& d, int b,
+                                                 Eigen::Matrix3d& Rb) {
+  const Eigen::Matrix3d& R_WP = d.R_WL[model.parent(b)];
+  const double cq = d.cos_q[b], sq = d.sin_q[b];
+  const SignedAxes& ax = model.R_PJ_axes(b);
+  if (ax.valid) {
+    // a_j = sign_j R_WP.col(axis_j): fold the signs into c and s
+    const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+    Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+    Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+    Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+  } else {
+    const Eigen::Matrix3d A = R_WP * model.R_PJ(b);
+    Rb.col(0) = cq * A.col(0) + sq * A.col(1);
+    Rb.col(1) = cq * A.col(1) - sq * A.col(0);
+    Rb.col(2) = A.col(2);
+  }
+}
+
+/// After joint_angles_pass: the link rotations R_WL of bodies 0..n alone (no positions),
+/// what the body-coordinate algorithms need to take inertial end-point wrenches into body axes.
+void link_rotations(const Model& model, Data& data, const State& state);
 
 /// Joint angles (joint_angles_pass), then link poses R_WL, p_WL, p_WJ, z_WJ of
 /// bodies 0..n, without end points (the loop of kinematics_pass); per_link(b) runs
@@ -202,23 +341,8 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     const Eigen::Matrix3d& R_WP = d.R_WL[p];
     const double qb = s.q(b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
-    // link rotation R_WP Rx Ry Rz(Qi) Rz(q) (no Rz(q) for prismatic): Rz(q) mixes the
-    // first two columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2)
-    const double cq = d.cos_q[b], sq = d.sin_q[b];
-    const SignedAxes& ax = model.R_PJ_axes(b);
     Eigen::Matrix3d Rb;  // local: the stores below cannot alias R_WP
-    if (ax.valid) {
-      // a_j = sign_j R_WP.col(axis_j): fold the signs into c and s
-      const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
-      Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
-      Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
-      Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
-    } else {
-      const Eigen::Matrix3d A = R_WP * model.R_PJ(b);
-      Rb.col(0) = cq * A.col(0) + sq * A.col(1);
-      Rb.col(1) = cq * A.col(1) - sq * A.col(0);
-      Rb.col(2) = A.col(2);
-    }
+    link_rotation(model, d, b, Rb);
     // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
     // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
     Eigen::Vector3d J = d.p_WL[p];
@@ -279,7 +403,7 @@ void composite_pass(const Model& model, Data& data);
 /// base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
-/// After joint_angles_pass (or link_poses; with wrench_E columns, after kinematics_pass):
+/// After joint_angles_pass (with wrench_E columns, also link_rotations or link_poses):
 /// Newton-Euler in body coordinates for the generalized acceleration acc into data.tau and
 /// data.f_base (see inverse_dynamics). wrench_E has one column per end point, or none.
 void rnea_pass(const Model& model, Data& data, const State& state,

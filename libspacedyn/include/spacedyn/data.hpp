@@ -79,15 +79,19 @@ struct Data {
   std::vector<Vector6d> V;  ///< body spatial velocity
   std::vector<Vector6d>
       A;  ///< body spatial acceleration (gravity as a fictitious base acceleration)
-  std::vector<Vector6d> f;       ///< body / subtree spatial force
-  std::vector<Vector6d> c;       ///< velocity-product acceleration V x S qd
-  std::vector<RigidInertia> I;   ///< body spatial inertia about O (not filled by CRBA or RNEA)
-  std::vector<RigidInertia> Ic;  ///< composite (subtree) inertia about O
-  std::vector<Matrix6d> IA;      ///< articulated inertia about O
-  std::vector<Vector6d> pA;      ///< articulated bias force
-  std::vector<Vector6d> U;       ///< IA S
-  std::vector<double> D;         ///< S' IA S
-  std::vector<double> u;         ///< tau - S' pA
+  std::vector<Vector6d> f;      ///< body / subtree spatial force
+  std::vector<Vector6d> c;      ///< velocity-product acceleration V x S qd
+  std::vector<RigidInertia> I;  ///< body spatial inertia about O (not filled by CRBA or RNEA)
+  std::vector<RigidInertia>
+      Ic;  ///< composite (subtree) inertia about O (inertia_matrix: Ic[0] only)
+  /// inertia_matrix: composite inertia of subtree b in body b's frame (axes R_WL[b], origin at
+  /// joint point b, see V_L), column b = (m, h, Ibar_xx, _yy, _zz, _xy, _xz, _yz)
+  Eigen::Matrix<double, 10, Eigen::Dynamic> Ic_L;
+  std::vector<Matrix6d> IA;  ///< articulated inertia about O
+  std::vector<Vector6d> pA;  ///< articulated bias force
+  std::vector<Vector6d> U;   ///< IA S
+  std::vector<double> D;     ///< S' IA S
+  std::vector<double> u;     ///< tau - S' pA
 
   // --- inverse dynamics in body coordinates (internal) --------------------
   // Body b's axes R_WL[b], origin at joint point b (the centroid for the base).

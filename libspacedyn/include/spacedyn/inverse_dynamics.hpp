@@ -17,7 +17,7 @@ namespace spacedyn {
 ///   V_i = X_i V_p + S_i qd_i,  A_i = X_i A_p + S_i qdd_i + V_i x S_i qd_i,
 ///   f_i = I_i A_i + V_i x* I_i V_i - f_ext_i,  tau_i = S_i' f_i (after f_p += X_i' f_i),
 /// with A_0 = R0' (wd0; vd0 - w0 x v0 - g). Fills data.V_L, A_L, f_L, cos_q, sin_q, tau,
-/// f_base; with end-point wrenches also the kinematics (forward_kinematics).
+/// f_base; with end-point wrenches also the link rotations data.R_WL (not the positions).
 /// Units: acc as in forward_accelerations; F0 [N], T0 [N m] (inertial), tau [N m or N]. Reads
 /// the whole state (configuration and velocities). O(n).
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,

@@ -99,6 +99,9 @@ class Model {
   const Eigen::Matrix3d& inertia(int b) const {
     return inertia_[b];
   }  ///< about centroid, body frame [kg m^2]
+  /// Rotational inertia about joint point b (the centroid for the base), body frame:
+  /// inertia(b) - m S(p_LJ)^2, the constant inertia of inertia_matrix's body frames [kg m^2].
+  const Eigen::Matrix3d& inertia_at_joint(int b) const { return inertia_J_[b]; }
   /// inertia(b) is diagonal (the body frame is a principal frame).
   bool inertia_diagonal(int b) const { return inertia_diagonal_[b]; }
   const Eigen::Vector3d& p_PJ(int b) const {
@@ -133,7 +136,7 @@ class Model {
   std::vector<int> parent_;
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
-  std::vector<Eigen::Matrix3d> inertia_;
+  std::vector<Eigen::Matrix3d> inertia_, inertia_J_;
   std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
