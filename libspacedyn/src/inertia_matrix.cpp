@@ -73,6 +73,68 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
   out[kYZ] += C[1][2] - r[1] * g[2] - g[1] * r[2];
 }
 
+// F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
+// Ic (w; v) = (Ibar w + h x v; m v - h x w)
+[[gnu::always_inline]] inline void column_force(const Model& model, const Data& d, int b,
+                                                double* F) {
+  const double* I = d.Ic_L.col(b).data();
+  if (model.joint_type(b) == JointType::Revolute) {
+    F[0] = I[kXZ], F[1] = I[kYZ], F[2] = I[kZZ], F[3] = -I[kHy], F[4] = I[kHx], F[5] = 0.0;
+  } else {
+    F[0] = I[kHy], F[1] = -I[kHx], F[2] = 0.0, F[3] = 0.0, F[4] = 0.0, F[5] = I[kM];
+  }
+}
+
+// S_a' F for a force F in a's frame: its z moment (revolute) or z force (prismatic)
+template <class T>
+[[gnu::always_inline]] inline T axis_part(const Model& model, int a, T n_z, T f_z) {
+  return model.joint_type(a) == JointType::Revolute ? n_z : f_z;
+}
+
+// F (6 values, of T) from frame j to its parent's, X_j' F
+template <class T>
+[[gnu::always_inline]] inline void hop(const Model& model, const Data& d, const State& s, int j,
+                                       T* F) {
+  double r[3];
+  detail::joint_offset(model, j, s.q(j - 1), r);
+  T Fp[6];
+  detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
+  for (int i = 0; i < 6; ++i) F[i] = Fp[i];
+}
+
+inline double lane(double x, int) { return x; }
+inline double lane(detail::Pair x, int k) { return x[k]; }
+
+// K columns jb, jb - 1, .. (one per lane of F) whose forces F are in frame j: the rows of
+// the joints above j, H_ab = S_a' X' F in a's frame (0 off the path), and the base rows
+// (P; L about R0) = the spatial force (n; f) at the base centroid in inertial axes,
+// swapped, each entry with its mirror
+template <class T, int K>
+void carry_up(const Model& model, Data& d, const State& s, const Eigen::Matrix3d& R0, int j, int jb,
+              T* F) {
+  const int nb = model.base_dofs();
+  for (int a = j - 1; a >= 1; --a) {
+    T h = {};
+    if (a == model.parent(j)) {
+      hop(model, d, s, j, F);
+      j = a;
+      h = axis_part(model, a, F[2], F[5]);
+    }
+    for (int k = 0; k < K; ++k) d.HH(nb + a - 1, jb - k) = d.HH(jb - k, nb + a - 1) = lane(h, k);
+  }
+  if (nb == 6) {
+    hop(model, d, s, j, F);
+    for (int i = 0; i < 3; ++i) {
+      const T N = R0(i, 0) * F[0] + R0(i, 1) * F[1] + R0(i, 2) * F[2];
+      const T P = R0(i, 0) * F[3] + R0(i, 1) * F[4] + R0(i, 2) * F[5];
+      for (int k = 0; k < K; ++k) {
+        d.HH(i, jb - k) = d.HH(jb - k, i) = lane(P, k);
+        d.HH(3 + i, jb - k) = d.HH(jb - k, 3 + i) = lane(N, k);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
@@ -95,55 +157,38 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
     I[kXZ] = Ib(0, 2);
     I[kYZ] = Ib(1, 2);
   }
-  const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
-  // inward (RBDA 6.2 in body coordinates): Ic_b is complete when b is reached (children
-  // have larger indices)
+  // inward (RBDA 6.2 in body coordinates): composites first, Ic_p += X_b' Ic_b X_b
+  // (children have larger indices, so Ic_b is complete when b is reached)
   for (int b = n; b >= 1; --b) {
-    const double* I = d.Ic_L.col(b).data();
-    // F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
-    // Ic (w; v) = (Ibar w + h x v; m v - h x w); H_bb = S_b' F
-    const bool revolute = model.joint_type(b) == JointType::Revolute;
-    double F[6];
-    if (revolute) {
-      F[0] = I[kXZ], F[1] = I[kYZ], F[2] = I[kZZ], F[3] = -I[kHy], F[4] = I[kHx], F[5] = 0.0;
-    } else {
-      F[0] = I[kHy], F[1] = -I[kHx], F[2] = 0.0, F[3] = 0.0, F[4] = 0.0, F[5] = I[kM];
-    }
-    const int jb = nb + b - 1;
-    d.HH(jb, jb) = revolute ? F[2] : F[5];
-    // F carried up b's path, H_ab = S_a' X' F in a's frame; joints off the path couple
-    // through zero. Each entry is written once.
-    int j = b;  // the frame F is in
-    for (int a = b - 1; a >= 1; --a) {
-      double h = 0.0;
-      if (a == model.parent(j)) {
-        double r[3], Fp[6];
-        detail::joint_offset(model, j, s.q(j - 1), r);
-        detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
-        for (int i = 0; i < 6; ++i) F[i] = Fp[i];
-        j = a;
-        h = model.joint_type(a) == JointType::Revolute ? F[2] : F[5];
-      }
-      d.HH(nb + a - 1, jb) = d.HH(jb, nb + a - 1) = h;
-    }
-    if (nb == 6) {
-      // base rows (P; L about R0) = the spatial force (n; f) at the base centroid in
-      // inertial axes, swapped, and their mirror
-      double r[3], Fp[6];
-      detail::joint_offset(model, j, s.q(j - 1), r);
-      detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
-      for (int i = 0; i < 3; ++i) {
-        const double N = R0(i, 0) * Fp[0] + R0(i, 1) * Fp[1] + R0(i, 2) * Fp[2];
-        const double P = R0(i, 0) * Fp[3] + R0(i, 1) * Fp[4] + R0(i, 2) * Fp[5];
-        d.HH(i, jb) = d.HH(jb, i) = P;
-        d.HH(3 + i, jb) = d.HH(jb, 3 + i) = N;
-      }
-    }
     const int p = model.parent(b);
-    if (p != 0 || nb == 6) {
-      double r[3];
-      detail::joint_offset(model, b, s.q(b - 1), r);
-      add_inertia_to_parent(detail::joint_frame(model, d, b), r, I, d.Ic_L.col(p).data());
+    if (p == 0 && nb == 0) continue;
+    double r[3];
+    detail::joint_offset(model, b, s.q(b - 1), r);
+    add_inertia_to_parent(detail::joint_frame(model, d, b), r, d.Ic_L.col(b).data(),
+                          d.Ic_L.col(p).data());
+  }
+  // then the columns: F = Ic_b S_b, carried up b's path. Two columns at once where b's
+  // parent is b - 1 (serial runs): from b - 1 on they share the path, and every operation
+  // acts on the pair (one SSE2 register).
+  const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
+  for (int b = n; b >= 1;) {
+    double F[6];
+    column_force(model, d, b, F);
+    d.HH(nb + b - 1, nb + b - 1) = axis_part(model, b, F[2], F[5]);
+    if (b >= 2 && model.parent(b) == b - 1) {
+      double G[6];
+      hop(model, d, s, b, F);
+      d.HH(nb + b - 2, nb + b - 1) = d.HH(nb + b - 1, nb + b - 2) =
+          axis_part(model, b - 1, F[2], F[5]);
+      column_force(model, d, b - 1, G);
+      d.HH(nb + b - 2, nb + b - 2) = axis_part(model, b - 1, G[2], G[5]);
+      detail::Pair FG[6];
+      for (int i = 0; i < 6; ++i) FG[i] = detail::Pair{F[i], G[i]};
+      carry_up<detail::Pair, 2>(model, d, s, R0, b - 1, nb + b - 1, FG);
+      b -= 2;
+    } else {
+      carry_up<double, 1>(model, d, s, R0, b, nb + b - 1, F);
+      b -= 1;
     }
   }
   // base block: the whole system about R0 in inertial axes, Ic_0 = (m, R0 h, R0 Ibar R0'),

@@ -32,7 +32,7 @@ void link_rotations(const Model& model, Data& d, const State& s) {
   d.R_WL[0] = s.q_WB.toRotationMatrix();
   for (int b = 1; b <= model.num_links(); ++b) {
     Eigen::Matrix3d Rb;
-    link_rotation(model, d, b, Rb);
+    link_rotation(model, d, b, d.R_WL[model.parent(b)], Rb);
     d.R_WL[b] = Rb;
   }
 }

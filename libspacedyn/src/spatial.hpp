@@ -64,9 +64,12 @@ inline void sin_cos(double x, double& s, double& c) {
   sin_cos_quadrant(kf, sr, cr, s, c);
 }
 
+/// Two doubles in one SSE2 register (GCC/Clang vector extension): the same operation on
+/// both lanes, for two independent values at once.
+typedef double Pair __attribute__((vector_size(16)));
+
 /// sin_cos of a and b at once: the same operations on both lanes of a vector.
 inline void sin_cos(double a, double b, double& sa, double& ca, double& sb, double& cb) {
-  typedef double Pair __attribute__((vector_size(16)));
   if (!(std::abs(a) <= 1e5 && std::abs(b) <= 1e5)) {
     sin_cos(a, sa, ca);
     sin_cos(b, sb, cb);
@@ -191,8 +194,10 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 // y[axis_j] = x_j and y_j = x[axis_j] for the permutation of signed axes ax, as a switch on
 // the permutation instead of indexed stores and loads, so the values stay in registers
 // (a mount's permutation is fixed, so the branch is predicted).
-[[gnu::always_inline]] inline void scatter(const SignedAxes& ax, const double* x, double* y) {
-  const double x0 = x[0], x1 = x[1], x2 = x[2];
+// T is double or Pair (two columns at once).
+template <class T>
+[[gnu::always_inline]] inline void scatter(const SignedAxes& ax, const T* x, T* y) {
+  const T x0 = x[0], x1 = x[1], x2 = x[2];
   switch (ax.axis[0] * 3 + ax.axis[1]) {
     case 1:
       y[0] = x0, y[1] = x1, y[2] = x2;
@@ -214,8 +219,9 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
       return;  // (2 1 0)
   }
 }
-[[gnu::always_inline]] inline void gather(const SignedAxes& ax, const double* x, double* y) {
-  const double x0 = x[0], x1 = x[1], x2 = x[2];
+template <class T>
+[[gnu::always_inline]] inline void gather(const SignedAxes& ax, const T* x, T* y) {
+  const T x0 = x[0], x1 = x[1], x2 = x[2];
   switch (ax.axis[0] * 3 + ax.axis[1]) {
     case 1:
       y[0] = x0, y[1] = x1, y[2] = x2;
@@ -257,8 +263,9 @@ struct JointFrame {
     y[2] = t[2];
   }
   // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes)
-  [[gnu::always_inline]] void to_parent(const double* x, double* y) const {
-    double t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
+  template <class T>
+  [[gnu::always_inline]] void to_parent(const T* x, T* y) const {
+    T t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
     if (axes.valid) {
       for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
       scatter(axes, t, y);
@@ -283,9 +290,10 @@ inline JointFrame joint_frame(const Model& model, const Data& d, int b) {
 
 // f_p = X_b' f: a spatial force (n; F) about body b's frame origin in its axes, moved to
 // its parent's frame, (R_pb n + r_b x R_pb F; R_pb F).
-[[gnu::always_inline]] inline void force_to_parent(const JointFrame& X, const double* r,
-                                                   const double* f, double* fp) {
-  double N[3], F[3];
+template <class T>
+[[gnu::always_inline]] inline void force_to_parent(const JointFrame& X, const double* r, const T* f,
+                                                   T* fp) {
+  T N[3], F[3];
   X.to_parent(f, N);
   X.to_parent(f + 3, F);
   fp[0] = N[0] + r[1] * F[2] - r[2] * F[1];
@@ -302,11 +310,10 @@ inline JointFrame joint_frame(const Model& model, const Data& d, int b) {
 void joint_angles_pass(const Model& model, Data& data, const State& state);
 
 /// Link b's rotation R_WP R_PJ Rz(q) (no Rz(q) for prismatic) into Rb, from its parent's
-/// R_WP = d.R_WL[parent] and the joint angles. Rz(q) mixes the first two columns,
+/// R_WP and the joint angles. Rz(q) mixes the first two columns,
 /// col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2).
 [[gnu::always_inline]] inline void link_rotation(const Model& model, const Data& d, int b,
-                                                 Eigen::Matrix3d& Rb) {
-  const Eigen::Matrix3d& R_WP = d.R_WL[model.parent(b)];
+                                                 const Eigen::Matrix3d& R_WP, Eigen::Matrix3d& Rb) {
   const double cq = d.cos_q[b], sq = d.sin_q[b];
   const SignedAxes& ax = model.R_PJ_axes(b);
   if (ax.valid) {
@@ -339,13 +346,14 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
   for (int b = 1; b <= n; ++b) {
     const int p = model.parent(b);
     const Eigen::Matrix3d& R_WP = d.R_WL[p];
+    const Eigen::Vector3d& p_WP = d.p_WL[p];
     const double qb = s.q(b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
-    Eigen::Matrix3d Rb;  // local: the stores below cannot alias R_WP
-    link_rotation(model, d, b, Rb);
+    Eigen::Matrix3d Rb;
+    link_rotation(model, d, b, R_WP, Rb);
     // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
     // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
-    Eigen::Vector3d J = d.p_WL[p];
+    Eigen::Vector3d J = p_WP;
     J.noalias() += R_WP * model.p_PJ(b);
     Eigen::Vector3d L = J;
     L.noalias() -= Rb * model.p_LJ(b);
