@@ -27,7 +27,8 @@ Eigen::MatrixXd random_spd(std::mt19937& rng, double condition, int n = 6) {
 TEST(Ldlt, FactorsAndSolvesAtRobotSizes) {
   std::mt19937 rng(10);
   std::uniform_real_distribution<double> u(-10.0, 10.0);
-  for (int n : {1, 2, 7, 13, 40}) {
+  for (int n :
+       {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 40}) {  // every size-specific copy, and the general one
     for (double condition : {1.0, 1e4, 1e8}) {
       const Eigen::MatrixXd A = random_spd(rng, condition, n);
       Eigen::MatrixXd LD = A;

@@ -7,7 +7,9 @@
 // robot's sizes (6 to 13) this beats the right-looking axpy form, whose short
 // vectorised inner loops spend more on set-up than on arithmetic, and Eigen's
 // LLT (blocking and dispatch); no square root, and the pivots' reciprocals are
-// kept so the solve only multiplies.
+// kept so the solve only multiplies. Sizes up to 8 (arms of 6 and 7 joints, the 6x6
+// base solve) run a copy compiled for that size, with every loop unrolled: at these
+// sizes the loop set-up costs more than the arithmetic.
 #include <Eigen/Core>
 
 #include "spacedyn/data.hpp"
@@ -19,12 +21,14 @@ namespace spacedyn::detail {
 /// it, with inv_d[j] = 1 / D(j, j). The strict upper triangle is scratch (written
 /// before it is read: it holds L' D on exit). A matrix that is not positive
 /// definite yields Inf/NaN (never an exception).
-inline void ldlt_in_place(double* A, int n, double* inv_d) {
-  for (int j = 0; j < n; ++j) {
+template <int N>
+inline void ldlt_in_place_n(double* A, int n_, double* inv_d) {
+  const int n = N > 0 ? N : n_;  // N > 0: the size is known at compile time
+  _Pragma("GCC unroll 8") for (int j = 0; j < n; ++j) {
     double* Aj = A + j * n;
     // w_k = L(j, k) d_k into A(k, j), k < j, and d_j = A(j, j) - sum_k L(j, k) w_k
     double dj = Aj[j];
-    for (int k = 0; k < j; ++k) {
+    _Pragma("GCC unroll 8") for (int k = 0; k < j; ++k) {
       const double l = A[k * n + j];
       const double w = l * A[k * n + k];
       Aj[k] = w;
@@ -34,28 +38,52 @@ inline void ldlt_in_place(double* A, int n, double* inv_d) {
     const double r = 1.0 / dj;
     inv_d[j] = r;
     // L(i, j) = (A(i, j) - sum_k L(i, k) w_k) / d_j, i > j
-    for (int i = j + 1; i < n; ++i) {
+    _Pragma("GCC unroll 8") for (int i = j + 1; i < n; ++i) {
       double s = Aj[i];
-      for (int k = 0; k < j; ++k) s -= A[k * n + i] * Aj[k];
+      _Pragma("GCC unroll 8") for (int k = 0; k < j; ++k) s -= A[k * n + i] * Aj[k];
       Aj[i] = s * r;
     }
   }
 }
 
 /// x = (L D L')^-1 x in place, for the factors of ldlt_in_place.
-inline void ldlt_solve_in_place(const double* LD, int n, const double* inv_d, double* x) {
+template <int N>
+inline void ldlt_solve_in_place_n(const double* LD, int n_, const double* inv_d, double* x) {
+  const int n = N > 0 ? N : n_;
   // L y = x by rows (dot products), then z = D^-1 y, then L' x = z by columns of L
-  for (int j = 1; j < n; ++j) {
+  _Pragma("GCC unroll 8") for (int j = 1; j < n; ++j) {
     double s = x[j];
-    for (int k = 0; k < j; ++k) s -= LD[k * n + j] * x[k];
+    _Pragma("GCC unroll 8") for (int k = 0; k < j; ++k) s -= LD[k * n + j] * x[k];
     x[j] = s;
   }
-  for (int j = 0; j < n; ++j) x[j] *= inv_d[j];
-  for (int j = n - 2; j >= 0; --j) {
+  _Pragma("GCC unroll 8") for (int j = 0; j < n; ++j) x[j] *= inv_d[j];
+  _Pragma("GCC unroll 8") for (int j = n - 2; j >= 0; --j) {
     const double* Lj = LD + j * n;
     double s = x[j];
-    for (int i = j + 1; i < n; ++i) s -= Lj[i] * x[i];
+    _Pragma("GCC unroll 8") for (int i = j + 1; i < n; ++i) s -= Lj[i] * x[i];
     x[j] = s;
+  }
+}
+
+// n dispatched to the copy for sizes 8, 7, .., 1, else the one for any size (N = -1)
+template <int N = 8>
+inline void ldlt_in_place(double* A, int n, double* inv_d) {
+  if constexpr (N == 0) {
+    ldlt_in_place_n<-1>(A, n, inv_d);
+  } else if (n == N) {
+    ldlt_in_place_n<N>(A, n, inv_d);
+  } else {
+    ldlt_in_place<N - 1>(A, n, inv_d);
+  }
+}
+template <int N = 8>
+inline void ldlt_solve_in_place(const double* LD, int n, const double* inv_d, double* x) {
+  if constexpr (N == 0) {
+    ldlt_solve_in_place_n<-1>(LD, n, inv_d, x);
+  } else if (n == N) {
+    ldlt_solve_in_place_n<N>(LD, n, inv_d, x);
+  } else {
+    ldlt_solve_in_place<N - 1>(LD, n, inv_d, x);
   }
 }
 
@@ -64,9 +92,9 @@ inline void ldlt_solve_in_place(const double* LD, int n, const double* inv_d, do
 inline Vector6d solve_spd6(const Matrix6d& A, const Vector6d& b) {
   Matrix6d LD = A;
   double inv_d[6];
-  ldlt_in_place(LD.data(), 6, inv_d);
+  ldlt_in_place_n<6>(LD.data(), 6, inv_d);
   Vector6d x = b;
-  ldlt_solve_in_place(LD.data(), 6, inv_d, x.data());
+  ldlt_solve_in_place_n<6>(LD.data(), 6, inv_d, x.data());
   return x;
 }
 
