@@ -7,10 +7,14 @@ namespace spacedyn {
 /// Fills and returns data.HH, the (6+n) x (6+n) inertia acting on (v0, w0, qd)
 /// (n x n on qd for a fixed base), inertial frame. Its top six rows map the
 /// generalized velocity to (P, L about the base centroid). Kinetic energy is
-/// 1/2 u' HH u. Composite-rigid-body method (Featherstone, RBDA 6.2) with all
-/// spatial inertias about O = R0, so composites add without transforms:
-///   Ic_b = I_b + sum_children Ic_c,   HH(i, j) = S_i' Ic_i S_j  (j ancestor of i).
-/// Reads the configuration of `state` only (p_WB, q_WB, q). Each entry is a momentum per unit
+/// 1/2 u' HH u. Composite-rigid-body method (Featherstone, RBDA 6.2) in the body
+/// coordinates of inverse_dynamics (body i's axes, origin at joint point i; the base
+/// at its centroid), where every body inertia is the model's constant:
+///   Ic_i = I_i + sum_children X_c' Ic_c X_c,  F = Ic_i S_i,
+///   HH(j, i) = S_j' X' F  (j an ancestor of i, F carried up the path; 0 off it),
+/// and the base rows are F at the base, in inertial axes. No link pose is formed. Fills
+/// data.cos_q, sin_q, Ic_L and data.Ic[0] (the whole system about R0, inertial axes).
+/// Reads the configuration of `state` only (q_WB, q). Each entry is a momentum per unit
 /// velocity: kg, kg m or kg m^2. Symmetric, both halves filled. O(n d), d the depth of the tree.
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const State& state);
 
