@@ -31,9 +31,9 @@ void joint_angles_pass(const Model& model, Data& d, const State& s) {
 void link_rotations(const Model& model, Data& d, const State& s) {
   d.R_WL[0] = s.q_WB.toRotationMatrix();
   for (int b = 1; b <= model.num_links(); ++b) {
-    Eigen::Matrix3d Rb;
-    link_rotation(model, d, b, d.R_WL[model.parent(b)], Rb);
-    d.R_WL[b] = Rb;
+    double Rb[9];
+    link_rotation(model, d, b, d.R_WL[model.parent(b)].data(), Rb);
+    for (int i = 0; i < 9; ++i) d.R_WL[b].data()[i] = Rb[i];
   }
 }
 

@@ -310,23 +310,36 @@ template <class T>
 void joint_angles_pass(const Model& model, Data& data, const State& state);
 
 /// Link b's rotation R_WP R_PJ Rz(q) (no Rz(q) for prismatic) into Rb, from its parent's
-/// R_WP and the joint angles. Rz(q) mixes the first two columns,
-/// col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2).
+/// R_WP and the joint angles, both column-major 3x3 (9 values). Rz(q) mixes the first two
+/// columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2).
 [[gnu::always_inline]] inline void link_rotation(const Model& model, const Data& d, int b,
-                                                 const Eigen::Matrix3d& R_WP, Eigen::Matrix3d& Rb) {
+                                                 const double* R_WP, double* Rb) {
   const double cq = d.cos_q[b], sq = d.sin_q[b];
   const SignedAxes& ax = model.R_PJ_axes(b);
   if (ax.valid) {
-    // a_j = sign_j R_WP.col(axis_j): fold the signs into c and s
-    const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
-    Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
-    Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
-    Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+    // a_j = sign_j R_WP.col(axis_j), the columns picked by a switch (gather) so that a
+    // caller's R_WP can stay in registers; the signs folded into c and s
+    struct Col {
+      double x[3];
+    };
+    const Col cols[3] = {{{R_WP[0], R_WP[1], R_WP[2]}},
+                         {{R_WP[3], R_WP[4], R_WP[5]}},
+                         {{R_WP[6], R_WP[7], R_WP[8]}}};
+    Col a[3];
+    gather(ax, cols, a);
+    const double c0 = cq * ax.sign[0], s0 = sq * ax.sign[0];
+    const double c1 = cq * ax.sign[1], s1 = sq * ax.sign[1];
+    for (int i = 0; i < 3; ++i) {
+      Rb[i] = c0 * a[0].x[i] + s1 * a[1].x[i];
+      Rb[3 + i] = c1 * a[1].x[i] - s0 * a[0].x[i];
+      Rb[6 + i] = ax.sign[2] * a[2].x[i];
+    }
   } else {
-    const Eigen::Matrix3d A = R_WP * model.R_PJ(b);
-    Rb.col(0) = cq * A.col(0) + sq * A.col(1);
-    Rb.col(1) = cq * A.col(1) - sq * A.col(0);
-    Rb.col(2) = A.col(2);
+    Eigen::Map<Eigen::Matrix3d> R(Rb);
+    const Eigen::Matrix3d A = Eigen::Map<const Eigen::Matrix3d>(R_WP) * model.R_PJ(b);
+    R.col(0) = cq * A.col(0) + sq * A.col(1);
+    R.col(1) = cq * A.col(1) - sq * A.col(0);
+    R.col(2) = A.col(2);
   }
 }
 
@@ -349,8 +362,22 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     const Eigen::Vector3d& p_WP = d.p_WL[p];
     const double qb = s.q(b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation as in link_rotation, but for quarter-turn mounts with R_WP's columns
+    // read in place: next to the positions, link_rotation's register form measured slower
+    // (FK 240 -> 258 ns), alone (link_rotations) faster
     Eigen::Matrix3d Rb;
-    link_rotation(model, d, b, R_WP, Rb);
+    {
+      const double cq = d.cos_q[b], sq = d.sin_q[b];
+      const SignedAxes& ax = model.R_PJ_axes(b);
+      if (ax.valid) {
+        const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+        Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+        Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+        Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+      } else {
+        link_rotation(model, d, b, R_WP.data(), Rb.data());
+      }
+    }
     // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
     // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
     Eigen::Vector3d J = p_WP;
