@@ -380,8 +380,10 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     }
     // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
     // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
-    Eigen::Vector3d J = p_WP;
-    J.noalias() += R_WP * model.p_PJ(b);
+    const Eigen::Vector3d& p_PJ = model.p_PJ(b);
+    Eigen::Vector3d J;
+    for (int i = 0; i < 3; ++i)
+      J(i) = p_WP(i) + R_WP(i, 0) * p_PJ(0) + R_WP(i, 1) * p_PJ(1) + R_WP(i, 2) * p_PJ(2);
     Eigen::Vector3d L = J;
     L.noalias() -= Rb * model.p_LJ(b);
     if (!revolute) L += Rb.col(2) * qb;
