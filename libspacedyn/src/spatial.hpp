@@ -19,24 +19,20 @@ inline void sin_cos_reduced(T x, T& kf, T& sr, T& cr) {
   constexpr double kRound = 6755399441055744.0;
   kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
   const T r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
-  const T z = r * r;
-  sr = r +
-       r * z *
-           (-1.66666666666666324348e-01 +
-            z * (8.33333333332248946124e-03 +
-                 z * (-1.98412698298579493134e-04 +
-                      z * (2.75573137070700676789e-06 +
-                           z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  // Both kernels' polynomials in z = r^2 by Estrin's scheme (pairs of terms, then z^2 and
+  // z^4 weights) instead of Horner's: the same terms in a chain half as deep, which the
+  // joint-angle pass, bound by that chain's latency, feels.
+  const T z = r * r, z2 = z * z, z4 = z2 * z2;
+  const T ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
+               z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+               z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  sr = r + r * z * ps;
+  const T pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
+               z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
+               z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
   const T hz = 0.5 * z;
   const T w = 1.0 - hz;
-  cr = w +
-       (((1.0 - w) - hz) +
-        z * z *
-            (4.16666666666666019037e-02 +
-             z * (-1.38888888888741095749e-03 +
-                  z * (2.48015872894767294178e-05 +
-                       z * (-2.75573143513906633035e-07 +
-                            z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))))));
+  cr = w + (((1.0 - w) - hz) + z2 * pc);
 }
 
 /// (sin x, cos x) from the reduced pair: quadrant kf mod 4 rotates (sr, cr) by kf
