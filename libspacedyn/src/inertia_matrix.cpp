@@ -141,22 +141,8 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
   const int n = model.num_links();
   const int nb = model.base_dofs();
   detail::joint_angles_pass(model, d, s);
-  // Ic_b starts as body b's own inertia, a constant in its frame: mass m, first moment
-  // m c with the centroid at c = -p_LJ (0 for the base), inertia_at_joint
-  for (int b = 0; b <= n; ++b) {
-    double* I = d.Ic_L.col(b).data();
-    const double m = model.mass(b);
-    const Eigen::Vector3d& p_LJ = model.p_LJ(b);
-    const Eigen::Matrix3d& Ib = model.inertia_at_joint(b);
-    I[kM] = m;
-    for (int i = 0; i < 3; ++i) I[kHx + i] = b == 0 ? 0.0 : -m * p_LJ(i);
-    I[kXX] = Ib(0, 0);
-    I[kYY] = Ib(1, 1);
-    I[kZZ] = Ib(2, 2);
-    I[kXY] = Ib(0, 1);
-    I[kXZ] = Ib(0, 2);
-    I[kYZ] = Ib(1, 2);
-  }
+  // Ic_b starts as body b's own inertia, a constant in its frame
+  d.Ic_L = model.inertia_at_joints();
   // inward (RBDA 6.2 in body coordinates): composites first, Ic_p += X_b' Ic_b X_b
   // (children have larger indices, so Ic_b is complete when b is reached)
   for (int b = n; b >= 1; --b) {

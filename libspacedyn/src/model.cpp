@@ -228,10 +228,14 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   p_JJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
   for (int b = 1; b <= n_; ++b) p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
   // parallel axis to the joint point (centroid at -p_LJ): I + m ((c.c) 1 - c c')
-  inertia_J_ = inertia_;
-  for (int b = 1; b <= n_; ++b) {
-    const Eigen::Vector3d& c = p_LJ_[b];
-    inertia_J_[b] += mass_[b] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+  inertia_J_.resize(10, n_ + 1);
+  for (int b = 0; b <= n_; ++b) {
+    const Eigen::Vector3d c = b == 0 ? Eigen::Vector3d::Zero() : p_LJ_[b];
+    const Eigen::Matrix3d I =
+        inertia_[b] +
+        mass_[b] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    inertia_J_.col(b) << mass_[b], -mass_[b] * c, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
+        I(1, 2);
   }
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});

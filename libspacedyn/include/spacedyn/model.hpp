@@ -99,9 +99,11 @@ class Model {
   const Eigen::Matrix3d& inertia(int b) const {
     return inertia_[b];
   }  ///< about centroid, body frame [kg m^2]
-  /// Rotational inertia about joint point b (the centroid for the base), body frame:
-  /// inertia(b) - m S(p_LJ)^2, the constant inertia of inertia_matrix's body frames [kg m^2].
-  const Eigen::Matrix3d& inertia_at_joint(int b) const { return inertia_J_[b]; }
+  /// The constant body inertias of inertia_matrix's body frames (origin at joint point b,
+  /// the centroid for the base; body axes), one body per column, packed as Data::Ic_L:
+  /// (m, h = -m p_LJ, Ibar_xx, _yy, _zz, _xy, _xz, _yz), Ibar = inertia(b) - m S(p_LJ)^2 the
+  /// rotational inertia about joint point b [kg, kg m, kg m^2].
+  const Eigen::Matrix<double, 10, Eigen::Dynamic>& inertia_at_joints() const { return inertia_J_; }
   /// inertia(b) is diagonal (the body frame is a principal frame).
   bool inertia_diagonal(int b) const { return inertia_diagonal_[b]; }
   const Eigen::Vector3d& p_PJ(int b) const {
@@ -136,7 +138,8 @@ class Model {
   std::vector<int> parent_;
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
-  std::vector<Eigen::Matrix3d> inertia_, inertia_J_;
+  std::vector<Eigen::Matrix3d> inertia_;
+  Eigen::Matrix<double, 10, Eigen::Dynamic> inertia_J_;
   std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
