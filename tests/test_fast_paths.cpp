@@ -44,8 +44,10 @@ TEST(SignedAxes, QuarterTurnsRoundToExactSignedPermutations) {
 
 // the same random tree with quarter-turn mounts and principal inertias, exactly
 // (fast paths) or perturbed off them (general paths)
-LinkParameters structured(unsigned seed, bool perturbed) {
-  LinkParameters p = test::random_parameters(seed, {});
+LinkParameters structured(unsigned seed, bool perturbed, double prismatic_fraction) {
+  test::RandomModelOptions o;
+  o.prismatic_fraction = prismatic_fraction;
+  LinkParameters p = test::random_parameters(seed, o);
   std::mt19937 rng(seed + 100);
   const double eps = perturbed ? 1e-12 : 0.0;
   const double tiny = perturbed ? 1e-300 : 0.0;
@@ -70,10 +72,15 @@ LinkParameters structured(unsigned seed, bool perturbed) {
 }
 
 TEST(FastPaths, AgreeWithTheGeneralPath) {
-  for (unsigned seed : {3u, 4u, 5u}) {
-    const Model fast(structured(seed, false)), general(structured(seed, true));
+  // seeds 3-5 with prismatic joints, 6-7 all revolute (the revolute_quarter_turns copies)
+  for (unsigned seed : {3u, 4u, 5u, 6u, 7u}) {
+    const double prismatic = seed <= 5 ? 0.3 : 0.0;
+    const Model fast(structured(seed, false, prismatic)),
+        general(structured(seed, true, prismatic));
     ASSERT_TRUE(fast.R_PJ_axes(1).valid && fast.inertia_diagonal(1));
     ASSERT_FALSE(general.R_PJ_axes(1).valid || general.inertia_diagonal(1));
+    ASSERT_EQ(fast.revolute_quarter_turns(), prismatic == 0.0);
+    ASSERT_FALSE(general.revolute_quarter_turns());
     Data df(fast), dg(general);
     const State s = test::random_state(fast, seed);
     const Eigen::VectorXd acc = test::random_vector(fast.num_v(), seed + 1);

@@ -23,6 +23,8 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
 // frame, RBDA 2.66, I and out packed as Ic_L columns. Rotation R_pb = R_PJ Rz(q) first,
 // then the move of the origin by r (parent axes) with the parallel-axis theorem:
 //   h' = R h + m r,  Ibar' = R Ibar R' - (r g' + g r') + 2 (g.r) 1,  g = R h + m r / 2.
+// kFast (here and below): Model::revolute_quarter_turns(), the other cases compiled out.
+template <bool kFast>
 [[gnu::always_inline]] inline void add_inertia_to_parent(const detail::JointFrame& X,
                                                          const double* r, const double* I,
                                                          double* out) {
@@ -42,8 +44,8 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
   // the diagonal is reordered, the off-diagonal entry missing index k (B_12, B_02, B_01)
   // moves to the one missing a_k with the sign s_i s_j = s_0 s_1 s_2 s_k
   double C[3][3], hp[3];
-  X.to_parent(I + kHx, hp);
-  if (X.axes.valid) {
+  X.to_parent<kFast>(I + kHx, hp);
+  if (kFast || X.axes.valid) {
     const double* sg = X.axes.sign;
     const double S = sg[0] * sg[1] * sg[2];
     const double Bd[3] = {B[0][0], B[1][1], B[2][2]};
@@ -75,10 +77,11 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
 
 // F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
 // Ic (w; v) = (Ibar w + h x v; m v - h x w)
+template <bool kFast>
 [[gnu::always_inline]] inline void column_force(const Model& model, const Data& d, int b,
                                                 double* F) {
   const double* I = d.Ic_L.col(b).data();
-  if (model.joint_type(b) == JointType::Revolute) {
+  if (kFast || model.joint_type(b) == JointType::Revolute) {
     F[0] = I[kXZ], F[1] = I[kYZ], F[2] = I[kZZ], F[3] = -I[kHy], F[4] = I[kHx], F[5] = 0.0;
   } else {
     F[0] = I[kHy], F[1] = -I[kHx], F[2] = 0.0, F[3] = 0.0, F[4] = 0.0, F[5] = I[kM];
@@ -86,19 +89,19 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
 }
 
 // S_a' F for a force F in a's frame: its z moment (revolute) or z force (prismatic)
-template <class T>
+template <bool kFast, class T>
 [[gnu::always_inline]] inline T axis_part(const Model& model, int a, T n_z, T f_z) {
-  return model.joint_type(a) == JointType::Revolute ? n_z : f_z;
+  return kFast || model.joint_type(a) == JointType::Revolute ? n_z : f_z;
 }
 
 // F (6 values, of T) from frame j to its parent's, X_j' F
-template <class T>
+template <bool kFast, class T>
 [[gnu::always_inline]] inline void hop(const Model& model, const Data& d, const State& s, int j,
                                        T* F) {
   double r[3];
-  detail::joint_offset(model, j, s.q(j - 1), r);
+  detail::joint_offset<kFast>(model, j, s.q(j - 1), r);
   T Fp[6];
-  detail::force_to_parent(detail::joint_frame(model, d, j), r, F, Fp);
+  detail::force_to_parent<kFast>(detail::joint_frame(model, d, j), r, F, Fp);
   for (int i = 0; i < 6; ++i) F[i] = Fp[i];
 }
 
@@ -109,21 +112,21 @@ inline double lane(detail::Pair x, int k) { return x[k]; }
 // the joints above j, H_ab = S_a' X' F in a's frame (0 off the path), and the base rows
 // (P; L about R0) = the spatial force (n; f) at the base centroid in inertial axes,
 // swapped, each entry with its mirror
-template <class T, int K>
+template <bool kFast, class T, int K>
 void carry_up(const Model& model, Data& d, const State& s, const Eigen::Matrix3d& R0, int j, int jb,
               T* F) {
   const int nb = model.base_dofs();
   for (int a = j - 1; a >= 1; --a) {
     T h = {};
     if (a == model.parent(j)) {
-      hop(model, d, s, j, F);
+      hop<kFast>(model, d, s, j, F);
       j = a;
-      h = axis_part(model, a, F[2], F[5]);
+      h = axis_part<kFast>(model, a, F[2], F[5]);
     }
     for (int k = 0; k < K; ++k) d.HH(nb + a - 1, jb - k) = d.HH(jb - k, nb + a - 1) = lane(h, k);
   }
   if (nb == 6) {
-    hop(model, d, s, j, F);
+    hop<kFast>(model, d, s, j, F);
     for (int i = 0; i < 3; ++i) {
       const T N = R0(i, 0) * F[0] + R0(i, 1) * F[1] + R0(i, 2) * F[2];
       const T P = R0(i, 0) * F[3] + R0(i, 1) * F[4] + R0(i, 2) * F[5];
@@ -135,9 +138,8 @@ void carry_up(const Model& model, Data& d, const State& s, const Eigen::Matrix3d
   }
 }
 
-}  // namespace
-
-const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
+template <bool kFast>
+void crba(const Model& model, Data& d, const State& s) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
   detail::joint_angles_pass(model, d, s);
@@ -149,9 +151,9 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
     const int p = model.parent(b);
     if (p == 0 && nb == 0) continue;
     double r[3];
-    detail::joint_offset(model, b, s.q(b - 1), r);
-    add_inertia_to_parent(detail::joint_frame(model, d, b), r, d.Ic_L.col(b).data(),
-                          d.Ic_L.col(p).data());
+    detail::joint_offset<kFast>(model, b, s.q(b - 1), r);
+    add_inertia_to_parent<kFast>(detail::joint_frame(model, d, b), r, d.Ic_L.col(b).data(),
+                                 d.Ic_L.col(p).data());
   }
   // then the columns: F = Ic_b S_b, carried up b's path. Two columns at once where b's
   // parent is b - 1 (serial runs): from b - 1 on they share the path, and every operation
@@ -159,21 +161,21 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
   const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
   for (int b = n; b >= 1;) {
     double F[6];
-    column_force(model, d, b, F);
-    d.HH(nb + b - 1, nb + b - 1) = axis_part(model, b, F[2], F[5]);
+    column_force<kFast>(model, d, b, F);
+    d.HH(nb + b - 1, nb + b - 1) = axis_part<kFast>(model, b, F[2], F[5]);
     if (b >= 2 && model.parent(b) == b - 1) {
       double G[6];
-      hop(model, d, s, b, F);
+      hop<kFast>(model, d, s, b, F);
       d.HH(nb + b - 2, nb + b - 1) = d.HH(nb + b - 1, nb + b - 2) =
-          axis_part(model, b - 1, F[2], F[5]);
-      column_force(model, d, b - 1, G);
-      d.HH(nb + b - 2, nb + b - 2) = axis_part(model, b - 1, G[2], G[5]);
+          axis_part<kFast>(model, b - 1, F[2], F[5]);
+      column_force<kFast>(model, d, b - 1, G);
+      d.HH(nb + b - 2, nb + b - 2) = axis_part<kFast>(model, b - 1, G[2], G[5]);
       detail::Pair FG[6];
       for (int i = 0; i < 6; ++i) FG[i] = detail::Pair{F[i], G[i]};
-      carry_up<detail::Pair, 2>(model, d, s, R0, b - 1, nb + b - 1, FG);
+      carry_up<kFast, detail::Pair, 2>(model, d, s, R0, b - 1, nb + b - 1, FG);
       b -= 2;
     } else {
-      carry_up<double, 1>(model, d, s, R0, b, nb + b - 1, F);
+      carry_up<kFast, double, 1>(model, d, s, R0, b, nb + b - 1, F);
       b -= 1;
     }
   }
@@ -189,6 +191,15 @@ const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& 
     Ic0.Ibar.noalias() = R0 * Ibar * R0.transpose();
     detail::base_block(Ic0, d.HH.topLeftCorner<6, 6>());
   }
+}
+
+}  // namespace
+
+const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
+  if (model.revolute_quarter_turns())
+    crba<true>(model, d, s);
+  else
+    crba<false>(model, d, s);
   return d.HH;
 }
 

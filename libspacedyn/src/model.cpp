@@ -241,6 +241,10 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);
   for (EndPoint& e : endpoints_) e.R_LE_axes = round_to_signed_axes(e.R_LE);
+  revolute_quarter_turns_ = true;
+  for (int b = 1; b <= n_; ++b)
+    revolute_quarter_turns_ =
+        revolute_quarter_turns_ && joint_type_[b] == JointType::Revolute && R_PJ_axes_[b].valid;
   // inertias given in principal axes rotate to the inertial frame in fewer flops
   inertia_diagonal_.assign(n_ + 1, 0);
   for (int b = 0; b <= n_; ++b) {

@@ -258,11 +258,11 @@ struct JointFrame {
     y[1] = c * t[1] - s * t[0];
     y[2] = t[2];
   }
-  // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes)
-  template <class T>
+  // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes); kSigned: axes.valid is known
+  template <bool kSigned = false, class T>
   [[gnu::always_inline]] void to_parent(const T* x, T* y) const {
     T t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
-    if (axes.valid) {
+    if (kSigned || axes.valid) {
       for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
       scatter(axes, t, y);
     } else {
@@ -276,22 +276,23 @@ inline JointFrame joint_frame(const Model& model, const Data& d, int b) {
 }
 
 // r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
-// along the joint axis R_PJ e_z for a prismatic joint.
+// along the joint axis R_PJ e_z for a prismatic joint (kRevolute: b is known revolute).
+template <bool kRevolute = false>
 [[gnu::always_inline]] inline void joint_offset(const Model& model, int b, double q, double* r) {
   const Eigen::Vector3d& p = model.p_JJ(b);
   for (int i = 0; i < 3; ++i) r[i] = p(i);
-  if (model.joint_type(b) == JointType::Prismatic)
+  if (!kRevolute && model.joint_type(b) == JointType::Prismatic)
     for (int i = 0; i < 3; ++i) r[i] += q * model.R_PJ(b)(i, 2);
 }
 
 // f_p = X_b' f: a spatial force (n; F) about body b's frame origin in its axes, moved to
 // its parent's frame, (R_pb n + r_b x R_pb F; R_pb F).
-template <class T>
+template <bool kSigned = false, class T>
 [[gnu::always_inline]] inline void force_to_parent(const JointFrame& X, const double* r, const T* f,
                                                    T* fp) {
   T N[3], F[3];
-  X.to_parent(f, N);
-  X.to_parent(f + 3, F);
+  X.template to_parent<kSigned>(f, N);
+  X.template to_parent<kSigned>(f + 3, F);
   fp[0] = N[0] + r[1] * F[2] - r[2] * F[1];
   fp[1] = N[1] + r[2] * F[0] - r[0] * F[2];
   fp[2] = N[2] + r[0] * F[1] - r[1] * F[0];

@@ -120,6 +120,9 @@ class Model {
   /// to exactly 0 and +-1, a change of at most 1e-15) and R_PJ_axes says which.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const SignedAxes& R_PJ_axes(int b) const { return R_PJ_axes_[b]; }
+  /// Every joint is revolute and every mount is a signed permutation (R_PJ_axes valid), as on
+  /// rrc7 and most URDF arms: inertia_matrix runs a copy compiled without the other cases.
+  bool revolute_quarter_turns() const { return revolute_quarter_turns_; }
   const std::string& body_name(int b) const { return names_[b]; }
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
@@ -144,6 +147,7 @@ class Model {
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
+  bool revolute_quarter_turns_ = false;
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
