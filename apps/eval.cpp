@@ -12,6 +12,7 @@
 #include <sstream>
 #include <utility>
 
+#include "../libspacedyn/src/io/json_reader.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "spacedyn/spacedyn.hpp"
 
@@ -19,7 +20,7 @@ namespace spacedyn::cli {
 
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
 using OrderedJson = nlohmann::ordered_json;
 
 // Default RK4 step when neither the case nor the file gives d_time [s].
@@ -35,162 +36,9 @@ const std::set<std::string> kCaseKeys = {"name", "input", "output", "d_time"};
 const std::set<std::string> kInputKeys = {"R0",  "A0",  "v0",  "w0", "q",  "qd", "vd0",
                                           "wd0", "qdd", "tau", "F0", "T0", "Fe", "Te"};
 
-// Replaces line breaks so that every message stays on one line.
-std::string one_line(std::string text) {
-  for (char& ch : text) {
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  }
-  return text;
-}
-
-// Short description of a JSON value's type for "expected X, got Y" messages.
-std::string describe(const Json& j) {
-  switch (j.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::boolean:
-      return "a boolean";
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::array:
-      return "an array of " + std::to_string(j.size());
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float:
-      return "a number";
-    default:
-      return "an unsupported value";
-  }
-}
-
-/// Reads typed values out of a parsed case file, throwing InputError as
-/// "<source>: <field>: <rule>".
-class InputReader {
- public:
-  explicit InputReader(std::string source) : source_(std::move(source)) {}
-
-  // Throws the InputError for `field` breaking `rule`.
-  [[noreturn]] void fail(const std::string& field, const std::string& rule) const {
-    throw InputError(one_line(source_ + ": " + field + ": " + rule));
-  }
-
-  // Rejects keys of `obj` outside `known` (comment keys "_comment..." allowed).
-  void check_keys(const Json& obj, const std::set<std::string>& known,
-                  const std::string& field) const {
-    for (const auto& item : obj.items()) {
-      if (known.count(item.key()) == 0 && item.key().rfind("_comment", 0) != 0) {
-        std::string list;
-        for (const std::string& key : known) list += (list.empty() ? "" : ", ") + key;
-        fail(field + item.key(), "unknown key (expected one of " + list + ")");
-      }
-    }
-  }
-
-  // An object.
-  const Json& object(const Json& j, const std::string& field) const {
-    if (!j.is_object()) fail(field, "expected an object, got " + describe(j));
-    return j;
-  }
-
-  // The member `key` of object `obj` (named `prefix` + key), which must be present.
-  const Json& require(const Json& obj, const std::string& key, const std::string& prefix) const {
-    const auto it = obj.find(key);
-    if (it == obj.end()) fail(prefix + key, "missing required key");
-    return *it;
-  }
-
-  // A finite number.
-  double number(const Json& j, const std::string& field) const {
-    if (!j.is_number()) fail(field, "expected a number, got " + describe(j));
-    const double value = j.get<double>();
-    if (!std::isfinite(value)) fail(field, "not finite");
-    return value;
-  }
-
-  // A string.
-  std::string string(const Json& j, const std::string& field) const {
-    if (!j.is_string()) fail(field, "expected a string, got " + describe(j));
-    return j.get<std::string>();
-  }
-
-  // An array of exactly `size` elements; `what` describes the elements.
-  const Json& array(const Json& j, const std::string& field, int size,
-                    const std::string& what) const {
-    const std::string expected = std::to_string(size) + " " + what;
-    if (!j.is_array()) fail(field, "expected an array of " + expected + ", got " + describe(j));
-    if (j.size() != static_cast<std::size_t>(size)) {
-      fail(field, "wrong size: expected " + expected + ", got " + std::to_string(j.size()));
-    }
-    return j;
-  }
-
-  // A vector of `size` finite numbers.
-  Eigen::VectorXd vector(const Json& j, const std::string& field, int size) const {
-    array(j, field, size, "numbers");
-    Eigen::VectorXd v(size);
-    for (int r = 0; r < size; ++r) v(r) = number(j[static_cast<std::size_t>(r)], index(field, r));
-    return v;
-  }
-
-  // A 3-vector of finite numbers.
-  Eigen::Vector3d vector3(const Json& j, const std::string& field) const {
-    return vector(j, field, 3);
-  }
-
-  // `rows` x 3 finite numbers, as arrays of rows.
-  Eigen::MatrixX3d rows3(const Json& j, const std::string& field, int rows,
-                         const std::string& what) const {
-    array(j, field, rows, what);
-    Eigen::MatrixX3d M(rows, 3);
-    for (int r = 0; r < rows; ++r)
-      M.row(r) = vector3(j[static_cast<std::size_t>(r)], index(field, r)).transpose();
-    return M;
-  }
-
-  // "field[k]".
-  static std::string index(const std::string& field, int k) {
-    return field + "[" + std::to_string(k) + "]";
-  }
-
- private:
-  std::string source_;
-};
-
-// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
-std::string strip_prefix(std::string what) {
-  const std::size_t close = what.find("] ");
-  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
-    what.erase(0, close + 2);
-  return what;
-}
-
-// Parses text as JSON, rejecting duplicate object keys; throws InputError naming the source.
-Json parse_json(const std::string& text, const std::string& source) {
-  std::vector<std::set<std::string>> open_objects;
-  auto reject_duplicates = [&](int /*depth*/, Json::parse_event_t event, Json& parsed) {
-    if (event == Json::parse_event_t::object_start) {
-      open_objects.emplace_back();
-    } else if (event == Json::parse_event_t::object_end) {
-      open_objects.pop_back();
-    } else if (event == Json::parse_event_t::key) {
-      const std::string key = parsed.get<std::string>();
-      if (!open_objects.back().insert(key).second) {
-        throw InputError(source + ": invalid JSON: duplicate key \"" + key + "\" in one object");
-      }
-    }
-    return true;
-  };
-  try {
-    return Json::parse(text, reject_duplicates);
-  } catch (const Json::parse_error& e) {
-    throw InputError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " +
-                              strip_prefix(e.what())));
-  } catch (const Json::exception& e) {
-    throw InputError(one_line(source + ": invalid JSON: " + strip_prefix(e.what())));
-  }
-}
+using InputReader = json::Reader<InputError>;
+using json::describe;
+using json::one_line;
 
 // A vector as a JSON array.
 OrderedJson to_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
@@ -440,7 +288,7 @@ Json read_json_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError("cannot read '" + path + "'");
-  return parse_json(text.str(), path);
+  return json::parse_strict<InputError>(text.str(), path);
 }
 
 OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,

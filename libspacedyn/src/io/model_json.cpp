@@ -15,187 +15,24 @@
 #include <utility>
 #include <vector>
 
+#include "json_reader.hpp"
 #include "spacedyn/errors.hpp"
 
 namespace spacedyn {
 
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
 const std::set<std::string> kModelKeys = {
     "name", "base",     "gravity", "base_name", "link_names", "num_q", "BB", "J_type", "SE",
     "m0",   "inertia0", "m",       "inertia",   "c0",         "ce",    "Qi", "Qe",     "cc"};
 
-// True for free-text comment keys, which are allowed anywhere and ignored.
-bool is_comment_key(const std::string& key) { return key.rfind("_comment", 0) == 0; }
-
-// Replaces line breaks so that every message stays on one line.
-std::string one_line(std::string text) {
-  for (char& ch : text) {
-    if (ch == '\n' || ch == '\r') ch = ' ';
-  }
-  return text;
-}
-
-// Short description of a JSON value's type for "expected X, got Y" messages.
-std::string describe(const Json& j) {
-  switch (j.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::boolean:
-      return "a boolean";
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::array:
-      return "an array of " + std::to_string(j.size());
-    case Json::value_t::object:
-      return "an object";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float:
-      return "a number";
-    default:
-      return "an unsupported value";
-  }
-}
-
-// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
-std::string strip_prefix(std::string what) {
-  const std::size_t close = what.find("] ");
-  if (what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
-    what.erase(0, close + 2);
-  return what;
-}
-
-// Parses text as JSON, rejecting duplicate object keys; throws ModelError naming the source.
-Json parse_json(const std::string& text, const std::string& source) {
-  std::vector<std::set<std::string>> open_objects;
-  auto reject_duplicates = [&](int /*depth*/, Json::parse_event_t event, Json& parsed) {
-    if (event == Json::parse_event_t::object_start) {
-      open_objects.emplace_back();
-    } else if (event == Json::parse_event_t::object_end) {
-      open_objects.pop_back();
-    } else if (event == Json::parse_event_t::key) {
-      const std::string key = parsed.get<std::string>();
-      if (!open_objects.back().insert(key).second) {
-        throw ModelError(source + ": invalid JSON: duplicate key \"" + key + "\" in one object");
-      }
-    }
-    return true;
-  };
-  try {
-    return Json::parse(text, reject_duplicates);
-  } catch (const Json::parse_error& e) {
-    throw ModelError(one_line(source + ": invalid JSON at byte " + std::to_string(e.byte) + ": " +
-                              strip_prefix(e.what())));
-  } catch (const Json::exception& e) {
-    throw ModelError(one_line(source + ": invalid JSON: " + strip_prefix(e.what())));
-  }
-}
-
-/// Reads typed values out of a parsed model, throwing ModelError as
-/// "<source>: <field>: <rule>[ (link k)]".
-class Reader {
- public:
-  /// `prefix` is put before every field name ("model." inside a wrapper).
-  explicit Reader(std::string source, std::string prefix = "")
-      : source_(std::move(source)), prefix_(std::move(prefix)) {}
-
-  // Throws the ModelError for `field` breaking `rule`.
-  [[noreturn]] void fail(const std::string& field, const std::string& rule) const {
-    std::string message = source_ + ": " + prefix_ + field + ": " + rule;
-    if (link_ > 0) message += " (link " + std::to_string(link_) + ")";
-    throw ModelError(one_line(message));
-  }
-
-  // Names the 1-based link that the following messages concern (0 = none).
-  void set_link(int link) { link_ = link; }
-
-  // The member `key` of object `obj` (named `parent` + key), which must be present.
-  const Json& require(const Json& obj, const std::string& key,
-                      const std::string& parent = "") const {
-    const auto it = obj.find(key);
-    if (it == obj.end()) fail(parent + key, "missing required key");
-    return *it;
-  }
-
-  // A finite number.
-  double number(const Json& j, const std::string& field) const {
-    if (!j.is_number()) fail(field, "expected a number, got " + describe(j));
-    const double value = j.get<double>();
-    if (!std::isfinite(value)) fail(field, "not finite");
-    return value;
-  }
-
-  // An integer (an integral floating-point value like 1.0 is accepted).
-  int integer(const Json& j, const std::string& field) const {
-    if (j.is_number_unsigned()) {
-      const std::uint64_t value = j.get<std::uint64_t>();
-      if (value > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-        fail(field, "integer out of range");
-      return static_cast<int>(value);
-    }
-    if (j.is_number_integer()) {
-      const std::int64_t value = j.get<std::int64_t>();
-      if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
-        fail(field, "integer out of range");
-      }
-      return static_cast<int>(value);
-    }
-    const double value = number(j, field);
-    if (value != std::floor(value) || std::fabs(value) > std::numeric_limits<int>::max()) {
-      fail(field, "expected an integer, got " + j.dump());
-    }
-    return static_cast<int>(value);
-  }
-
-  // A string.
-  std::string string(const Json& j, const std::string& field) const {
-    if (!j.is_string()) fail(field, "expected a string, got " + describe(j));
-    return j.get<std::string>();
-  }
-
-  // An array of exactly `size` elements; `what` describes one element.
-  const Json& array(const Json& j, const std::string& field, std::size_t size,
-                    const std::string& what) const {
-    if (!j.is_array())
-      fail(field,
-           "expected an array of " + std::to_string(size) + " " + what + ", got " + describe(j));
-    if (j.size() != size) {
-      fail(field, "wrong size: expected " + std::to_string(size) + " " + what + ", got " +
-                      std::to_string(j.size()));
-    }
-    return j;
-  }
-
-  // A 3-vector of finite numbers.
-  Eigen::Vector3d vector3(const Json& j, const std::string& field) const {
-    array(j, field, 3, "numbers");
-    Eigen::Vector3d v;
-    for (int r = 0; r < 3; ++r) v(r) = number(j[r], index(field, r));
-    return v;
-  }
-
-  // A 3x3 matrix given as 3 rows of 3 finite numbers.
-  Eigen::Matrix3d matrix3(const Json& j, const std::string& field) const {
-    array(j, field, 3, "rows (a 3x3 matrix)");
-    Eigen::Matrix3d M;
-    for (int r = 0; r < 3; ++r) M.row(r) = vector3(j[r], index(field, r)).transpose();
-    return M;
-  }
-
-  // "field[k]".
-  static std::string index(const std::string& field, std::size_t k) {
-    return field + "[" + std::to_string(k) + "]";
-  }
-
- private:
-  std::string source_;
-  std::string prefix_;
-  int link_ = 0;
-};
+using json::describe;
+using json::is_comment_key;
+using json::strip_prefix;
+using Reader = json::Reader<ModelError>;
 
 // Reads a per-link array `key` of n elements, each converted by `element`.
 template <typename T, typename Element>
@@ -389,7 +226,7 @@ std::string format_items(const std::vector<std::pair<std::string, Json>>& items)
 }  // namespace
 
 LinkParameters link_parameters_from_json(const std::string& text, const std::string& source) {
-  const Json root = parse_json(text, source);
+  const Json root = json::parse_strict<ModelError>(text, source);
   const Reader reader(source);
   if (!root.is_object()) reader.fail("top level", "expected a JSON object, got " + describe(root));
   // A wrapper holds the model under "model", possibly next to a top-level gravity.
