@@ -245,10 +245,11 @@ struct JointFrame {
   const SignedAxes& axes;
   double c, s;  // cos, sin of q (1, 0 for prismatic)
 
-  // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes)
+  // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes); kSigned: axes.valid is known
+  template <bool kSigned = false>
   [[gnu::always_inline]] void to_child(const double* x, double* y) const {
     double t[3];
-    if (axes.valid) {
+    if (kSigned || axes.valid) {
       gather(axes, x, t);
       for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
     } else {
