@@ -121,7 +121,8 @@ class Model {
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const SignedAxes& R_PJ_axes(int b) const { return R_PJ_axes_[b]; }
   /// Every joint is revolute and every mount is a signed permutation (R_PJ_axes valid), as on
-  /// rrc7 and most URDF arms: inertia_matrix runs a copy compiled without the other cases.
+  /// rrc7 and most URDF arms: inertia_matrix and inverse_dynamics then run copies compiled
+  /// without the other cases.
   bool revolute_quarter_turns() const { return revolute_quarter_turns_; }
   const std::string& body_name(int b) const { return names_[b]; }
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
