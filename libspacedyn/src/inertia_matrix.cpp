@@ -19,16 +19,18 @@ namespace {
 // Ic_L column layout: mass, first moment h = m c, rotational inertia about the origin
 enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
 
-// out += X' I X: the spatial inertia I of body b's subtree (its frame) in its parent's
-// frame, RBDA 2.66, I and out packed as Ic_L columns. Rotation R_pb = R_PJ Rz(q) first,
-// then the move of the origin by r (parent axes) with the parallel-axis theorem:
+// out += X' I X - the part of it already in Model::composite_constants: the spatial
+// inertia I of body b's subtree (its frame) in its parent's frame, RBDA 2.66, I and out
+// packed as Ic_L columns. Rotation R_pb = R_PJ Rz(q) first, then the move of the origin by
+// r (parent axes) with the parallel-axis theorem:
 //   h' = R h + m r,  Ibar' = R Ibar R' - (r g' + g r') + 2 (g.r) 1,  g = R h + m r / 2.
-// kFast (here and below): Model::revolute_quarter_turns(), the other cases compiled out.
+// The mass and, for a revolute joint (r constant), the terms in m r are constants, so
+// then g = R h and h' = R h. kFast (here and below): Model::revolute_quarter_turns(), the
+// other cases compiled out.
 template <bool kFast>
-[[gnu::always_inline]] inline void add_inertia_to_parent(const detail::JointFrame& X,
+[[gnu::always_inline]] inline void add_inertia_to_parent(const detail::JointFrame& X, bool revolute,
                                                          const double* r, const double* I,
                                                          double* out) {
-  const double m = I[kM];
   // B = Rz Ibar Rz' in double-angle form (c2 = cos 2q, s2 = sin 2q), hz = Rz h
   const double c2 = X.c * X.c - X.s * X.s, s2 = 2.0 * X.c * X.s;
   const double mean = 0.5 * (I[kXX] + I[kYY]), half = 0.5 * (I[kXX] - I[kYY]);
@@ -60,19 +62,24 @@ template <bool kFast>
     Map3 Cm(&C[0][0]);
     Cm.noalias() = X.R_PJ * Map3(&B[0][0]) * X.R_PJ.transpose();
   }
-  // origin moved by r
-  const double g[3] = {hp[0] + 0.5 * m * r[0], hp[1] + 0.5 * m * r[1], hp[2] + 0.5 * m * r[2]};
-  const double gr2 = 2.0 * (g[0] * r[0] + g[1] * r[1] + g[2] * r[2]);
-  out[kM] += m;
-  out[kHx] += hp[0] + m * r[0];
-  out[kHy] += hp[1] + m * r[1];
-  out[kHz] += hp[2] + m * r[2];
-  out[kXX] += C[0][0] - 2.0 * r[0] * g[0] + gr2;
-  out[kYY] += C[1][1] - 2.0 * r[1] * g[1] + gr2;
-  out[kZZ] += C[2][2] - 2.0 * r[2] * g[2] + gr2;
-  out[kXY] += C[0][1] - r[0] * g[1] - g[0] * r[1];
-  out[kXZ] += C[0][2] - r[0] * g[2] - g[0] * r[2];
-  out[kYZ] += C[1][2] - r[1] * g[2] - g[1] * r[2];
+  // origin moved by r: with p_i = r_i g_i, Ibar'_xx = C_xx + 2 (p_y + p_z) and so on
+  double g[3] = {hp[0], hp[1], hp[2]};
+  if (!kFast && !revolute) {
+    for (int i = 0; i < 3; ++i) {
+      out[kHx + i] += I[kM] * r[i];
+      g[i] += 0.5 * I[kM] * r[i];
+    }
+  }
+  const double p0 = r[0] * g[0], p1 = r[1] * g[1], p2 = r[2] * g[2];
+  out[kHx] += hp[0];
+  out[kHy] += hp[1];
+  out[kHz] += hp[2];
+  out[kXX] += C[0][0] + 2.0 * (p1 + p2);
+  out[kYY] += C[1][1] + 2.0 * (p0 + p2);
+  out[kZZ] += C[2][2] + 2.0 * (p0 + p1);
+  out[kXY] += C[0][1] - (r[0] * g[1] + g[0] * r[1]);
+  out[kXZ] += C[0][2] - (r[0] * g[2] + g[0] * r[2]);
+  out[kYZ] += C[1][2] - (r[1] * g[2] + g[1] * r[2]);
 }
 
 // F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
@@ -143,8 +150,9 @@ void crba(const Model& model, Data& d, const State& s) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
   detail::joint_angles_pass(model, d, s);
-  // Ic_b starts as body b's own inertia, a constant in its frame
-  d.Ic_L = model.inertia_at_joints();
+  // Ic_b starts as its constant part (subtree mass, body b's own inertia, revolute
+  // children's masses at their joint points)
+  d.Ic_L = model.composite_constants();
   // inward (RBDA 6.2 in body coordinates): composites first, Ic_p += X_b' Ic_b X_b
   // (children have larger indices, so Ic_b is complete when b is reached)
   for (int b = n; b >= 1; --b) {
@@ -152,8 +160,9 @@ void crba(const Model& model, Data& d, const State& s) {
     if (p == 0 && nb == 0) continue;
     double r[3];
     detail::joint_offset<kFast>(model, b, s.q(b - 1), r);
-    add_inertia_to_parent<kFast>(detail::joint_frame(model, d, b), r, d.Ic_L.col(b).data(),
-                                 d.Ic_L.col(p).data());
+    add_inertia_to_parent<kFast>(detail::joint_frame(model, d, b),
+                                 model.joint_type(b) == JointType::Revolute, r,
+                                 d.Ic_L.col(b).data(), d.Ic_L.col(p).data());
   }
   // then the columns: F = Ic_b S_b, carried up b's path. Two columns at once where b's
   // parent is b - 1 (serial runs): from b - 1 on they share the path, and every operation

@@ -227,15 +227,29 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   }
   p_JJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
   for (int b = 1; b <= n_; ++b) p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
-  // parallel axis to the joint point (centroid at -p_LJ): I + m ((c.c) 1 - c c')
-  inertia_J_.resize(10, n_ + 1);
+  // composite constants: body b about its joint point (centroid at -p_LJ, parallel axis
+  // I + m ((c.c) 1 - c c')), its subtree mass, and each revolute child's subtree mass at
+  // the child's joint point (children have larger indices: subtree masses first)
+  std::vector<double> subtree_mass(mass_);
+  for (int b = n_; b >= 1; --b) subtree_mass[parent_[b]] += subtree_mass[b];
+  composite_constants_.resize(10, n_ + 1);
   for (int b = 0; b <= n_; ++b) {
     const Eigen::Vector3d c = b == 0 ? Eigen::Vector3d::Zero() : p_LJ_[b];
     const Eigen::Matrix3d I =
         inertia_[b] +
         mass_[b] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-    inertia_J_.col(b) << mass_[b], -mass_[b] * c, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
-        I(1, 2);
+    composite_constants_.col(b) << subtree_mass[b], -mass_[b] * c, I(0, 0), I(1, 1), I(2, 2),
+        I(0, 1), I(0, 2), I(1, 2);
+  }
+  for (int b = 1; b <= n_; ++b) {
+    if (joint_type_[b] != JointType::Revolute) continue;
+    const Eigen::Vector3d& r = p_JJ_[b];
+    const double m = subtree_mass[b];
+    const Eigen::Matrix3d I =
+        m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    composite_constants_.col(parent_[b]) += (Eigen::Matrix<double, 10, 1>() << 0.0, m * r, I(0, 0),
+                                             I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2))
+                                                .finished();
   }
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});

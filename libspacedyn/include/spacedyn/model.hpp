@@ -99,11 +99,16 @@ class Model {
   const Eigen::Matrix3d& inertia(int b) const {
     return inertia_[b];
   }  ///< about centroid, body frame [kg m^2]
-  /// The constant body inertias of inertia_matrix's body frames (origin at joint point b,
-  /// the centroid for the base; body axes), one body per column, packed as Data::Ic_L:
-  /// (m, h = -m p_LJ, Ibar_xx, _yy, _zz, _xy, _xz, _yz), Ibar = inertia(b) - m S(p_LJ)^2 the
-  /// rotational inertia about joint point b [kg, kg m, kg m^2].
-  const Eigen::Matrix<double, 10, Eigen::Dynamic>& inertia_at_joints() const { return inertia_J_; }
+  /// The q-independent part of inertia_matrix's composite inertias, one body per column,
+  /// in its body frame (origin at joint point b, the centroid for the base; body axes),
+  /// packed as Data::Ic_L: (m, h, Ibar_xx, _yy, _zz, _xy, _xz, _yz) [kg, kg m, kg m^2].
+  /// m is subtree b's mass; h and Ibar are body b's own (h = -m_b p_LJ, Ibar = inertia(b)
+  /// - m_b S(p_LJ)^2, about joint point b) plus, for each revolute child c, its subtree
+  /// mass m_c placed at c's joint point r_c = p_JJ(c): h += m_c r_c, Ibar += m_c ((r_c.r_c) 1
+  /// - r_c r_c'). The composites start as this and add only the terms that depend on q.
+  const Eigen::Matrix<double, 10, Eigen::Dynamic>& composite_constants() const {
+    return composite_constants_;
+  }
   /// inertia(b) is diagonal (the body frame is a principal frame).
   bool inertia_diagonal(int b) const { return inertia_diagonal_[b]; }
   const Eigen::Vector3d& p_PJ(int b) const {
@@ -143,7 +148,7 @@ class Model {
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
   std::vector<Eigen::Matrix3d> inertia_;
-  Eigen::Matrix<double, 10, Eigen::Dynamic> inertia_J_;
+  Eigen::Matrix<double, 10, Eigen::Dynamic> composite_constants_;
   std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
