@@ -153,22 +153,27 @@ void crba(const Model& model, Data& d, const State& s) {
   // Ic_b starts as its constant part (subtree mass, body b's own inertia, revolute
   // children's masses at their joint points)
   d.Ic_L = model.composite_constants();
-  // inward (RBDA 6.2 in body coordinates): composites first, Ic_p += X_b' Ic_b X_b
-  // (children have larger indices, so Ic_b is complete when b is reached)
-  for (int b = n; b >= 1; --b) {
-    const int p = model.parent(b);
-    if (p == 0 && nb == 0) continue;
-    double r[3];
-    detail::joint_offset<kFast>(model, b, s.q(b - 1), r);
-    add_inertia_to_parent<kFast>(detail::joint_frame(model, d, b),
-                                 model.joint_type(b) == JointType::Revolute, r,
-                                 d.Ic_L.col(b).data(), d.Ic_L.col(p).data());
-  }
-  // then the columns: F = Ic_b S_b, carried up b's path. Two columns at once where b's
-  // parent is b - 1 (serial runs): from b - 1 on they share the path, and every operation
-  // acts on the pair (one SSE2 register).
+  // inward (RBDA 6.2 in body coordinates): composites, Ic_p += X_b' Ic_b X_b (children
+  // have larger indices, so Ic_b is complete when b is reached), and the columns: F = Ic_b
+  // S_b, carried up b's path. Two columns at once where b's parent is b - 1 (serial runs):
+  // from b - 1 on they share the path, and every operation acts on the pair (one SSE2
+  // register). A column is carried as soon as its composite is complete, so that the
+  // columns' independent work overlaps the chain of composite updates.
   const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
+  int next = n;  // composites next, next - 1, .. are still to be added to their parents'
+  const auto add_composites_down_to = [&](int last) __attribute__((always_inline)) {
+    for (; next >= last; --next) {
+      const int p = model.parent(next);
+      if (p == 0 && nb == 0) continue;
+      double r[3];
+      detail::joint_offset<kFast>(model, next, s.q(next - 1), r);
+      add_inertia_to_parent<kFast>(detail::joint_frame(model, d, next),
+                                   model.joint_type(next) == JointType::Revolute, r,
+                                   d.Ic_L.col(next).data(), d.Ic_L.col(p).data());
+    }
+  };
   for (int b = n; b >= 1;) {
+    add_composites_down_to(b);  // Ic_b and Ic_{b-1} complete
     double F[6];
     column_force<kFast>(model, d, b, F);
     d.HH(nb + b - 1, nb + b - 1) = axis_part<kFast>(model, b, F[2], F[5]);
@@ -188,6 +193,7 @@ void crba(const Model& model, Data& d, const State& s) {
       b -= 1;
     }
   }
+  add_composites_down_to(1);
   // base block: the whole system about R0 in inertial axes, Ic_0 = (m, R0 h, R0 Ibar R0'),
   // in (v0, w0) ordering
   if (nb == 6) {
