@@ -10,29 +10,54 @@
 
 namespace spacedyn::detail {
 
+/// Two doubles in one SSE2 register (GCC/Clang vector extension): the same operation on
+/// both lanes, for two independent values at once.
+typedef double Pair __attribute__((vector_size(16)));
+
+/// sin_cos_reduced's constants, each in both lanes (defined in spatial.cpp, out of the
+/// compiler's sight: GCC 12 builds a pair constant it can see from a double at run time,
+/// two instructions, instead of loading it).
+enum SinCosConstant : int {
+  kRound,    // 1.5 * 2^52
+  kTwoByPi,  // 2 / pi
+  kPio2Hi,   // fdlibm's pi/2 in two parts
+  kPio2Lo,
+  kS1,  // __kernel_sin's S1..S6
+  kS6 = kS1 + 5,
+  kC1,  // __kernel_cos's C1..C6
+  kC6 = kC1 + 5,
+  kHalf,
+  kOne,
+  kNumSinCosConstants
+};
+extern const Pair kSinCosConstants[kNumSinCosConstants];
+
 /// The core of sin_cos for one double or a pair (a GCC/Clang vector of two, one SSE2
 /// register): Cody-Waite reduction x = kf pi/2 + r, |r| <= pi/4 (fdlibm's two-part
 /// pi/2, kf rounded to nearest by adding 1.5 * 2^52), and fdlibm's minimax kernels
 /// __kernel_sin / __kernel_cos for sr = sin r, cr = cos r.
 template <class T>
 inline void sin_cos_reduced(T x, T& kf, T& sr, T& cr) {
-  constexpr double kRound = 6755399441055744.0;
-  kf = (x * 6.36619772367581382433e-01 + kRound) - kRound;
-  const T r = (x - kf * 1.57079632673412561417e+00) - kf * 6.07710050650619224932e-11;
+  const auto k = [](int i) {
+    if constexpr (sizeof(T) == sizeof(Pair))
+      return kSinCosConstants[i];
+    else
+      return kSinCosConstants[i][0];
+  };
+  kf = (x * k(kTwoByPi) + k(kRound)) - k(kRound);
+  const T r = (x - kf * k(kPio2Hi)) - kf * k(kPio2Lo);
   // Both kernels' polynomials in z = r^2 by Estrin's scheme (pairs of terms, then z^2 and
   // z^4 weights) instead of Horner's: the same terms in a chain half as deep, which the
   // joint-angle pass, bound by that chain's latency, feels.
   const T z = r * r, z2 = z * z, z4 = z2 * z2;
-  const T ps = (-1.66666666666666324348e-01 + z * 8.33333333332248946124e-03) +
-               z2 * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
-               z4 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+  const T ps = (k(kS1) + z * k(kS1 + 1)) + z2 * (k(kS1 + 2) + z * k(kS1 + 3)) +
+               z4 * (k(kS1 + 4) + z * k(kS1 + 5));
   sr = r + r * z * ps;
-  const T pc = (4.16666666666666019037e-02 + z * -1.38888888888741095749e-03) +
-               z2 * (2.48015872894767294178e-05 + z * -2.75573143513906633035e-07) +
-               z4 * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11);
-  const T hz = 0.5 * z;
-  const T w = 1.0 - hz;
-  cr = w + (((1.0 - w) - hz) + z2 * pc);
+  const T pc = (k(kC1) + z * k(kC1 + 1)) + z2 * (k(kC1 + 2) + z * k(kC1 + 3)) +
+               z4 * (k(kC1 + 4) + z * k(kC1 + 5));
+  const T hz = k(kHalf) * z;
+  const T w = k(kOne) - hz;
+  cr = w + (((k(kOne) - w) - hz) + z2 * pc);
 }
 
 /// (sin x, cos x) from the reduced pair: quadrant kf mod 4 rotates (sr, cr) by kf
@@ -59,10 +84,6 @@ inline void sin_cos(double x, double& s, double& c) {
   sin_cos_reduced(x, kf, sr, cr);
   sin_cos_quadrant(kf, sr, cr, s, c);
 }
-
-/// Two doubles in one SSE2 register (GCC/Clang vector extension): the same operation on
-/// both lanes, for two independent values at once.
-typedef double Pair __attribute__((vector_size(16)));
 
 /// sin_cos of a and b at once: the same operations on both lanes of a vector.
 inline void sin_cos(double a, double b, double& sa, double& ca, double& sb, double& cb) {
