@@ -44,14 +44,13 @@ template <bool kFast>
   B[1][2] = B[2][1] = X.s * I[kXZ] + X.c * I[kYZ];
   // C = R_PJ B R_PJ', hp = R_PJ hz. For a signed permutation (C(a_i, a_j) = s_i s_j B_ij)
   // the diagonal is reordered, the off-diagonal entry missing index k (B_12, B_02, B_01)
-  // moves to the one missing a_k with the sign s_i s_j = s_0 s_1 s_2 s_k
+  // moves to the one missing a_k with the sign s_i s_j (SignedAxes::sign_pair)
   double C[3][3], hp[3];
   X.to_parent<kFast>(I + kHx, hp);
   if (kFast || X.axes.valid) {
-    const double* sg = X.axes.sign;
-    const double S = sg[0] * sg[1] * sg[2];
+    const double* sg = X.axes.sign_pair;
     const double Bd[3] = {B[0][0], B[1][1], B[2][2]};
-    const double Bo[3] = {S * sg[0] * B[1][2], S * sg[1] * B[0][2], S * sg[2] * B[0][1]};
+    const double Bo[3] = {sg[0] * B[1][2], sg[1] * B[0][2], sg[2] * B[0][1]};
     double Cd[3], Co[3];
     detail::scatter(X.axes, Bd, Cd);
     detail::scatter(X.axes, Bo, Co);

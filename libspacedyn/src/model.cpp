@@ -85,6 +85,10 @@ SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
   }
   R.setZero();
   for (int j = 0; j < 3; ++j) R(a.axis[j], j) = a.sign[j];
+  a.permutation = a.axis[0] * 3 + a.axis[1];
+  a.sign_pair[0] = a.sign[1] * a.sign[2];
+  a.sign_pair[1] = a.sign[0] * a.sign[2];
+  a.sign_pair[2] = a.sign[0] * a.sign[1];
   a.valid = true;
   return a;
 }

@@ -215,7 +215,7 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 template <class T>
 [[gnu::always_inline]] inline void scatter(const SignedAxes& ax, const T* x, T* y) {
   const T x0 = x[0], x1 = x[1], x2 = x[2];
-  switch (ax.axis[0] * 3 + ax.axis[1]) {
+  switch (ax.permutation) {
     case 1:
       y[0] = x0, y[1] = x1, y[2] = x2;
       return;  // (0 1 2)
@@ -239,7 +239,7 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline void gather(const SignedAxes& ax, const T* x, T* y) {
   const T x0 = x[0], x1 = x[1], x2 = x[2];
-  switch (ax.axis[0] * 3 + ax.axis[1]) {
+  switch (ax.permutation) {
     case 1:
       y[0] = x0, y[1] = x1, y[2] = x2;
       return;

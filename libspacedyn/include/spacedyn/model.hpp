@@ -55,6 +55,11 @@ struct SignedAxes {
   bool valid = false;  ///< the rotation is a signed permutation
   int axis[3] = {0, 1, 2};
   double sign[3] = {1.0, 1.0, 1.0};
+  // derived, for the hot loops:
+  int permutation = 1;  ///< axis[0] * 3 + axis[1], one of 1, 2, 3, 5, 6, 7
+  /// sign[1] sign[2], sign[0] sign[2], sign[0] sign[1]: R S R' moves S's entry off the
+  /// diagonal missing index k to the one missing axis[k], with this sign
+  double sign_pair[3] = {1.0, 1.0, 1.0};
 };
 
 /// The signed axes of R if every entry is within 1e-15 of 0 or +-1 (then R is
