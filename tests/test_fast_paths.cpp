@@ -30,6 +30,15 @@ TEST(SignedAxes, QuarterTurnsRoundToExactSignedPermutations) {
           EXPECT_EQ(R.col(j), e);
         }
         EXPECT_EQ(R.transpose() * R, Eigen::Matrix3d::Identity());
+        // R S R' of a symmetric S: the entry off the diagonal missing index k moves to the
+        // one missing axis[k], signed by sign_pair[k]
+        Eigen::Matrix3d S;
+        S << 1.0, 2.0, 3.0, 2.0, 5.0, 6.0, 3.0, 6.0, 9.0;
+        const Eigen::Matrix3d C = R * S * R.transpose();
+        for (int k = 0; k < 3; ++k) {
+          const int i = (k + 1) % 3, j = (k + 2) % 3;
+          EXPECT_EQ(C(s.axis[i], s.axis[j]), s.sign_pair[k] * S(i, j));
+        }
         ++count;
       }
   EXPECT_EQ(count, 125);
