@@ -231,9 +231,11 @@ template <class T>
     case 6:
       y[2] = x0, y[0] = x1, y[1] = x2;
       return;  // (2 0 1)
-    default:
+    case 7:
       y[2] = x0, y[1] = x1, y[0] = x2;
       return;  // (2 1 0)
+    default:
+      __builtin_unreachable();  // SignedAxes::permutation is one of the above
   }
 }
 template <class T>
