@@ -1,6 +1,8 @@
 // System inertia matrix HH by the composite-rigid-body algorithm.
 #include "spacedyn/inertia_matrix.hpp"
 
+#include <type_traits>
+
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -100,10 +102,28 @@ template <bool kFast, class T>
   return kFast || model.joint_type(a) == JointType::Revolute ? n_z : f_z;
 }
 
-// F (6 values, of T) from frame j to its parent's, X_j' F
+// F (6 values, of T) from frame j to its parent's, X_j' F. For a pair in the kFast copy,
+// force_to_parent's arithmetic with the offset and the mount's signs loaded as pairs from
+// Model::joint_pairs instead of broadcast from doubles (two SSE2 instructions each).
 template <bool kFast, class T>
 [[gnu::always_inline]] inline void hop(const Model& model, const Data& d, const State& s, int j,
                                        T* F) {
+  if constexpr (kFast && std::is_same_v<T, detail::Pair>) {
+    typedef detail::Pair Lanes __attribute__((may_alias));
+    const Lanes* r = reinterpret_cast<const Lanes*>(model.joint_pairs(j));
+    const Lanes* sg = r + 3;
+    const double c = d.cos_q[j], sn = d.sin_q[j];
+    const T n[3] = {(c * F[0] - sn * F[1]) * sg[0], (sn * F[0] + c * F[1]) * sg[1], F[2] * sg[2]};
+    const T f[3] = {(c * F[3] - sn * F[4]) * sg[0], (sn * F[3] + c * F[4]) * sg[1], F[5] * sg[2]};
+    T N[3], G[3];
+    detail::scatter(model.R_PJ_axes(j), n, N);
+    detail::scatter(model.R_PJ_axes(j), f, G);
+    F[0] = N[0] + r[1] * G[2] - r[2] * G[1];
+    F[1] = N[1] + r[2] * G[0] - r[0] * G[2];
+    F[2] = N[2] + r[0] * G[1] - r[1] * G[0];
+    F[3] = G[0], F[4] = G[1], F[5] = G[2];
+    return;
+  }
   double r[3];
   detail::joint_offset<kFast>(model, j, s.q(j - 1), r);
   T Fp[6];

@@ -259,6 +259,13 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);
   for (EndPoint& e : endpoints_) e.R_LE_axes = round_to_signed_axes(e.R_LE);
+  joint_pairs_.resize(12, n_ + 1);
+  for (int b = 0; b <= n_; ++b) {
+    for (int i = 0; i < 3; ++i) {
+      joint_pairs_(2 * i, b) = joint_pairs_(2 * i + 1, b) = p_JJ_[b](i);
+      joint_pairs_(6 + 2 * i, b) = joint_pairs_(7 + 2 * i, b) = R_PJ_axes_[b].sign[i];
+    }
+  }
   revolute_quarter_turns_ = true;
   for (int b = 1; b <= n_; ++b)
     revolute_quarter_turns_ =

@@ -130,6 +130,10 @@ class Model {
   /// to exactly 0 and +-1, a change of at most 1e-15) and R_PJ_axes says which.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const SignedAxes& R_PJ_axes(int b) const { return R_PJ_axes_[b]; }
+  /// p_JJ(b) and R_PJ_axes(b).sign, each entry twice, 16-byte aligned: (r_x, r_x, r_y, r_y,
+  /// r_z, r_z, s_0, s_0, s_1, s_1, s_2, s_2), the two-lane (SSE2) form that inertia_matrix's
+  /// pairs of columns load instead of broadcasting each value.
+  const double* joint_pairs(int b) const { return joint_pairs_.col(b).data(); }
   /// Every joint is revolute and every mount is a signed permutation (R_PJ_axes valid), as on
   /// rrc7 and most URDF arms: inertia_matrix and inverse_dynamics then run copies compiled
   /// without the other cases.
@@ -158,6 +162,7 @@ class Model {
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
+  Eigen::Matrix<double, 12, Eigen::Dynamic> joint_pairs_;
   bool revolute_quarter_turns_ = false;
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
