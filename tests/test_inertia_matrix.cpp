@@ -147,6 +147,59 @@ TEST_P(InertiaMatrix, ReusedDataIsOverwrittenEverywhere) {
   EXPECT_EQ(HH(nb + 3, nb + 1), 0.0);
 }
 
+// Data::Ic_L against the composites summed body by body from the link poses of
+// forward_kinematics: subtree b's mass, first moment and rotational inertia about its body
+// frame (axes R_WL[b], origin at joint point b = centroid + R_WL[b] p_LJ(b); the centroid for
+// the base), every body inertia rotated and moved there. Checks Model::composite_constants and
+// the order of CRBA's interleaved loops on the general copy (random trees with prismatic joints
+// and general mounts) and the revolute quarter-turn copy (rrc7).
+void expect_body_frame_composites(const Model& m, const State& s) {
+  Data crba(m), fk(m);
+  inertia_matrix(m, crba, s);
+  forward_kinematics(m, fk, s);
+  const int n = m.num_links();
+  for (int b = m.free_base() ? 0 : 1; b <= n; ++b) {
+    const Eigen::Matrix3d& R = fk.R_WL[b];
+    const Eigen::Vector3d O = b == 0 ? fk.p_WL[0] : Eigen::Vector3d(fk.p_WL[b] + R * m.p_LJ(b));
+    double mass = 0.0;
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+    for (int k = 0; k <= n; ++k) {
+      int a = k;
+      while (a > b) a = m.parent(a);
+      if (a != b) continue;  // k is not in b's subtree
+      const Eigen::Vector3d c = R.transpose() * (fk.p_WL[k] - O);
+      const Eigen::Matrix3d R_bk = R.transpose() * fk.R_WL[k];
+      mass += m.mass(k);
+      h += m.mass(k) * c;
+      I += R_bk * m.inertia(k) * R_bk.transpose() +
+           m.mass(k) * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    }
+    Eigen::Matrix<double, 10, 1> want;
+    want << mass, h, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2);
+    const Eigen::Matrix<double, 10, 1> got = crba.Ic_L.col(b);
+    EXPECT_LE((got - want).cwiseAbs().maxCoeff(), kTol * want.cwiseAbs().maxCoeff())
+        << "body " << b << "\n got " << got.transpose() << "\nwant " << want.transpose();
+  }
+}
+
+TEST_P(InertiaMatrix, CompositesInBodyFramesEqualSumsOverSubtrees) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    const Model m = model(seed);
+    expect_body_frame_composites(m, test::random_state(m, seed + 100));
+  }
+  const Model two_arm(test::two_arm_parameters(31, GetParam()));
+  expect_body_frame_composites(two_arm, test::random_state(two_arm, 32));
+}
+
+TEST(InertiaMatrixRrc7, CompositesInBodyFramesEqualSumsOverSubtrees) {
+  const Model m(rrc7_parameters());
+  ASSERT_TRUE(m.revolute_quarter_turns());
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    expect_body_frame_composites(m, test::random_state(m, seed));
+}
+
 INSTANTIATE_TEST_SUITE_P(Base, InertiaMatrix, ::testing::Values(BaseType::Free, BaseType::Fixed),
                          [](const auto& info) {
                            return info.param == BaseType::Free ? std::string("Free")
