@@ -93,7 +93,7 @@ CaseInput read_case_input(const InputReader& in, const Model& model, const Json&
   // Base pose: A0 must be a rotation matrix.
   c.state.p_WB = vector3("R0");
   const auto [a0_json, a0_name] = field("A0");
-  const Eigen::Matrix3d A0 = in.rows3(a0_json, a0_name, 3, "rows (a 3x3 matrix)");
+  const Eigen::Matrix3d A0 = in.matrix3(a0_json, a0_name);
   const double orthogonality =
       (A0.transpose() * A0 - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = A0.determinant();
