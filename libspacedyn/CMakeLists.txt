@@ -16,11 +16,18 @@ add_library(spacedyn
   src/controllers/controller.cpp
   src/teleop/simulation.cpp
   src/models/rrc7.cpp
+  src/io/files.cpp
   src/io/model_json.cpp
   src/io/urdf_import.cpp
   src/io/urdf_export.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
+target_include_directories(spacedyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# spacedyn_internal: the library's private I/O headers (src/io/: files.hpp, json_reader.hpp) for
+# the tool, the tests and the fuzzers of this build tree; never installed.
+add_library(spacedyn_internal INTERFACE)
+target_include_directories(spacedyn_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(spacedyn_internal INTERFACE spacedyn nlohmann_json::nlohmann_json)
 # spacedyn/version.hpp (SPACEDYN_VERSION_STRING, ...) is generated from the project version.
 set(SPACEDYN_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/include/spacedyn/version.hpp CACHE INTERNAL "")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${SPACEDYN_VERSION_HEADER} @ONLY)

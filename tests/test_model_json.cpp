@@ -238,7 +238,7 @@ TEST(ModelJson, FilesRoundTripAndIoErrorsNameThePath) {
   try {
     spacedyn::write_link_parameters(p, unwritable);
     ADD_FAILURE() << "no exception";
-  } catch (const spacedyn::InputError& e) {
+  } catch (const spacedyn::OutputError& e) {
     EXPECT_NE(std::string(e.what()).find(unwritable), std::string::npos) << e.what();
   }
   // A syntax error in a file names the file.

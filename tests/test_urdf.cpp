@@ -157,11 +157,22 @@ TEST(UrdfMalformed, EveryFileIsRefusedWithItsExpectedMessage) {
   EXPECT_GE(files, 20);
 }
 
+// The message of the InputError thrown by `f` ("" if none): files that cannot be read.
+template <class F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(UrdfMalformed, MissingFileAndDirectory) {
-  EXPECT_TRUE(contains_all(error_of([] { import_urdf_file("/nonexistent/robot.urdf"); }),
-                           {"cannot open '/nonexistent/robot.urdf'", "No such file"}));
-  EXPECT_TRUE(
-      contains_all(error_of([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }), {"is a directory"}));
+  EXPECT_TRUE(contains_all(input_error_of([] { import_urdf_file("/nonexistent/robot.urdf"); }),
+                           {"cannot read '/nonexistent/robot.urdf'", "No such file"}));
+  EXPECT_TRUE(contains_all(input_error_of([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }),
+                           {"is a directory"}));
 }
 
 TEST(UrdfMalformed, UrdfdomRejectionsAreCapturedNotPrinted) {

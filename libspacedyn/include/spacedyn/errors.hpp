@@ -19,4 +19,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output file could not be written (no space, no permission, a closed pipe). The message
+/// names the file and the reason; a regular file being replaced is left as it was.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace spacedyn

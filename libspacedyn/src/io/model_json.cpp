@@ -15,7 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "json_reader.hpp"
+#include "io/files.hpp"
+#include "io/json_reader.hpp"
 #include "spacedyn/errors.hpp"
 
 namespace spacedyn {
@@ -242,15 +243,7 @@ LinkParameters link_parameters_from_json(const std::string& text, const std::str
 }
 
 LinkParameters read_link_parameters(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError("cannot open model file '" + path + "': is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open model file '" + path + "': " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read model file '" + path + "'");
-  return link_parameters_from_json(text.str(), path);
+  return link_parameters_from_json(io::read_file(path), path);
 }
 
 std::string link_parameters_to_json(const LinkParameters& p) {
@@ -308,12 +301,7 @@ std::string link_parameters_to_json(const LinkParameters& p) {
 }
 
 void write_link_parameters(const LinkParameters& parameters, const std::string& path) {
-  const std::string text = link_parameters_to_json(parameters);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError("cannot open '" + path + "' for writing: " + std::strerror(errno));
-  out << text;
-  out.flush();
-  if (!out) throw InputError("cannot write model file '" + path + "'");
+  io::write_file(path, link_parameters_to_json(parameters));
 }
 
 }  // namespace spacedyn

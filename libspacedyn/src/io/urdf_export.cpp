@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "io/files.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "spacedyn/rotation.hpp"
@@ -178,12 +179,7 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
 
 void write_urdf_file(const LinkParameters& parameters, const std::string& path,
                      const UrdfExportOptions& options) {
-  const std::string text = export_urdf(parameters, options);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError("cannot write '" + path + "'");
-  out << text;
-  out.close();
-  if (!out) throw InputError("cannot write '" + path + "'");
+  io::write_file(path, export_urdf(parameters, options));
 }
 
 }  // namespace spacedyn

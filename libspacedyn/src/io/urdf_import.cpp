@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/files.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "urdf_rotation.hpp"
@@ -1038,15 +1039,7 @@ UrdfImport import_urdf_string(const std::string& xml, const std::string& source_
 }
 
 UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ModelError("cannot open '" + shown(path) + "': is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError("cannot open '" + shown(path) + "': " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ModelError("cannot read '" + shown(path) + "'");
-  return import_urdf_string(text.str(), path, options);
+  return import_urdf_string(io::read_file(path), path, options);
 }
 
 }  // namespace spacedyn

@@ -28,7 +28,8 @@ namespace spacedyn {
 LinkParameters link_parameters_from_json(const std::string& text, const std::string& source);
 
 /// Reads link_parameters_from_json from a file (the path is the source).
-/// Throws InputError naming the path if it cannot be read, ModelError otherwise.
+/// Throws InputError naming the path if it cannot be read (only regular files of at most
+/// 256 MiB are read), ModelError otherwise.
 LinkParameters read_link_parameters(const std::string& path);
 
 /// Serialises parameters as a bare model object with full round-trip
@@ -39,8 +40,9 @@ LinkParameters read_link_parameters(const std::string& path);
 /// value or a string that is not UTF-8.
 std::string link_parameters_to_json(const LinkParameters& parameters);
 
-/// Writes link_parameters_to_json to a file; throws InputError naming the
-/// path on I/O failure.
+/// Writes link_parameters_to_json to a file atomically (a temporary in the same directory,
+/// fsynced, renamed over `path`); throws OutputError naming the path on I/O failure, leaving
+/// an existing file unchanged.
 void write_link_parameters(const LinkParameters& parameters, const std::string& path);
 
 }  // namespace spacedyn

@@ -57,8 +57,8 @@ struct UrdfImport {
   std::vector<std::string> notes;  ///< merges and assumptions the loader made, one sentence each
 };
 
-/// Reads a URDF file; see import_urdf_string. Throws ModelError (also when
-/// the file cannot be read).
+/// Reads a URDF file; see import_urdf_string. Throws InputError when the file cannot be read
+/// (only regular files of at most 256 MiB are read), ModelError for its content.
 UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options = {});
 
 /// Parses URDF text with urdfdom after a TinyXML2 pass that checks structure
@@ -90,7 +90,8 @@ UrdfExportOptions export_options(const UrdfImport& import);
 /// parameters are invalid or names collide.
 std::string export_urdf(const LinkParameters& parameters, const UrdfExportOptions& options = {});
 
-/// Writes export_urdf to a file; throws InputError naming the path on I/O failure.
+/// Writes export_urdf to a file atomically, as write_link_parameters; throws OutputError
+/// naming the path on I/O failure, leaving an existing file unchanged.
 void write_urdf_file(const LinkParameters& parameters, const std::string& path,
                      const UrdfExportOptions& options = {});
 
