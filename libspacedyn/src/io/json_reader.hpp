@@ -1,8 +1,9 @@
 #pragma once
-// Internal: strict JSON reading, shared by the link-parameter files (model_json.cpp) and the
-// case files of `spacedyn eval` (apps/eval.cpp). Duplicate object keys are rejected, and every
-// typed read names what broke which rule, "<source>: <prefix><field>: <rule>[ (link k)]", on
-// one line, thrown as the caller's exception type (ModelError or InputError).
+// Internal: strict JSON reading, shared by every JSON input: the link-parameter files
+// (model_json.cpp), and the case files, scenario files of the tool (apps/). Duplicate object keys
+// are rejected, and every typed read names what broke which rule, "<source>: <prefix><field>:
+// <rule>[ (link k)]", on one line, thrown as the caller's exception type (ModelError or
+// InputError).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -58,11 +59,23 @@ inline std::string strip_prefix(std::string what) {
   return what;
 }
 
-/// Parses text as JSON, rejecting duplicate object keys; throws Error naming the source.
+/// Deepest nesting of arrays and objects any JSON input may have (the top level is depth 1).
+constexpr int kMaxJsonDepth = 64;
+
+/// Parses text as JSON, rejecting duplicate object keys and nesting deeper than
+/// kMaxJsonDepth (checked as the parser descends, before any recursive copy); throws Error
+/// naming the source.
 template <class Error>
 Json parse_strict(const std::string& text, const std::string& source) {
   std::vector<std::set<std::string>> open_objects;
-  auto reject_duplicates = [&](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+  auto reject_duplicates = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start) {
+      // depth counts the containers already open around this one
+      if (depth + 1 > kMaxJsonDepth) {
+        throw Error(source + ": invalid JSON: arrays and objects nested deeper than " +
+                    std::to_string(kMaxJsonDepth) + " levels");
+      }
+    }
     if (event == Json::parse_event_t::object_start) {
       open_objects.emplace_back();
     } else if (event == Json::parse_event_t::object_end) {
@@ -70,7 +83,8 @@ Json parse_strict(const std::string& text, const std::string& source) {
     } else if (event == Json::parse_event_t::key) {
       const std::string key = parsed.get<std::string>();
       if (!open_objects.back().insert(key).second) {
-        throw Error(source + ": invalid JSON: duplicate key \"" + key + "\" in one object");
+        throw Error(one_line(source + ": invalid JSON: duplicate key \"" + key.substr(0, 80) +
+                             "\" in one object"));
       }
     }
     return true;
