@@ -2,6 +2,9 @@
 # spacedyn: the command-line tool.
 add_library(spacedyn_cli STATIC
   cli.cpp
+  options.cpp
+  process.cpp
+  model_loader.cpp
   eval.cpp
   teleop_commands.cpp
   info.cpp
@@ -11,7 +14,7 @@ add_library(spacedyn_cli STATIC
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn spacedyn_internal Threads::Threads)
 
 add_executable(spacedyn_app main.cpp)
 set_target_properties(spacedyn_app PROPERTIES OUTPUT_NAME spacedyn)

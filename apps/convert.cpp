@@ -6,7 +6,11 @@
 #include <stdexcept>
 
 #include "info.hpp"
+#include "io/files.hpp"
+#include "model_loader.hpp"
+#include "spacedyn/errors.hpp"
 #include "spacedyn/io/model_json.hpp"
+#include "spacedyn/model.hpp"
 
 namespace spacedyn::cli {
 
@@ -46,15 +50,25 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
   if (files.size() != 2)
     return usage_error(files.size() < 2 ? "needs IN and OUT" : "too many arguments");
   const std::string& output = files[1];
-  const bool to_urdf = ends_with(output, ".urdf") || ends_with(output, ".URDF");
-  if (!to_urdf && !ends_with(output, ".json") && !ends_with(output, ".JSON"))
+  const bool to_urdf = has_extension(output, ".urdf");
+  if (!to_urdf && !has_extension(output, ".json"))
     return usage_error("OUT must end in .urdf or .json");
   try {
     const UrdfImport m = load_any_model(files[0], options);
-    if (to_urdf)
-      write_urdf_file(m.parameters, output, export_options(m));
-    else
-      write_link_parameters(m.parameters, output);
+    const std::string text = to_urdf ? export_urdf(m.parameters, export_options(m))
+                                     : link_parameters_to_json(m.parameters);
+    // what is written must read back as a valid model, before OUT is replaced
+    try {
+      const Model check(to_urdf ? import_urdf_string(text, output).parameters
+                                : link_parameters_from_json(text, output));
+    } catch (const std::exception& e) {
+      throw ModelError("the converted model does not read back, " + output +
+                       " not written: " + e.what());
+    }
+    io::write_file(output, text);
+  } catch (const OutputError& e) {
+    err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
+    return 1;
   } catch (const std::exception& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
     return 2;

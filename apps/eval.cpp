@@ -12,7 +12,9 @@
 #include <sstream>
 #include <utility>
 
-#include "../libspacedyn/src/io/json_reader.hpp"
+#include "io/files.hpp"
+#include "io/json_reader.hpp"
+#include "model_loader.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "spacedyn/spacedyn.hpp"
 
@@ -271,24 +273,8 @@ void format_into(const OrderedJson& value, int indent, std::string& text) {
 
 }  // namespace
 
-LinkParameters load_model_spec(const std::string& spec) {
-  // Built-in models by name, a URDF file (default options), else a JSON model file.
-  if (spec == "rrc7") return rrc7_parameters();
-  if (spec.size() > 5 && spec.compare(spec.size() - 5, 5, ".urdf") == 0)
-    return import_urdf_file(spec).parameters;
-  return read_link_parameters(spec);
-}
-
 Json read_json_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError("cannot open '" + path + "': is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open '" + path + "': " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError("cannot read '" + path + "'");
-  return json::parse_strict<InputError>(text.str(), path);
+  return json::parse_strict<InputError>(io::read_file(path), path);
 }
 
 OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,
@@ -301,7 +287,7 @@ OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_s
   LinkParameters parameters;
   std::string model_source = source;
   if (model_spec) {
-    parameters = load_model_spec(*model_spec);
+    parameters = load_any_model(*model_spec, {}).parameters;
     model_source = *model_spec;
   } else {
     const Json wrapper = {{"model", in.require(file, "model", "")}};

@@ -11,12 +11,6 @@
 
 namespace spacedyn::cli {
 
-/// Link parameters named on the command line: "rrc7" (the built-in model,
-/// spacedyn::rrc7_parameters()) or the path of a JSON model file (a bare model
-/// object or an object holding it under "model"). Throws ModelError or
-/// InputError naming the spec.
-LinkParameters load_model_spec(const std::string& spec);
-
 /// Reads and parses a JSON file (duplicate keys rejected). Throws InputError
 /// naming the path on I/O or syntax errors.
 nlohmann::json read_json_file(const std::string& path);
@@ -24,7 +18,7 @@ nlohmann::json read_json_file(const std::string& path);
 /// Evaluates every case of `file`, an object in the golden format (top-level
 /// gravity, model, cases[] with name and input; optional d_time at the top
 /// level or per case, default 0.01 s). `model_spec`, if given, replaces the
-/// file's model (see load_model_spec); the file's gravity is kept unless
+/// file's model (see load_any_model); the file's gravity is kept unless
 /// absent. Returns {"cases": [{"name", "output"}]} with the golden output keys
 /// (AA, RR, vv, ww, vd, wd, HH, endpoints, r_ne_bias, r_ne, f_dyn,
 /// rk4_10_steps). Throws InputError or ModelError, with `source` and the

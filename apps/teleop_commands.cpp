@@ -5,14 +5,20 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "eval.hpp"
+#include "io/files.hpp"
+#include "io/json_reader.hpp"
+#include "model_loader.hpp"
+#include "process.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/models/rrc7.hpp"
 
@@ -31,6 +37,16 @@ Command paper_command() {
   c.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;
   c.l = 3.0;
   return c;
+}
+
+// Every number of a sample is finite (cTc may be NaN: undefined for the law).
+bool finite_sample(const TeleopSample& x) {
+  const double scalars[] = {x.t,         x.base_angle,        x.det_JJt,
+                            x.sigma_min, x.orientation_error, x.coupling_momentum,
+                            x.travel,    x.path_deviation,    x.momentum_error};
+  for (const double v : scalars)
+    if (!std::isfinite(v)) return false;
+  return x.q.allFinite() && x.qd.allFinite() && x.p_WE.allFinite() && !std::isinf(x.cTc);
 }
 
 Json number_or_null(double x) { return std::isnan(x) ? Json(nullptr) : Json(x); }
@@ -53,12 +69,6 @@ TeleopResult thin_out(const TeleopResult& r, int max_rows) {
   return out;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw InputError("cannot write " + path.string());
-}
-
 // column numbers (1-based) of the trajectory CSV for gnuplot
 struct Columns {
   int n;
@@ -70,12 +80,14 @@ struct Columns {
   int travel() const { return 11 + 2 * n; }
 };
 
-std::string gnuplot_scenario(const PaperScenario& s, const fs::path& dir, int n) {
+// The plot scripts name only files of the output directory, by relative names of the
+// project's own choosing (gnuplot runs there): no user text is ever inside a script.
+std::string gnuplot_scenario(const PaperScenario& s, const std::string& png, int n) {
   const Columns c{n};
-  const std::string csv = (dir / (s.name + ".csv")).string();
+  const std::string csv = s.name + ".csv";
   std::ostringstream g;
   g << "set terminal pngcairo size 1400,560 font ',11'\n"
-    << "set output '" << (dir / (s.name + ".png")).string() << "'\n"
+    << "set output '" << png << "'\n"
     << "set datafile separator ','\n"
     << "set multiplot layout 1,2 title '" << s.title << "'\n"
     << "set grid\nset xlabel 'time [s]'\nset ylabel 'joint velocity [rad/s]'\n"
@@ -89,12 +101,12 @@ std::string gnuplot_scenario(const PaperScenario& s, const fs::path& dir, int n)
   return g.str();
 }
 
-std::string gnuplot_fig6(const fs::path& dir, int n) {
+std::string gnuplot_fig6(const std::string& png, int n) {
   const Columns c{n};
-  auto csv = [&](const char* name) { return (dir / (std::string(name) + ".csv")).string(); };
+  auto csv = [&](const char* name) { return std::string(name) + ".csv"; };
   std::ostringstream g;
   g << "set terminal pngcairo size 1400,560 font ',11'\n"
-    << "set output '" << (dir / "fig6_base_attitude.png").string() << "'\n"
+    << "set output '" << png << "'\n"
     << "set datafile separator ','\n"
     << "set multiplot layout 1,2 title 'Fig. 6: base attitude reaction'\n"
     << "set grid\nset xlabel 'end-point travel [m]'\nset ylabel 'base attitude [rad]'\n"
@@ -111,10 +123,26 @@ std::string gnuplot_fig6(const fs::path& dir, int n) {
   return g.str();
 }
 
-// runs gnuplot on a script file; false if it failed or is missing
-bool run_gnuplot(const fs::path& script) {
-  const std::string cmd = "gnuplot '" + script.string() + "' > /dev/null 2>&1";
-  return std::system(cmd.c_str()) == 0;
+// Writes DIR/NAME.gp and runs gnuplot on it in DIR (an argv, no shell); the plot goes to a
+// temporary that replaces DIR/NAME.png only when gnuplot succeeds. False if the plot failed
+// (then no DIR/NAME.png is left, not even one of an earlier run).
+bool plot(const fs::path& dir, const std::string& name,
+          const std::function<std::string(const std::string& png)>& script) {
+  const std::string png = name + ".png";
+  const std::string partial = "." + png + ".partial";
+  io::write_file((dir / (name + ".gp")).string(), script(png));
+  // the committed script names NAME.png; gnuplot is given the same script writing the partial
+  io::write_file((dir / ("." + name + ".gp.partial")).string(), script(partial));
+  const bool ok = run_program({"gnuplot", "." + name + ".gp.partial"}, dir.string()) == 0;
+  std::error_code ec;
+  fs::remove(dir / ("." + name + ".gp.partial"), ec);
+  if (ok && fs::is_regular_file(dir / partial, ec)) {
+    fs::rename(dir / partial, dir / png, ec);
+    if (!ec) return true;
+  }
+  fs::remove(dir / partial, ec);
+  fs::remove(dir / png, ec);
+  return false;
 }
 
 std::string fmt(double x, int precision = 4) {
@@ -316,9 +344,9 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
         }
       });
       err << "  done: " << to_string(r.reason) << " after " << r.steps << " steps\n";
-      std::ofstream csv(dir / (s.name + ".csv"));
-      write_trajectory_csv(thin_out(r, 3000), csv);
-      if (!csv) throw InputError("cannot write " + (dir / (s.name + ".csv")).string());
+      io::OutputFile csv((dir / (s.name + ".csv")).string());
+      write_trajectory_csv(thin_out(r, 3000), csv.stream());
+      csv.commit();
       OrderedJson m;
       m["title"] = s.title;
       m["configuration"] = s.configuration;
@@ -343,7 +371,7 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
                                {"base_angle_sc_nsm", number_or_null(a_nsm)},
                                {"reduction", number_or_null(1.0 - a_nsm / a_pinv)}};
     }
-    write_file(dir / "summary.json", format_json(summary));
+    io::write_file((dir / "summary.json").string(), format_json(summary));
     // summary.md: one row per scenario
     std::ostringstream md;
     md << "# Paper reproduction summary (rrc7, S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, "
@@ -376,19 +404,27 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
                                       : fmt(100.0 * f["reduction"].get<double>(), 3) + " %")
          << " |\n";
     }
-    write_file(dir / "summary.md", md.str());
-    // plots
-    if (plots) {
-      const int n = model.num_q();
-      bool ok = true;
-      for (const PaperScenario& s : scenarios) {
-        const fs::path script = dir / (s.name + ".gp");
-        write_file(script, gnuplot_scenario(s, dir, n));
-        ok = run_gnuplot(script) && ok;
+    io::write_file((dir / "summary.md").string(), md.str());
+    // plots; without them, the plots and scripts of an earlier run are removed
+    const int n = model.num_q();
+    std::vector<std::string> plot_names;
+    for (const PaperScenario& s : scenarios) plot_names.push_back(s.name);
+    plot_names.push_back("fig6_base_attitude");
+    if (!plots) {
+      for (const std::string& name : plot_names) {
+        std::error_code ec;
+        fs::remove(dir / (name + ".png"), ec);
+        fs::remove(dir / (name + ".gp"), ec);
       }
-      const fs::path script = dir / "fig6_base_attitude.gp";
-      write_file(script, gnuplot_fig6(dir, n));
-      ok = run_gnuplot(script) && ok;
+    } else {
+      bool ok = true;
+      for (const PaperScenario& s : scenarios)
+        ok = plot(dir, s.name,
+                  [&](const std::string& png) { return gnuplot_scenario(s, png, n); }) &&
+             ok;
+      ok = plot(dir, "fig6_base_attitude",
+                [&](const std::string& png) { return gnuplot_fig6(png, n); }) &&
+           ok;
       if (!ok) {
         err << "spacedyn reproduce: error: gnuplot failed or is not installed; CSV and summary "
                "files are written, plots are not\n";
@@ -397,6 +433,9 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
     }
     out << "wrote " << scenarios.size() << " scenarios to " << dir.string() << "\n";
     return 0;
+  } catch (const OutputError& e) {
+    err << "spacedyn reproduce: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     err << "spacedyn reproduce: error: " << e.what() << "\n";
     return 2;
@@ -450,7 +489,7 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     // model and defaults
     const std::string model_spec =
         settings.contains("model") ? parse_string("model", settings["model"]) : "rrc7";
-    const Model model(load_model_spec(model_spec));
+    const Model model(load_any_model(model_spec, {}).parameters);
     TeleopOptions o;
     o.command = paper_command();
     o.max_joint_step = 1e-3;
@@ -531,19 +570,39 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     if (!o.command.S.allFinite() || std::abs(o.command.S.norm() - 1.0) > 1e-9)
       throw InputError("S: must be a unit screw (norm 1)");
     if (!(o.command.l >= 0.0) || !std::isfinite(o.command.l)) throw InputError("l: must be >= 0");
-    // run and write
-    const TeleopResult r = run_teleop(model, o, initial);
-    if (out_path.empty()) {
-      write_trajectory_csv(r, out);
-    } else {
-      std::ofstream f(out_path);
-      write_trajectory_csv(r, f);
-      if (!f) throw InputError("cannot write " + out_path);
+    // run, streaming the rows (O(1) memory); a regular file replaces OUT only when complete
+    std::unique_ptr<io::OutputFile> file;
+    if (!out_path.empty()) file = std::make_unique<io::OutputFile>(out_path);
+    std::ostream& csv = file ? file->stream() : out;
+    TeleopSimulation sim(model, o, initial);
+    write_trajectory_csv_header(model.num_q(), csv);
+    write_trajectory_csv_row(sim.sample(), csv);
+    StopReason reason = StopReason::None;
+    long long steps = 0;
+    while (reason == StopReason::None) {
+      reason = sim.step();
+      ++steps;
+      if (!finite_sample(sim.sample()))
+        throw InputError(
+            "the simulation left the finite numbers at t = " + std::to_string(sim.sample().t) +
+            " s (step " + std::to_string(steps) + "); no row written for it");
+      if (steps % o.record_every == 0 || reason != StopReason::None)
+        write_trajectory_csv_row(sim.sample(), csv);
+      if (!csv) break;  // the write error is reported below
     }
-    const TeleopSample& last = r.samples.back();
-    err << "spacedyn teleop: stop=" << to_string(r.reason) << " t=" << last.t
-        << " travel=" << last.travel << " steps=" << r.steps << "\n";
+    if (file) {
+      file->commit();
+    } else {
+      csv.flush();
+      if (!csv) throw OutputError("cannot write the trajectory to standard output");
+    }
+    const TeleopSample& last = sim.sample();
+    err << "spacedyn teleop: stop=" << to_string(reason) << " t=" << last.t
+        << " travel=" << last.travel << " steps=" << steps << "\n";
     return 0;
+  } catch (const OutputError& e) {
+    err << "spacedyn teleop: error: " << json::one_line(e.what()) << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::string what = e.what();
     for (char& ch : what)

@@ -245,7 +245,7 @@ TEST_F(Cli, WrongUsage) {
 TEST_F(Cli, MalformedInputs) {
   const std::string two_link = read_text(golden_path("two_link.json"));
   // Missing file, truncated JSON, empty file.
-  expect_error(run({"eval", (dir_ / "missing.json").string()}), {"missing.json", "cannot open"});
+  expect_error(run({"eval", (dir_ / "missing.json").string()}), {"missing.json", "cannot read"});
   expect_error(run({"eval", write("truncated.json", two_link.substr(0, two_link.size() / 2))}),
                {"truncated.json", "invalid JSON at byte"});
   expect_error(run({"eval", write("empty.json", "")}), {"empty.json", "invalid JSON"});
@@ -306,7 +306,7 @@ TEST_F(Cli, MalformedInputs) {
                {"mass.json", "invalid model", "link 1"});
   expect_error(run({"eval", golden_path("two_link.json").string(), "--model",
                     (dir_ / "nope.json").string()}),
-               {"nope.json", "cannot open"});
+               {"nope.json", "cannot read"});
   expect_error(run({"eval", golden_path("two_link.json").string(), "--model", "rrc7"}),
                {"cases[0].input.q", "expected 7"});
 }

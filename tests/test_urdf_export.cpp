@@ -225,7 +225,8 @@ TEST(UrdfCli, ConvertBetweenUrdfJsonAndBuiltIn) {
   EXPECT_TRUE(contains_all(bad.err, {"spacedyn convert: error: ", "cycle"}));
   EXPECT_EQ(run({"convert", "rrc7", (dir / "x.txt").string()}).status, 2);
   EXPECT_EQ(run({"convert", "rrc7"}).status, 2);
-  EXPECT_EQ(run({"convert", "rrc7", (dir / "no/such/dir/x.urdf").string()}).status, 2);
+  EXPECT_EQ(run({"convert", "rrc7", (dir / "no/such/dir/x.urdf").string()}).status,
+            1);  // cannot be written: 1
   fs::remove_all(dir);
 }
 

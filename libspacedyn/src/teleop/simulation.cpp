@@ -238,28 +238,33 @@ TeleopResult run_teleop(const Model& model, const TeleopOptions& options, const 
   return result;
 }
 
-void write_trajectory_csv(const TeleopResult& result, std::ostream& out) {
-  if (result.samples.empty()) return;
-  const Eigen::Index n = result.samples.front().q.size();
-  // header
+void write_trajectory_csv_header(int n, std::ostream& out) {
   out << "t";
-  for (Eigen::Index i = 1; i <= n; ++i) out << ",q" << i;
-  for (Eigen::Index i = 1; i <= n; ++i) out << ",dq" << i;
+  for (int i = 1; i <= n; ++i) out << ",q" << i;
+  for (int i = 1; i <= n; ++i) out << ",dq" << i;
   out << ",pe_x,pe_y,pe_z,base_angle,det_JJt,sigma_min,cTc,orientation_error,coupling_momentum,"
          "travel,path_deviation,momentum_error\n";
-  // one row per sample, full precision, cTc empty where undefined
+}
+
+void write_trajectory_csv_row(const TeleopSample& s, std::ostream& out) {
+  // full precision, cTc empty where undefined
   const auto precision = out.precision(17);
-  for (const TeleopSample& s : result.samples) {
-    out << s.t;
-    for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.q(i);
-    for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.qd(i);
-    out << ',' << s.p_WE.x() << ',' << s.p_WE.y() << ',' << s.p_WE.z() << ',' << s.base_angle << ','
-        << s.det_JJt << ',' << s.sigma_min << ',';
-    if (!std::isnan(s.cTc)) out << s.cTc;
-    out << ',' << s.orientation_error << ',' << s.coupling_momentum << ',' << s.travel << ','
-        << s.path_deviation << ',' << s.momentum_error << '\n';
-  }
+  const Eigen::Index n = s.q.size();
+  out << s.t;
+  for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.q(i);
+  for (Eigen::Index i = 0; i < n; ++i) out << ',' << s.qd(i);
+  out << ',' << s.p_WE.x() << ',' << s.p_WE.y() << ',' << s.p_WE.z() << ',' << s.base_angle << ','
+      << s.det_JJt << ',' << s.sigma_min << ',';
+  if (!std::isnan(s.cTc)) out << s.cTc;
+  out << ',' << s.orientation_error << ',' << s.coupling_momentum << ',' << s.travel << ','
+      << s.path_deviation << ',' << s.momentum_error << '\n';
   out.precision(precision);
+}
+
+void write_trajectory_csv(const TeleopResult& result, std::ostream& out) {
+  if (result.samples.empty()) return;
+  write_trajectory_csv_header(static_cast<int>(result.samples.front().q.size()), out);
+  for (const TeleopSample& s : result.samples) write_trajectory_csv_row(s, out);
 }
 
 const char* to_string(StopReason r) {

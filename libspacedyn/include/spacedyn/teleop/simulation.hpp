@@ -124,6 +124,10 @@ TeleopResult run_teleop(const Model& model, const TeleopOptions& options, const 
 /// orientation_error, coupling_momentum, travel, path_deviation, momentum_error
 /// (cTc empty where not defined). Full round-trip precision.
 void write_trajectory_csv(const TeleopResult& result, std::ostream& out);
+/// The same CSV one line at a time, for a trajectory streamed as it is simulated: the header
+/// line for a model with n joints, then one row per sample.
+void write_trajectory_csv_header(int n, std::ostream& out);
+void write_trajectory_csv_row(const TeleopSample& sample, std::ostream& out);
 
 /// Name of a stop reason ("none", "time", "travel", "blow_up", "controller_error").
 const char* to_string(StopReason reason);
