@@ -6,6 +6,7 @@
 #include "convert.hpp"
 #include "eval.hpp"
 #include "info.hpp"
+#include "options.hpp"
 #include "rt.hpp"
 #include "spacedyn/version.hpp"
 #include "teleop_commands.hpp"
@@ -39,7 +40,8 @@ std::string usage() {
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
-    err << usage();
+    err << "spacedyn: error: no command (commands: eval, reproduce, teleop, info, convert, rt; "
+           "see spacedyn --help)\n";
     return 2;
   }
   const std::string& command = args[0];
@@ -58,11 +60,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "info") return run_info(rest, out, err);
   if (command == "convert") return run_convert(rest, out, err);
   if (command == "rt") return run_rt_command(rest, out, err);
-  std::string shown = command.substr(0, 80);
-  for (char& c : shown)
-    if (c == '\n' || c == '\r') c = ' ';
-  err << "spacedyn: error: unknown command '" << shown
-      << "' (commands: eval, reproduce, teleop, info, convert, rt; see spacedyn --help)\n";
+  err << "spacedyn: error: unknown command " << quoted(command)
+      << " (commands: eval, reproduce, teleop, info, convert, rt; see spacedyn --help)\n";
   return 2;
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -277,8 +278,31 @@ Json read_json_file(const std::string& path) {
   return json::parse_strict<InputError>(io::read_file(path), path);
 }
 
-OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,
-                     const std::string& source) {
+namespace {
+
+// The first number of `value` that is not finite, as a path below `where` ("" if none).
+std::string non_finite_at(const OrderedJson& value, const std::string& where) {
+  if (value.is_number_float()) return std::isfinite(value.get<double>()) ? "" : where;
+  if (value.is_object()) {
+    for (const auto& item : value.items()) {
+      const std::string at = non_finite_at(item.value(), where + "." + item.key());
+      if (!at.empty()) return at;
+    }
+  } else if (value.is_array()) {
+    for (std::size_t k = 0; k < value.size(); ++k) {
+      const std::string at = non_finite_at(value[k], where + "[" + std::to_string(k) + "]");
+      if (!at.empty()) return at;
+    }
+  }
+  return "";
+}
+
+// Evaluates every case of `file` in order, handing each (name, output) to `use`. Throws
+// InputError or ModelError naming the source and field; an output that is not finite (the
+// input's numbers overflow the arithmetic) is refused naming the case and the quantity.
+void for_each_case(const Json& file, const std::optional<std::string>& model_spec,
+                   const std::string& source,
+                   const std::function<void(const std::string&, const OrderedJson&)>& use) {
   const InputReader in(source);
   in.object(file, "top level");
   in.check_keys(file, kFileKeys, "");
@@ -310,7 +334,6 @@ OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_s
   const Json& cases = in.require(file, "cases", "");
   if (!cases.is_array()) in.fail("cases", "expected an array of cases, got " + describe(cases));
   Data data(model);
-  OrderedJson results = OrderedJson::array();
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string prefix = InputReader::index("cases", static_cast<int>(k));
     const Json& c = in.object(cases[k], prefix);
@@ -320,14 +343,63 @@ OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_s
     CaseInput case_input = read_case_input(in, model, input, prefix + ".input.");
     case_input.d_time =
         c.contains("d_time") ? read_time_step(in, c["d_time"], prefix + ".d_time") : file_d_time;
+    // (a library refusal, e.g. an RK4 step that leaves the finite numbers, names the case)
+    const OrderedJson output = [&] {
+      try {
+        return evaluate_case(model, data, case_input);
+      } catch (const InputError& e) {
+        in.fail(prefix, e.what());
+      }
+    }();
+    const std::string bad = non_finite_at(output, "output");
+    if (!bad.empty()) {
+      in.fail(prefix, "the result " + bad +
+                          " is not finite: the input's numbers (state, loads, gravity or model) "
+                          "are too large for double arithmetic");
+    }
+    use(name, output);
+  }
+}
+
+}  // namespace
+
+OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,
+                     const std::string& source) {
+  OrderedJson results = OrderedJson::array();
+  for_each_case(file, model_spec, source, [&](const std::string& name, const OrderedJson& output) {
     OrderedJson result = OrderedJson::object();
     result["name"] = name;
-    result["output"] = evaluate_case(model, data, case_input);
+    result["output"] = output;
     results.push_back(result);
-  }
+  });
   OrderedJson out = OrderedJson::object();
   out["cases"] = results;
   return out;
+}
+
+void evaluate_to(const Json& file, const std::optional<std::string>& model_spec,
+                 const std::string& source, std::ostream& out) {
+  // pass 1 checks every case, so that an error leaves the output empty
+  std::size_t count = 0;
+  for_each_case(file, model_spec, source, [&](const std::string&, const OrderedJson&) { ++count; });
+  if (count == 0) {
+    out << format_json(OrderedJson{{"cases", OrderedJson::array()}});
+    return;
+  }
+  // pass 2 prints case by case, exactly as format_json of the whole document would
+  out << "{\n  \"cases\": [\n";
+  std::size_t k = 0;
+  std::string text;
+  for_each_case(file, model_spec, source, [&](const std::string& name, const OrderedJson& output) {
+    OrderedJson result = OrderedJson::object();
+    result["name"] = name;
+    result["output"] = output;
+    text = "    ";
+    format_into(result, 4, text);
+    text += ++k < count ? ",\n" : "\n";
+    out << text;
+  });
+  out << "  ]\n}\n";
 }
 
 std::string format_json(const OrderedJson& value) {
@@ -371,11 +443,9 @@ int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
   if (!file) return usage_error("missing FILE.json");
 
-  // Evaluate everything before printing, so that an error leaves stdout empty.
+  // Every case is checked before anything is printed, so that an error leaves stdout empty.
   try {
-    const Json input = read_json_file(*file);
-    const std::string text = format_json(evaluate(input, model_spec, *file));
-    out << text;
+    evaluate_to(read_json_file(*file), model_spec, *file, out);
   } catch (const std::exception& e) {
     err << "spacedyn eval: error: " << one_line(e.what()) << "\n";
     return 2;

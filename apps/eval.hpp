@@ -27,6 +27,11 @@ nlohmann::ordered_json evaluate(const nlohmann::json& file,
                                 const std::optional<std::string>& model_spec,
                                 const std::string& source = "input");
 
+/// As format_json(evaluate(...)), written to `out` case by case after every case has been
+/// checked (O(1) output memory; an error leaves `out` untouched).
+void evaluate_to(const nlohmann::json& file, const std::optional<std::string>& model_spec,
+                 const std::string& source, std::ostream& out);
+
 /// JSON text of `value` with full round-trip precision, one row of numbers
 /// per line (matrices as arrays of rows), ending with a newline.
 std::string format_json(const nlohmann::ordered_json& value);

@@ -2,6 +2,7 @@
 // and the loader's notes of a model (text or one JSON object).
 #include "info.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -9,12 +10,9 @@
 #include <stdexcept>
 
 #include "model_loader.hpp"
-#include "spacedyn/data.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/models/rrc7.hpp"
-#include "spacedyn/momentum.hpp"
-#include "spacedyn/state.hpp"
 
 namespace spacedyn::cli {
 
@@ -41,13 +39,29 @@ std::string vec(const Eigen::Vector3d& v) {
   return "(" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + ")";
 }
 
-// System centroid at q = 0, base at the origin with identity attitude: in the
-// base frame, measured from the base centroid [m].
+// System centroid at q = 0, base at the origin with identity attitude: in the base frame,
+// measured from the base centroid [m]. One pass down the tree in O(n) memory (no Data: its
+// num_v x num_v matrices would be gigabytes on a long chain). At q = 0 every joint rotation
+// and displacement is the identity: R_WL(b) = R_WL(parent) R_PJ(b), joint point
+// p_WJ(b) = p_WL(parent) + R_WL(parent) p_PJ(b), centroid p_WL(b) = p_WJ(b) - R_WL(b) p_LJ(b).
 Eigen::Vector3d centroid_at_zero(const Model& model) {
-  Data data(model);
-  const State state(model);
-  return momentum(model, data, state).p_WG;
+  const int n = model.num_links();
+  std::vector<Eigen::Matrix3d> R_WL(static_cast<std::size_t>(n) + 1, Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Vector3d> p_WL(static_cast<std::size_t>(n) + 1, Eigen::Vector3d::Zero());
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();
+  for (int b = 1; b <= n; ++b) {
+    const std::size_t i = static_cast<std::size_t>(b);
+    const std::size_t parent = static_cast<std::size_t>(model.parent(b));
+    R_WL[i] = R_WL[parent] * model.R_PJ(b);
+    p_WL[i] = p_WL[parent] + R_WL[parent] * model.p_PJ(b) - R_WL[i] * model.p_LJ(b);
+    first_moment += model.mass(b) * p_WL[i];
+  }
+  return first_moment / model.total_mass();
 }
+
+// Deepest indentation of the text tree: deeper links print their depth instead, so that the
+// listing stays O(n) in size on a long chain.
+constexpr int kMaxIndentDepth = 24;
 
 }  // namespace
 
@@ -147,7 +161,9 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       while (!stack.empty()) {
         const auto [b, depth] = stack.back();
         stack.pop_back();
-        os << std::string(2 + 2 * depth, ' ') << model.body_name(b);
+        os << std::string(2 + 2 * static_cast<std::size_t>(std::min(depth, kMaxIndentDepth)), ' ');
+        if (depth > kMaxIndentDepth) os << "(depth " << depth << ") ";
+        os << model.body_name(b);
         if (b == 0) {
           os << "  [base]";
         } else {

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,6 +19,7 @@
 #include "io/files.hpp"
 #include "io/json_reader.hpp"
 #include "model_loader.hpp"
+#include "options.hpp"
 #include "process.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/models/rrc7.hpp"
@@ -154,7 +156,7 @@ std::string fmt(double x, int precision = 4) {
 
 // --- option parsing for `spacedyn teleop` -------------------------------------
 
-ControlLaw parse_law(const std::string& v) {
+ControlLaw parse_law(const std::string& name, const std::string& v) {
   static const std::map<std::string, ControlLaw> laws = {{"pinv", ControlLaw::Pseudoinverse},
                                                          {"nsm", ControlLaw::NullSpace},
                                                          {"sc_pinv", ControlLaw::ScPseudoinverse},
@@ -162,44 +164,45 @@ ControlLaw parse_law(const std::string& v) {
                                                          {"dls", ControlLaw::DampedLeastSquares}};
   const auto it = laws.find(v);
   if (it == laws.end())
-    throw InputError("law '" + v + "' is not one of pinv, nsm, sc_pinv, sc_nsm, dls");
+    throw InputError(name + ": " + quoted(v) + " is not one of pinv, nsm, sc_pinv, sc_nsm, dls");
   return it->second;
 }
 
-double parse_number(const std::string& key, const Json& v) {
-  double x;
-  if (v.is_number()) {
-    x = v.get<double>();
-  } else if (v.is_string()) {
-    const std::string s = v.get<std::string>();
-    char* end = nullptr;
-    x = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size())
-      throw InputError(key + ": '" + s + "' is not a number");
-  } else {
-    throw InputError(key + ": expected a number");
-  }
-  if (std::isnan(x)) throw InputError(key + ": NaN is not allowed");
+// One teleop setting: its value (a string from the command line, any JSON value from a
+// scenario file) and its name in messages ("--l", or "FILE: l").
+struct Setting {
+  Json value;
+  std::string name;
+};
+
+// A finite number: a JSON number, or text that is one.
+double setting_real(const Setting& s) {
+  if (s.value.is_string())
+    return parse_real(s.name, s.value.get<std::string>(), -HUGE_VAL, HUGE_VAL);
+  if (!s.value.is_number())
+    throw InputError(s.name + ": expected a number, got " + s.value.dump().substr(0, 60));
+  const double x = s.value.get<double>();
+  if (!std::isfinite(x)) throw InputError(s.name + ": not a finite number");
   return x;
 }
 
-std::vector<double> parse_list(const std::string& key, const Json& v) {
+// An integer in [min, max]: a JSON integer, or text that is one (no fraction, no exponent).
+long long setting_integer(const Setting& s, long long min, long long max) {
+  return parse_integer(s.name, s.value.is_string() ? s.value.get<std::string>() : s.value.dump(),
+                       min, max);
+}
+
+std::vector<double> setting_list(const Setting& s) {
+  if (s.value.is_string()) return parse_real_list(s.name, s.value.get<std::string>());
+  if (!s.value.is_array()) throw InputError(s.name + ": expected a list of numbers");
   std::vector<double> out;
-  if (v.is_array()) {
-    for (const auto& e : v) out.push_back(parse_number(key, e));
-  } else if (v.is_string()) {
-    std::stringstream ss(v.get<std::string>());
-    std::string item;
-    while (std::getline(ss, item, ',')) out.push_back(parse_number(key, Json(item)));
-  } else {
-    throw InputError(key + ": expected a list of numbers");
-  }
+  for (const Json& e : s.value) out.push_back(setting_real({e, s.name}));
   return out;
 }
 
-std::string parse_string(const std::string& key, const Json& v) {
-  if (!v.is_string()) throw InputError(key + ": expected a string");
-  return v.get<std::string>();
+std::string setting_string(const Setting& s) {
+  if (!s.value.is_string()) throw InputError(s.name + ": expected a string");
+  return s.value.get<std::string>();
 }
 
 }  // namespace
@@ -307,13 +310,14 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
     } else if (args[i] == "--no-plots") {
       plots = false;
     } else {
-      err << "spacedyn reproduce: error: unexpected argument '" << args[i] << "'\n"
-          << reproduce_usage();
+      err << "spacedyn reproduce: error: unexpected argument " << quoted(args[i])
+          << " (usage: spacedyn reproduce --out DIR [--no-plots])\n";
       return 2;
     }
   }
   if (dir_arg.empty()) {
-    err << "spacedyn reproduce: error: --out DIR is required\n" << reproduce_usage();
+    err << "spacedyn reproduce: error: --out DIR is required (usage: spacedyn reproduce --out "
+           "DIR [--no-plots])\n";
     return 2;
   }
   try {
@@ -458,123 +462,193 @@ std::string teleop_usage() {
          "  dt = 1e-3 s, max-joint-step = 1e-3 rad, t-max = 10 s, blowup = 100 rad/s.\n";
 }
 
+namespace {
+
+// The keys of a scenario file (the options without their dashes, '-' as '_').
+const std::set<std::string> kTeleopKeys = {"model",
+                                           "law",
+                                           "config",
+                                           "q",
+                                           "S",
+                                           "l",
+                                           "epsilon",
+                                           "sigma_rule",
+                                           "null_vector",
+                                           "d_ref",
+                                           "dls_threshold",
+                                           "dls_lambda",
+                                           "endpoint",
+                                           "mode",
+                                           "dt",
+                                           "max_joint_step",
+                                           "t_max",
+                                           "max_travel",
+                                           "blowup",
+                                           "servo_gain"};
+
+// Adds a scenario's keys to `settings` (those already set, by options, win).
+void add_scenario(const Json& file, const std::string& source,
+                  std::map<std::string, Setting>& settings) {
+  if (!file.is_object()) throw InputError(source + ": a scenario file holds one JSON object");
+  for (const auto& [key, value] : file.items()) {
+    if (json::is_comment_key(key)) continue;
+    if (kTeleopKeys.count(key) == 0)
+      throw InputError(source + ": unknown key " + quoted(key) + " (see spacedyn teleop --help)");
+    settings.emplace(key, Setting{value, source + ": " + key});
+  }
+}
+
+TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
+  const auto model_it = settings.find("model");
+  const std::string model_spec =
+      model_it != settings.end() ? setting_string(model_it->second) : "rrc7";
+  TeleopSetup setup;
+  setup.model = std::make_shared<const Model>(load_any_model(model_spec, {}).parameters);
+  const Model& model = *setup.model;
+  TeleopOptions& o = setup.options;
+  o.command = paper_command();
+  o.max_joint_step = 1e-3;
+  o.blowup_joint_speed = 100.0;
+  State& initial = setup.initial;
+  initial = State(model);
+  if (model_spec == "rrc7") initial.q = rrc7_q_init1();
+  const auto choose = [](const Setting& v, std::initializer_list<const char*> names) {
+    const std::string r = setting_string(v);
+    int k = 0;
+    for (const char* name : names) {
+      if (r == name) return k;
+      ++k;
+    }
+    std::string list;
+    for (const char* name : names) list += (list.empty() ? "" : " or ") + std::string(name);
+    throw InputError(v.name + ": " + quoted(r) + " is not " + list);
+  };
+  for (const auto& [key, v] : settings) {
+    if (key == "model") {
+      continue;
+    } else if (key == "law") {
+      o.controller.law = parse_law(v.name, setting_string(v));
+    } else if (key == "config") {
+      if (model_spec != "rrc7") throw InputError(v.name + ": only for the built-in rrc7 (use q)");
+      initial.q = setting_integer(v, 1, 2) == 1 ? rrc7_q_init1() : rrc7_q_init2();
+    } else if (key == "q") {
+      const auto q = setting_list(v);
+      if (static_cast<int>(q.size()) != model.num_q())
+        throw InputError(v.name + ": has " + std::to_string(q.size()) + " values, model has " +
+                         std::to_string(model.num_q()) + " joints");
+      initial.q = Eigen::Map<const Eigen::VectorXd>(q.data(), model.num_q());
+    } else if (key == "S") {
+      const auto S = setting_list(v);
+      if (S.size() != 6)
+        throw InputError(v.name + ": needs 6 values, got " + std::to_string(S.size()));
+      o.command.S = Eigen::Map<const Vector6d>(S.data());
+      if (std::abs(o.command.S.norm() - 1.0) > 1e-9)
+        throw InputError(v.name + ": must be a unit screw (norm 1 to 1e-9)");
+    } else if (key == "l") {
+      o.command.l = setting_real(v);
+      if (!(o.command.l >= 0.0)) throw InputError(v.name + ": must be >= 0");
+    } else if (key == "epsilon") {
+      o.controller.epsilon = setting_real(v);
+    } else if (key == "sigma_rule") {
+      o.controller.sigma_rule =
+          choose(v, {"clamped", "literal"}) == 0 ? SigmaRule::InverseClamped : SigmaRule::Literal;
+    } else if (key == "null_vector") {
+      o.controller.null_vector = choose(v, {"unit", "cofactor"}) == 0
+                                     ? NullVectorRule::UnitContinuous
+                                     : NullVectorRule::Cofactor;
+    } else if (key == "d_ref") {
+      o.controller.d_ref = setting_real(v);
+    } else if (key == "dls_threshold") {
+      o.controller.dls_sigma_threshold = setting_real(v);
+    } else if (key == "dls_lambda") {
+      o.controller.dls_lambda_max = setting_real(v);
+    } else if (key == "endpoint") {
+      o.controller.endpoint = static_cast<int>(setting_integer(v, 0, model.num_endpoints() - 1));
+    } else if (key == "mode") {
+      o.mode =
+          choose(v, {"kinematic", "dynamic"}) == 0 ? TeleopMode::Kinematic : TeleopMode::Dynamic;
+    } else if (key == "dt") {
+      o.dt = setting_real(v);
+    } else if (key == "max_joint_step") {
+      o.max_joint_step = setting_real(v);
+    } else if (key == "t_max") {
+      o.t_max = setting_real(v);
+    } else if (key == "max_travel") {
+      o.max_travel = setting_real(v);
+    } else if (key == "blowup") {
+      o.blowup_joint_speed = setting_real(v);
+    } else if (key == "servo_gain") {
+      o.servo_gain = setting_real(v);
+    } else {
+      throw InputError("unknown option " + quoted("--" + key) + " (see spacedyn teleop --help)");
+    }
+  }
+  return setup;
+}
+
+}  // namespace
+
+TeleopSetup teleop_setup(const std::vector<std::string>& args, std::string* out_path) {
+  // options first, then scenario files (options win over a file's keys)
+  std::map<std::string, Setting> settings;
+  std::vector<std::string> scenarios;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.rfind("--", 0) != 0)
+      throw InputError("unexpected argument " + quoted(a) + " (see spacedyn teleop --help)");
+    if (i + 1 >= args.size()) throw InputError("option " + quoted(a) + " needs a value");
+    std::string key = a.substr(2);
+    for (char& ch : key)
+      if (ch == '-') ch = '_';
+    const std::string& value = args[++i];
+    if (key == "scenario") {
+      scenarios.push_back(value);
+    } else if (key == "out") {
+      if (out_path == nullptr) throw InputError("--out is not accepted here");
+      *out_path = value;
+    } else {
+      if (kTeleopKeys.count(key) == 0)
+        throw InputError("unknown option " + quoted(a) + " (see spacedyn teleop --help)");
+      if (!settings.emplace(key, Setting{value, a}).second)
+        throw InputError("option " + quoted(a) + " given twice");
+    }
+  }
+  for (const std::string& path : scenarios) add_scenario(read_json_file(path), path, settings);
+  return setup_from(settings);
+}
+
+TeleopSetup teleop_setup_from_scenario(const std::string& text, const std::string& source) {
+  std::map<std::string, Setting> settings;
+  add_scenario(json::parse_strict<InputError>(text, source), source, settings);
+  return setup_from(settings);
+}
+
 int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      out << teleop_usage();
+      return 0;
+    }
+  }
   try {
-    // collect settings: scenario file first, then command-line options
-    Json settings = Json::object();
     std::string out_path;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--help" || a == "-h") {
-        out << teleop_usage();
-        return 0;
-      }
-      if (a.rfind("--", 0) != 0 || i + 1 >= args.size())
-        throw InputError("unexpected argument '" + a + "' (options take a value)");
-      std::string key = a.substr(2);
-      for (char& ch : key)
-        if (ch == '-') ch = '_';
-      const std::string value = args[++i];
-      if (key == "scenario") {
-        const Json file = read_json_file(value);
-        if (!file.is_object()) throw InputError(value + ": a scenario file holds one JSON object");
-        for (const auto& [k, v] : file.items())
-          if (!settings.contains(k)) settings[k] = v;
-      } else if (key == "out") {
-        out_path = value;
-      } else {
-        settings[key] = value;
-      }
-    }
-    // model and defaults
-    const std::string model_spec =
-        settings.contains("model") ? parse_string("model", settings["model"]) : "rrc7";
-    const Model model(load_any_model(model_spec, {}).parameters);
-    TeleopOptions o;
-    o.command = paper_command();
-    o.max_joint_step = 1e-3;
-    o.blowup_joint_speed = 100.0;
-    State initial(model);
-    if (model_spec == "rrc7") initial.q = rrc7_q_init1();
-    for (const auto& [key, v] : settings.items()) {
-      if (key == "model")
-        continue;
-      else if (key == "law")
-        o.controller.law = parse_law(parse_string(key, v));
-      else if (key == "config") {
-        if (model_spec != "rrc7") throw InputError("config: only for the built-in rrc7 (use q)");
-        const double c = parse_number(key, v);
-        if (c != 1.0 && c != 2.0) throw InputError("config: must be 1 or 2");
-        initial.q = c == 1.0 ? rrc7_q_init1() : rrc7_q_init2();
-      } else if (key == "q") {
-        const auto q = parse_list(key, v);
-        if (static_cast<int>(q.size()) != model.num_q())
-          throw InputError("q: has " + std::to_string(q.size()) + " values, model has " +
-                           std::to_string(model.num_q()) + " joints");
-        initial.q = Eigen::Map<const Eigen::VectorXd>(q.data(), model.num_q());
-      } else if (key == "S") {
-        const auto S = parse_list(key, v);
-        if (S.size() != 6) throw InputError("S: needs 6 values");
-        o.command.S = Eigen::Map<const Vector6d>(S.data());
-      } else if (key == "l")
-        o.command.l = parse_number(key, v);
-      else if (key == "epsilon")
-        o.controller.epsilon = parse_number(key, v);
-      else if (key == "sigma_rule") {
-        const std::string r = parse_string(key, v);
-        if (r == "clamped")
-          o.controller.sigma_rule = SigmaRule::InverseClamped;
-        else if (r == "literal")
-          o.controller.sigma_rule = SigmaRule::Literal;
-        else
-          throw InputError("sigma_rule: '" + r + "' is not clamped or literal");
-      } else if (key == "null_vector") {
-        const std::string r = parse_string(key, v);
-        if (r == "unit")
-          o.controller.null_vector = NullVectorRule::UnitContinuous;
-        else if (r == "cofactor")
-          o.controller.null_vector = NullVectorRule::Cofactor;
-        else
-          throw InputError("null_vector: '" + r + "' is not unit or cofactor");
-      } else if (key == "d_ref")
-        o.controller.d_ref = parse_number(key, v);
-      else if (key == "dls_threshold")
-        o.controller.dls_sigma_threshold = parse_number(key, v);
-      else if (key == "dls_lambda")
-        o.controller.dls_lambda_max = parse_number(key, v);
-      else if (key == "endpoint")
-        o.controller.endpoint = static_cast<int>(parse_number(key, v));
-      else if (key == "mode") {
-        const std::string r = parse_string(key, v);
-        if (r == "kinematic")
-          o.mode = TeleopMode::Kinematic;
-        else if (r == "dynamic")
-          o.mode = TeleopMode::Dynamic;
-        else
-          throw InputError("mode: '" + r + "' is not kinematic or dynamic");
-      } else if (key == "dt")
-        o.dt = parse_number(key, v);
-      else if (key == "max_joint_step")
-        o.max_joint_step = parse_number(key, v);
-      else if (key == "t_max")
-        o.t_max = parse_number(key, v);
-      else if (key == "max_travel")
-        o.max_travel = parse_number(key, v);
-      else if (key == "blowup")
-        o.blowup_joint_speed = parse_number(key, v);
-      else if (key == "servo_gain")
-        o.servo_gain = parse_number(key, v);
-      else
-        throw InputError("unknown option '" + key + "'");
-    }
-    if (!o.command.S.allFinite() || std::abs(o.command.S.norm() - 1.0) > 1e-9)
-      throw InputError("S: must be a unit screw (norm 1)");
-    if (!(o.command.l >= 0.0) || !std::isfinite(o.command.l)) throw InputError("l: must be >= 0");
+    const TeleopSetup setup = teleop_setup(args, &out_path);
+    const Model& model = *setup.model;
+    const TeleopOptions& o = setup.options;
+    const State& initial = setup.initial;
     // run, streaming the rows (O(1) memory); a regular file replaces OUT only when complete
     std::unique_ptr<io::OutputFile> file;
     if (!out_path.empty()) file = std::make_unique<io::OutputFile>(out_path);
     std::ostream& csv = file ? file->stream() : out;
     TeleopSimulation sim(model, o, initial);
+    const auto check = [&](long long step) {
+      if (finite_sample(sim.sample())) return;
+      std::ostringstream what;
+      what << "the simulation left the finite numbers at t = " << sim.sample().t << " s (step "
+           << step << "); no row written for it";
+      throw InputError(what.str());
+    };
+    check(0);
     write_trajectory_csv_header(model.num_q(), csv);
     write_trajectory_csv_row(sim.sample(), csv);
     StopReason reason = StopReason::None;
@@ -582,10 +656,7 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     while (reason == StopReason::None) {
       reason = sim.step();
       ++steps;
-      if (!finite_sample(sim.sample()))
-        throw InputError(
-            "the simulation left the finite numbers at t = " + std::to_string(sim.sample().t) +
-            " s (step " + std::to_string(steps) + "); no row written for it");
+      check(steps);
       if (steps % o.record_every == 0 || reason != StopReason::None)
         write_trajectory_csv_row(sim.sample(), csv);
       if (!csv) break;  // the write error is reported below

@@ -2,6 +2,7 @@
 // `spacedyn reproduce` (the paper's scenarios, CSV + plots + summary) and
 // `spacedyn teleop` (one scenario from options or a scenario file).
 #include <iosfwd>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,21 @@ double base_angle_at_travel(const TeleopResult& result, double travel);
 
 /// `spacedyn reproduce --out DIR [--no-plots]`: returns the exit status.
 int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// What `spacedyn teleop`'s options and scenario files set up (checked by the
+/// TeleopSimulation it constructs).
+struct TeleopSetup {
+  std::shared_ptr<const Model> model;
+  TeleopOptions options;
+  State initial;
+};
+
+/// The setup of `spacedyn teleop ARGS` (ARGS without --help): options, then the scenario files
+/// (`--scenario FILE`; options win over their keys); `--out FILE` goes to *out_path. Throws
+/// InputError or ModelError naming the option or "FILE: key" and quoting the bad value.
+TeleopSetup teleop_setup(const std::vector<std::string>& args, std::string* out_path);
+/// The setup of one scenario file's text (`source` names it in messages).
+TeleopSetup teleop_setup_from_scenario(const std::string& text, const std::string& source);
 
 /// `spacedyn teleop [options]`: returns the exit status.
 int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

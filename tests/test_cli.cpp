@@ -220,11 +220,13 @@ TEST_F(Cli, HelpAndUsage) {
   EXPECT_NE(sub.out.find("usage: spacedyn eval FILE.json [--model MODEL]"), std::string::npos)
       << sub.out;
   EXPECT_EQ(sub.err, "");
-  // No command: usage on stderr, status 2.
+  // No command: one line on stderr pointing to --help, status 2.
   const RunResult none = run({});
   EXPECT_EQ(none.status, 2);
   EXPECT_EQ(none.out, "");
-  EXPECT_NE(none.err.find("usage:"), std::string::npos);
+  EXPECT_EQ(count_lines(none.err), 1) << none.err;
+  EXPECT_NE(none.err.find("no command"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("spacedyn --help"), std::string::npos) << none.err;
   // Unknown command: one line, status 2.
   const RunResult unknown = run({"frobnicate", "rrc7"});
   EXPECT_EQ(unknown.status, 2);
