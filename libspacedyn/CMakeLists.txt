@@ -40,6 +40,12 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 target_link_libraries(spacedyn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
+# Eigen picks its aligned allocator by compile flags: plain malloc where glibc's is 16-byte
+# aligned, its own offset-storing allocator under -fsanitize=address or with 32-byte (AVX)
+# alignment. Objects such as Data are allocated in the library and freed in the caller, so both
+# must agree: the library and every consumer use Eigen's own allocator (it only runs when a
+# workspace is sized, never on the hot path).
+target_compile_definitions(spacedyn PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=0)
 if(SPACEDYN_EIGEN_NO_MALLOC_CHECK)
   # PUBLIC: the library and every consumer must agree on Eigen's malloc check
   target_compile_definitions(spacedyn PUBLIC EIGEN_RUNTIME_NO_MALLOC)

@@ -4,6 +4,7 @@
 #   2. configures and builds the consumer project docs/examples/ (find_package(spacedyn),
 #      target spacedyn::spacedyn) against it, runs it on the built-in rrc7 and on the
 #      installed model file, and checks that it reports its checks passed;
+#      the same project built with -fsanitize=address,undefined against the Release package;
 #   3. compiles the README's quick-start snippet with the installed pkg-config file and runs it;
 #   4. runs the installed tool (spacedyn --version).
 # usage: scripts/check-install.sh [BUILD_DIR]   (default: build; it must be built already)
@@ -30,6 +31,15 @@ for model in builtin "$prefix/share/spacedyn/models/rrc7.json"; do
   "$work/consumer/consumer" "$@" | tee "$work/consumer.out"
   grep -qx 'consumer: all checks passed' "$work/consumer.out"
 done
+
+echo "== docs/examples with -fsanitize=address against the same (Release) package"
+# (the library and the consumer agree on Eigen's allocator: EIGEN_MALLOC_ALREADY_ALIGNED=0)
+quiet cmake -S docs/examples -B "$work/consumer-asan" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+quiet cmake --build "$work/consumer-asan"
+ASAN_OPTIONS=halt_on_error=1 "$work/consumer-asan/consumer" | tee "$work/consumer-asan.out"
+grep -qx 'consumer: all checks passed' "$work/consumer-asan.out"
 
 echo "== README quick start with pkg-config"
 bash scripts/extract-quickstart.sh README.md >"$work/quickstart.cpp"

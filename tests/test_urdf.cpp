@@ -34,12 +34,12 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// The message of the ModelError thrown by `f` ("" if none).
-template <class F>
+// The message of the Error (ModelError: the file's content) thrown by `f` ("" if none).
+template <class Error = ModelError, class F>
 std::string error_of(F&& f) {
   try {
     f();
-  } catch (const ModelError& e) {
+  } catch (const Error& e) {
     return e.what();
   }
   return "";
@@ -157,21 +157,11 @@ TEST(UrdfMalformed, EveryFileIsRefusedWithItsExpectedMessage) {
   EXPECT_GE(files, 20);
 }
 
-// The message of the InputError thrown by `f` ("" if none): files that cannot be read.
-template <class F>
-std::string input_error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(UrdfMalformed, MissingFileAndDirectory) {
-  EXPECT_TRUE(contains_all(input_error_of([] { import_urdf_file("/nonexistent/robot.urdf"); }),
-                           {"cannot read '/nonexistent/robot.urdf'", "No such file"}));
-  EXPECT_TRUE(contains_all(input_error_of([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }),
+  EXPECT_TRUE(
+      contains_all(error_of<InputError>([] { import_urdf_file("/nonexistent/robot.urdf"); }),
+                   {"cannot read '/nonexistent/robot.urdf'", "No such file"}));
+  EXPECT_TRUE(contains_all(error_of<InputError>([] { import_urdf_file(SPACEDYN_TEST_DATA_DIR); }),
                            {"is a directory"}));
 }
 
