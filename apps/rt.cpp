@@ -12,16 +12,17 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iostream>
 #include <memory>
 #include <ostream>
-#include <sstream>
 #include <thread>
 
+#include "io/files.hpp"
+#include "options.hpp"
 #include "rt_loop.hpp"
 #include "spacedyn/errors.hpp"
 
@@ -41,6 +42,7 @@ struct RtArgs {
   double max_joint_speed = 10.0;
   int priority = 80;
   bool realtime = true;
+  bool duration_given = false;
 };
 
 std::int64_t now_ns() {
@@ -56,11 +58,11 @@ timespec to_timespec(std::int64_t ns) {
   return ts;
 }
 
-double parse_double(const std::string& key, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || std::isnan(x))
-    throw InputError(key + ": '" + v + "' is not a number");
+// A finite number in (0, max] (parse_real's syntax).
+double positive_real(const std::string& option, const std::string& text, double max,
+                     const char* range) {
+  const double x = parse_real(option, text, -HUGE_VAL, HUGE_VAL);
+  if (!(x > 0.0 && x <= max)) throw InputError(option + ": " + quoted(text) + " is not " + range);
   return x;
 }
 
@@ -68,53 +70,113 @@ double parse_double(const std::string& key, const std::string& v) {
 struct Shared {
   std::atomic<bool> done{false};
   std::atomic<bool> input_closed{false};
+  std::atomic<bool> output_failed{false};  // the drain thread could not write the telemetry
   std::string error;  // written by the input thread before it pushes an Error message
+  std::atomic<std::uint64_t> udp_rejected{0};
+  std::string first_reject;  // written by the UDP thread, read after it is joined
 };
 
-// input thread: protocol lines from a stream (stdin) into the loop's inbox
-void read_lines(std::istream& in, rt::Loop& loop, Shared& shared) {
+void push(rt::Loop& loop, Shared& shared, const Message& m) {
+  while (!loop.inbox.push(m) && !shared.done.load())
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
+// input thread: protocol lines from standard input (bounded: rt::LineReader) into the inbox
+void read_lines(rt::Loop& loop, Shared& shared) {
+  rt::LineReader reader(STDIN_FILENO);
   std::string line;
-  int number = 0;
-  while (!shared.done.load() && std::getline(in, line)) {
-    ++number;
-    Message m;
+  Message m;
+  for (std::uint64_t number = 1; !shared.done.load(); ++number) {
     try {
+      if (!reader.next(line)) break;
       if (!rt::parse_line(line, m)) continue;
     } catch (const std::exception& e) {
       shared.error = "line " + std::to_string(number) + ": " + e.what();
       m.kind = Message::Error;
     }
-    while (!loop.inbox.push(m) && !shared.done.load())
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    push(loop, shared, m);
     if (m.kind == Message::Error || m.kind == Message::Stop) return;
   }
   shared.input_closed.store(true);
 }
 
-// input thread: one protocol line per UDP datagram on 127.0.0.1:port
+// input thread: one protocol line per UDP datagram on 127.0.0.1:port; a datagram longer than
+// rt::kMaxDatagramBytes (its real length from MSG_TRUNC) or a bad line is rejected and counted
 void read_udp(int fd, rt::Loop& loop, Shared& shared) {
-  char buf[512];
-  int number = 0;
+  char buf[rt::kMaxDatagramBytes];
+  std::uint64_t number = 0;
+  Message m;
   while (!shared.done.load()) {
-    const ssize_t got = recv(fd, buf, sizeof buf - 1, 0);
+    const ssize_t got = recv(fd, buf, sizeof buf, MSG_TRUNC);
     if (got < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
       break;
     }
+    if (shared.done.load()) break;
     ++number;
-    std::string line(buf, static_cast<std::size_t>(got));
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-    Message m;
     try {
+      if (static_cast<std::size_t>(got) > sizeof buf)
+        throw InputError(std::to_string(got) + " bytes, longer than " + std::to_string(sizeof buf) +
+                         " (the datagram limit)");
+      std::string line(buf, static_cast<std::size_t>(got));
+      if (!line.empty() && line.back() == '\n') {
+        line.pop_back();
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+      }
       if (!rt::parse_line(line, m)) continue;
     } catch (const std::exception& e) {
-      shared.error = "datagram " + std::to_string(number) + ": " + e.what();
-      m.kind = Message::Error;
+      if (shared.udp_rejected.fetch_add(1) == 0)
+        shared.first_reject = "datagram " + std::to_string(number) + ": " + e.what();
+      continue;
     }
-    while (!loop.inbox.push(m) && !shared.done.load())
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
-    if (m.kind == Message::Error || m.kind == Message::Stop) return;
+    push(loop, shared, m);
+    if (m.kind == Message::Stop) return;
   }
+}
+
+// A profile (docs/realtime.md): lines '<t> <protocol line>', t nondecreasing; the messages in
+// order. `has_stop` tells whether one of them is a stop.
+std::vector<Message> read_profile(const std::string& path, bool& has_stop) {
+  const std::string text = io::read_file(path, rt::kMaxProfileBytes);
+  std::vector<Message> profile;
+  has_stop = false;
+  double last = 0.0;
+  std::size_t start = 0;
+  for (std::uint64_t number = 1; start < text.size(); ++number) {
+    const std::size_t newline = text.find('\n', start);
+    const std::size_t end = newline == std::string::npos ? text.size() : newline;
+    std::string line = text.substr(start, end - start);
+    start = end + 1;
+    try {
+      if (line.size() > rt::kMaxLineBytes)
+        throw InputError("longer than " + std::to_string(rt::kMaxLineBytes) +
+                         " bytes (the line limit)");
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const std::size_t first = line.find_first_not_of(" \t");
+      Message m;
+      if (first == std::string::npos || line[first] == '#') {
+        rt::parse_line(line, m);  // blank or a comment: only the character rules apply
+        continue;
+      }
+      std::size_t after = line.find_first_of(" \t", first);
+      if (after == std::string::npos) after = line.size();
+      m.at = rt::parse_number(line.substr(first, after - first), "time");
+      if (m.at < 0.0) throw InputError("time must be >= 0");
+      if (m.at < last)
+        throw InputError("time " + quoted(line.substr(first, after - first)) +
+                         " is before the previous line's (times must be nondecreasing)");
+      if (!rt::parse_line(line.substr(after), m)) throw InputError("no command after the time");
+      if (profile.size() >= rt::kMaxProfileMessages)
+        throw InputError("more than " + std::to_string(rt::kMaxProfileMessages) +
+                         " messages (the profile limit)");
+      last = m.at;
+      has_stop = has_stop || m.kind == Message::Stop;
+      profile.push_back(m);
+    } catch (const InputError& e) {
+      throw InputError(io::shown_path(path) + ": line " + std::to_string(number) + ": " + e.what());
+    }
+  }
+  return profile;
 }
 
 // drain thread: telemetry rows to CSV (or discarded), outside the tick
@@ -142,7 +204,10 @@ void drain(rt::Loop& loop, std::ostream* csv, Shared& shared) {
         }
       }
       line += '\n';
-      *csv << line;
+      if (!shared.output_failed.load()) {
+        *csv << line;
+        if (!*csv) shared.output_failed.store(true);  // commit() names the error
+      }
     }
     loop.pop_row();
   }
@@ -169,23 +234,27 @@ std::string rt_usage() {
          "  fixed rate (absolute deadlines on CLOCK_MONOTONIC; mlockall and SCHED_FIFO\n"
          "  where permitted) and prints the tick-cost and wake-up latency distribution.\n"
          "  --rate HZ            ticks per second, 1..100000 (default 1000); dt = 1/HZ\n"
-         "  --duration S         stop after S seconds of ticks (default: until stop or EOF)\n"
+         "  --duration S         stop after S seconds of ticks, 0 < S <= 1e9 (default: until\n"
+         "                       stop or EOF)\n"
          "  --law LAW            pinv, nsm, sc_pinv, sc_nsm, dls (default sc_pinv)\n"
          "  --input SOURCE       stdin (default), udp:PORT (127.0.0.1), or a profile FILE\n"
          "                       of lines '<t> <protocol line>' (t: simulation time [s])\n"
          "  --telemetry FILE     telemetry CSV (docs/realtime.md); none if omitted\n"
-         "  --telemetry-every K  one row every K ticks (default 1)\n"
+         "  --telemetry-every K  one row every K ticks, an integer >= 1 (default 1)\n"
          "  --config 1|2         initial configuration (the paper's; default 2)\n"
-         "  --max-joint-speed W  stop when a joint rate exceeds W [rad/s] (default 10)\n"
+         "  --max-joint-speed W  stop when a joint rate exceeds W > 0 [rad/s] (default 10)\n"
          "  --priority P         SCHED_FIFO priority 1..99 (default 80)\n"
          "  --no-realtime        skip mlockall and SCHED_FIFO\n"
          "  Protocol (one per line): cmd sx sy sz wx wy wz speed | hold | law LAW | stop\n"
-         "  A bad line stops the run: one line on stderr, exit 2.\n";
+         "  Lines of at most 4096 bytes, datagrams of at most 512; cmd speed 0..1e6.\n"
+         "  A bad line (stdin, profile) stops the run: one line on stderr, exit 2; a bad\n"
+         "  datagram is rejected and counted (report line udp_rejected N).\n";
 }
 
 int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   RtArgs a;
-  // options
+  int udp_port = 0;
+  // options: every value checked where it is read (options.hpp), one line on a bad one
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& k = args[i];
@@ -201,43 +270,53 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
                                      "--input",  "--telemetry",       "--telemetry-every",
                                      "--config", "--max-joint-speed", "--priority"};
       if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
-        throw InputError("unknown option '" + k.substr(0, 40) + "' (see spacedyn rt --help)");
+        throw InputError("unknown option " + quoted(k) + " (see spacedyn rt --help)");
       if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
       const std::string& v = args[++i];
-      if (k == "--rate")
-        a.rate = parse_double(k, v);
-      else if (k == "--duration")
-        a.duration = parse_double(k, v);
-      else if (k == "--law")
+      if (k == "--rate") {
+        a.rate = parse_real(k, v, 1.0, 100000.0);
+      } else if (k == "--duration") {
+        a.duration = positive_real(k, v, 1e9, "in (0, 1e9]");
+        a.duration_given = true;
+      } else if (k == "--law") {
+        rt::parse_law_name(v);
         a.law = v;
-      else if (k == "--input")
+      } else if (k == "--input") {
+        if (v.empty()) throw InputError("--input: empty (stdin, udp:PORT or a profile file)");
+        if (v.rfind("udp:", 0) == 0)
+          udp_port = static_cast<int>(parse_integer("--input udp:PORT", v.substr(4), 1, 65535));
         a.input = v;
-      else if (k == "--telemetry")
+      } else if (k == "--telemetry") {
+        if (v.empty()) throw InputError("--telemetry: empty file name");
         a.telemetry = v;
-      else if (k == "--telemetry-every")
-        a.telemetry_every = static_cast<int>(parse_double(k, v));
-      else if (k == "--config")
-        a.configuration = static_cast<int>(parse_double(k, v));
-      else if (k == "--max-joint-speed")
-        a.max_joint_speed = parse_double(k, v);
-      else if (k == "--priority")
-        a.priority = static_cast<int>(parse_double(k, v));
-      else
-        throw InputError("unknown option '" + k.substr(0, 40) + "'");
+      } else if (k == "--telemetry-every") {
+        a.telemetry_every = static_cast<int>(parse_integer(k, v, 1, INT_MAX));
+      } else if (k == "--config") {
+        a.configuration = static_cast<int>(parse_integer(k, v, 1, 2));
+      } else if (k == "--max-joint-speed") {
+        a.max_joint_speed = positive_real(k, v, DBL_MAX, "a positive number");
+      } else {
+        a.priority = static_cast<int>(parse_integer(k, v, 1, 99));
+      }
     }
-    if (!(a.rate >= 1.0 && a.rate <= 100000.0)) throw InputError("--rate must be in 1..100000");
-    if (!(a.duration > 0.0)) throw InputError("--duration must be positive");
-    if (a.telemetry_every < 1) throw InputError("--telemetry-every must be >= 1");
-    if (a.configuration != 1 && a.configuration != 2) throw InputError("--config must be 1 or 2");
-    if (!(a.max_joint_speed > 0.0)) throw InputError("--max-joint-speed must be positive");
-    if (a.priority < 1 || a.priority > 99) throw InputError("--priority must be in 1..99");
-    rt::parse_law_name(a.law);
+    if (a.input.rfind("udp:", 0) != 0) udp_port = 0;  // a later --input replaced it
   } catch (const std::exception& e) {
     err << "spacedyn rt: error: " << e.what() << "\n";
     return 2;
   }
 
   try {
+    // command source: a profile is read and checked before anything starts
+    std::vector<Message> profile;
+    const bool from_stdin = a.input == "stdin";
+    if (!from_stdin && udp_port == 0) {
+      bool has_stop = false;
+      profile = read_profile(a.input, has_stop);
+      if (!has_stop && !a.duration_given)
+        throw InputError(io::shown_path(a.input) +
+                         ": no 'stop' line, and no --duration: the run would not end");
+    }
+
     // the simulation: the paper's command direction held at zero speed until told
     // heap-held: a reader thread still blocked on stdin at the end keeps them (see below)
     auto model_owner = std::make_unique<const Model>(rrc7_parameters());
@@ -257,60 +336,41 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     rt::Loop& loop = *loop_owner;
     Shared& shared = *shared_owner;
 
-    // command source
-    std::vector<Message> profile;
     int udp_fd = -1;
-    if (a.input.rfind("udp:", 0) == 0) {
-      const double port = parse_double("--input udp:PORT", a.input.substr(4));
-      if (!(port >= 1 && port <= 65535 && port == std::floor(port)))
-        throw InputError("udp port must be 1..65535");
-      udp_fd = socket(AF_INET, SOCK_DGRAM, 0);
+    if (udp_port != 0) {
+      udp_fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
       sockaddr_in addr{};
       addr.sin_family = AF_INET;
-      addr.sin_port = htons(static_cast<uint16_t>(port));
+      addr.sin_port = htons(static_cast<uint16_t>(udp_port));
       addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (udp_fd < 0 || bind(udp_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-        throw InputError("cannot bind UDP 127.0.0.1:" + a.input.substr(4) + ": " +
-                         std::strerror(errno));
+      if (udp_fd < 0 || bind(udp_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+        const int e = errno;
+        if (udp_fd >= 0) close(udp_fd);
+        throw InputError("cannot bind UDP 127.0.0.1:" + std::to_string(udp_port) + ": " +
+                         std::strerror(e));
+      }
       timeval tv{0, 100000};  // recv wakes every 0.1 s to see the end of the run
       setsockopt(udp_fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    } else if (a.input != "stdin") {
-      std::ifstream f(a.input);
-      if (!f) throw InputError("cannot open profile '" + a.input + "'");
-      std::string line;
-      double last = 0.0;
-      for (int number = 1; std::getline(f, line); ++number) {
-        std::istringstream in(line);
-        std::string t;
-        if (!(in >> t) || t[0] == '#') continue;
-        Message m;
-        std::string rest;
-        std::getline(in, rest);
-        try {
-          m.at = parse_double("time", t);
-          if (!(m.at >= last)) throw InputError("times must be nondecreasing and >= 0");
-          if (!rt::parse_line(rest, m)) throw InputError("no command after the time");
-        } catch (const std::exception& e) {
-          throw InputError(a.input + ": line " + std::to_string(number) + ": " + e.what());
-        }
-        last = m.at;
-        profile.push_back(m);
-      }
     }
 
-    // telemetry file and drain thread (created before raising our priority: SCHED_OTHER)
-    std::unique_ptr<std::ofstream> csv;
+    // telemetry file (io::OutputFile: a temporary renamed at the end, or a device in place)
+    // and drain thread (created before raising our priority: SCHED_OTHER)
+    std::unique_ptr<io::OutputFile> csv;
     if (!a.telemetry.empty()) {
-      csv = std::make_unique<std::ofstream>(a.telemetry);
-      if (!*csv) throw InputError("cannot write telemetry '" + a.telemetry + "'");
-      *csv << rt::telemetry_header(model.num_q()) << "\n";
+      try {
+        csv = std::make_unique<io::OutputFile>(a.telemetry);
+      } catch (...) {
+        if (udp_fd >= 0) close(udp_fd);
+        throw;
+      }
+      csv->stream() << rt::telemetry_header(model.num_q()) << "\n";
     }
-    std::thread drainer(drain, std::ref(loop), csv.get(), std::ref(shared));
+    std::thread drainer(drain, std::ref(loop), csv ? &csv->stream() : nullptr, std::ref(shared));
     std::thread reader;
     if (udp_fd >= 0)
       reader = std::thread(read_udp, udp_fd, std::ref(loop), std::ref(shared));
-    else if (a.input == "stdin")
-      reader = std::thread(read_lines, std::ref(std::cin), std::ref(loop), std::ref(shared));
+    else if (from_stdin)
+      reader = std::thread(read_lines, std::ref(loop), std::ref(shared));
 
     // real-time set-up where permitted
     std::string sched = "SCHED_OTHER", locked = "no";
@@ -379,6 +439,10 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         reason = "eof";
         break;
       }
+      if (shared.output_failed.load(std::memory_order_relaxed)) {
+        reason = "write_error";  // reported by the commit below
+        break;
+      }
       // next absolute deadline; a tick that ended past it is a miss, late periods are skipped
       deadline += period;
       if (done > deadline) {
@@ -394,7 +458,7 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
     if (udp_fd >= 0) shutdown(udp_fd, SHUT_RDWR);
     if (reader.joinable()) {
-      if (a.input == "stdin" && !shared.input_closed.load() && !error && reason != "stop") {
+      if (from_stdin && !shared.input_closed.load() && !error && reason != "stop") {
         // stdin still open (duration ended): do not wait for the writer; the
         // thread may still touch the loop, so it is left alive until exit
         reader.detach();
@@ -407,14 +471,14 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
     drainer.join();
     if (udp_fd >= 0) close(udp_fd);
-    if (csv) {
-      csv->flush();
-      if (!*csv) throw InputError("cannot write telemetry '" + a.telemetry + "'");
-    }
+    if (csv) csv->commit();  // OutputError (exit 1) on any write failure; an old file kept
     if (error) {
       err << "spacedyn rt: error: " << shared.error << "\n";
       return 2;
     }
+    if (udp_port != 0 && shared.udp_rejected.load() > 0)
+      err << "spacedyn rt: note: " << shared.udp_rejected.load()
+          << " datagram(s) rejected, the first: " << shared.first_reject << "\n";
     // report
     out << "ticks " << latency.count() << "\n"
         << "rate_hz " << a.rate << "\n"
@@ -428,7 +492,11 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         << "telemetry_dropped " << loop.dropped_rows() << "\n"
         << "momentum_error " << loop.simulation().sample().momentum_error << "\n"
         << "stop_reason " << reason << "\n";
+    if (udp_port != 0) out << "udp_rejected " << shared.udp_rejected.load() << "\n";
     return reason == "blow_up" || reason == "controller_error" ? 1 : 0;
+  } catch (const OutputError& e) {
+    err << "spacedyn rt: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     err << "spacedyn rt: error: " << e.what() << "\n";
     return 2;

@@ -1,10 +1,17 @@
 // The core of `spacedyn rt`: protocol parser, histogram, telemetry rows, one tick.
 #include "rt_loop.hpp"
 
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
+#include <poll.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "options.hpp"
 #include "spacedyn/errors.hpp"
 
 namespace spacedyn::rt {
@@ -15,12 +22,25 @@ constexpr ControlLaw kLaws[] = {ControlLaw::Pseudoinverse, ControlLaw::NullSpace
                                 ControlLaw::DampedLeastSquares};
 constexpr const char* kLawNames[] = {"pinv", "nsm", "sc_pinv", "sc_nsm", "dls"};
 
-double number(const std::string& word, const char* what) {
-  char* end = nullptr;
-  const double x = std::strtod(word.c_str(), &end);
-  if (word.empty() || end != word.c_str() + word.size() || !std::isfinite(x))
-    throw InputError(std::string(what) + ": '" + word + "' is not a finite number");
-  return x;
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// The words of a line, separated by blanks (space, tab).
+std::vector<std::string> words_of(const std::string& line) {
+  std::vector<std::string> w;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) w.push_back(line.substr(start, i - start));
+  }
+  return w;
+}
+
+std::string shown(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
 }
 
 }  // namespace
@@ -41,7 +61,7 @@ std::int64_t Histogram::quantile(double p) const {
 ControlLaw parse_law_name(const std::string& name) {
   for (int i = 0; i < 5; ++i)
     if (name == kLawNames[i]) return kLaws[i];
-  throw InputError("law '" + name + "' is not one of pinv, nsm, sc_pinv, sc_nsm, dls");
+  throw InputError("law " + cli::quoted(name) + " is not one of pinv, nsm, sc_pinv, sc_nsm, dls");
 }
 
 const char* law_name(ControlLaw law) {
@@ -50,22 +70,72 @@ const char* law_name(ControlLaw law) {
   return "?";
 }
 
+double parse_number(const std::string& word, const char* what) {
+  // the syntax first: [sign] (digits [. [digits]] | . digits) [(e|E) [sign] digits]
+  const std::size_t n = word.size();
+  std::size_t i = 0, mantissa_digits = 0;
+  bool nonzero = false;
+  if (i < n && (word[i] == '+' || word[i] == '-')) ++i;
+  for (; i < n && is_digit(word[i]); ++i, ++mantissa_digits) nonzero = nonzero || word[i] != '0';
+  if (i < n && word[i] == '.')
+    for (++i; i < n && is_digit(word[i]); ++i, ++mantissa_digits)
+      nonzero = nonzero || word[i] != '0';
+  bool ok = mantissa_digits > 0;
+  if (ok && i < n && (word[i] == 'e' || word[i] == 'E')) {
+    ++i;
+    if (i < n && (word[i] == '+' || word[i] == '-')) ++i;
+    std::size_t exponent_digits = 0;
+    for (; i < n && is_digit(word[i]); ++i) ++exponent_digits;
+    ok = exponent_digits > 0;
+  }
+  if (!ok || i != n)
+    throw InputError(std::string(what) + ": " + cli::quoted(word) + " is not a decimal number");
+  // then the value (the C locale: the program never calls setlocale)
+  const double x = std::strtod(word.c_str(), nullptr);
+  if (!std::isfinite(x))
+    throw InputError(std::string(what) + ": " + cli::quoted(word) +
+                     " is out of range (magnitude above 1.7976931348623157e308)");
+  if (nonzero && !(std::fabs(x) >= DBL_MIN))
+    throw InputError(std::string(what) + ": " + cli::quoted(word) +
+                     " is too small (a nonzero magnitude below 2.2250738585072014e-308)");
+  return x + 0.0;  // -0 becomes 0
+}
+
 bool parse_line(const std::string& line, Message& m) {
-  std::istringstream in(line);
-  std::vector<std::string> w;
-  for (std::string word; in >> word;) w.push_back(word);
+  if (line.size() > kMaxLineBytes)
+    throw InputError("longer than " + std::to_string(kMaxLineBytes) + " bytes (the line limit)");
+  for (const char ch : line) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if ((u < 0x20 && u != '\t') || u == 0x7f) {
+      char buf[80];
+      std::snprintf(buf, sizeof buf, "contains a control character (byte 0x%02x)", u);
+      throw InputError(buf);
+    }
+  }
+  const std::vector<std::string> w = words_of(line);
   if (w.empty() || w[0][0] == '#') return false;
   if (w[0] == "cmd") {
     if (w.size() != 8)
       throw InputError("'cmd' needs 7 numbers: cmd sx sy sz wx wy wz speed (got " +
                        std::to_string(w.size() - 1) + ")");
     Vector6d S;
-    for (int i = 0; i < 6; ++i) S(i) = number(w[1 + i], "cmd screw");
-    const double speed = number(w[7], "cmd speed");
+    for (int i = 0; i < 6; ++i) S(i) = parse_number(w[1 + i], "cmd screw");
+    const double speed = parse_number(w[7], "cmd speed");
     if (speed < 0.0) throw InputError("cmd speed must be >= 0");
-    if (!(S.norm() > 0.0)) throw InputError("cmd screw must be nonzero");
+    if (speed > kMaxSpeed)
+      throw InputError("cmd speed: " + cli::quoted(w[7]) + " is above the limit of " +
+                       shown(kMaxSpeed));
+    // normalised scale-safely: by the largest magnitude first (then 1 <= |S| <= sqrt 6, no
+    // overflow or underflow in the norm), then by the norm
+    const double largest = S.cwiseAbs().maxCoeff();
+    if (!(largest > 0.0)) throw InputError("cmd screw must be nonzero");
+    const Vector6d scaled = S / largest;
+    const Vector6d unit = scaled / scaled.norm();
+    if (!unit.allFinite() || !(std::fabs(unit.norm() - 1.0) <= 1e-12))
+      throw InputError("cmd screw cannot be normalised to a unit vector (|S| - 1 = " +
+                       shown(unit.norm() - 1.0) + ")");
     m.kind = Message::Command;
-    m.command.S = S / S.norm();
+    m.command.S = unit;
     m.command.l = speed;
   } else if (w[0] == "hold") {
     if (w.size() != 1) throw InputError("'hold' takes no arguments");
@@ -80,10 +150,54 @@ bool parse_line(const std::string& line, Message& m) {
     if (w.size() != 1) throw InputError("'stop' takes no arguments");
     m.kind = Message::Stop;
   } else {
-    throw InputError("unknown command '" + w[0].substr(0, 40) +
-                     "' (commands: cmd, hold, law, stop)");
+    throw InputError("unknown command " + cli::quoted(w[0].substr(0, 40)) +
+                     " (commands: cmd, hold, law, stop)");
   }
   return true;
+}
+
+LineReader::LineReader(int fd, std::size_t max_line)
+    : fd_(fd), max_line_(max_line), buffer_(std::size_t{1} << 16) {}
+
+bool LineReader::next(std::string& line) {
+  line.clear();
+  bool started = false;  // some byte of this line was seen
+  for (;;) {
+    if (begin_ < end_) {
+      started = true;
+      const char* from = buffer_.data() + begin_;
+      const void* newline = std::memchr(from, '\n', end_ - begin_);
+      const std::size_t take =
+          newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - from)
+                  : end_ - begin_;
+      if (line.size() + take > max_line_)
+        throw InputError("longer than " + std::to_string(max_line_) + " bytes (the line limit)");
+      line.append(from, take);
+      begin_ += take;
+      if (newline) {
+        ++begin_;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        return true;
+      }
+    }
+    if (eof_) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      return started;
+    }
+    const ssize_t got = ::read(fd_, buffer_.data(), buffer_.size());
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {  // a non-blocking descriptor: wait
+        pollfd p{fd_, POLLIN, 0};
+        ::poll(&p, 1, -1);
+        continue;
+      }
+      throw InputError(std::string("cannot read: ") + std::strerror(errno));
+    }
+    begin_ = 0;
+    end_ = static_cast<std::size_t>(got);
+    if (got == 0) eof_ = true;
+  }
 }
 
 std::string telemetry_header(int n) {

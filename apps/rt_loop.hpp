@@ -1,8 +1,9 @@
 #pragma once
 // The core of `spacedyn rt` (docs/realtime.md): lock-free single-producer /
-// single-consumer rings, a latency histogram, the line protocol and one timed
-// tick. Nothing here allocates, locks or does I/O after construction, except
-// the parser (called by the input thread, outside the tick).
+// single-consumer rings, a latency histogram, the line protocol (parser, limits,
+// bounded line reader) and one timed tick. Nothing here allocates, locks or does
+// I/O after construction, except the parser and the line reader (called by the
+// input thread, outside the tick).
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -82,10 +83,50 @@ struct Message {
   double at = 0.0;  ///< scripted profiles: simulation time to apply it [s]
 };
 
+/// Limits of the protocol (docs/realtime.md, "Line protocol").
+/// A line holds at most this many bytes before its newline (stdin, profiles).
+constexpr std::size_t kMaxLineBytes = 4096;
+/// A UDP datagram holds at most this many bytes (one line, its newline included).
+constexpr std::size_t kMaxDatagramBytes = 512;
+/// The largest `cmd` speed l.
+constexpr double kMaxSpeed = 1e6;
+/// A profile file: at most this many bytes and this many messages.
+constexpr std::uintmax_t kMaxProfileBytes = std::uintmax_t{64} << 20;
+constexpr std::size_t kMaxProfileMessages = 1000000;
+
 /// Parses one protocol line (docs/realtime.md): "cmd sx sy sz wx wy wz speed",
 /// "hold", "law NAME", "stop". Returns false for a blank or comment line;
-/// throws InputError naming the problem for a bad one.
+/// throws InputError naming the problem for a bad one: more than kMaxLineBytes
+/// bytes, a control character other than tab (NUL included), a word that is not
+/// a decimal number in range, a screw that is zero, a speed outside [0, kMaxSpeed].
+/// An accepted `cmd` has a finite screw of unit norm (to 1e-12) and a finite
+/// speed in [0, kMaxSpeed]; `hold` has S = 0 and l = 0.
 bool parse_line(const std::string& line, Message& message);
+
+/// A protocol number (docs/realtime.md): decimal syntax only ([sign] digits [. digits]
+/// [e [sign] digits]; no hex, inf, nan, no other characters), finite, and 0 or of a
+/// magnitude of at least 2.2250738585072014e-308 (no subnormals). Throws InputError
+/// "WHAT: 'WORD' is ...".
+double parse_number(const std::string& word, const char* what);
+
+/// Reads lines from a file descriptor (stdin) in bounded chunks: a line longer than
+/// `max_line` bytes is refused as soon as that many bytes have been seen, without
+/// reading the rest of it.
+class LineReader {
+ public:
+  explicit LineReader(int fd, std::size_t max_line = kMaxLineBytes);
+  /// The next line without its newline (nor a CR before it): true; false at the end of
+  /// input. A last line without a newline counts. Throws InputError for a line that is too
+  /// long or a read error.
+  bool next(std::string& line);
+
+ private:
+  int fd_;
+  std::size_t max_line_;
+  std::vector<char> buffer_;
+  std::size_t begin_ = 0, end_ = 0;
+  bool eof_ = false;
+};
 
 /// Law names of the protocol and the CLI.
 ControlLaw parse_law_name(const std::string& name);

@@ -4,6 +4,7 @@
 // state, exit status), scripted profiles, option errors, and the ring buffer
 // and latency histogram against direct computations.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -11,7 +12,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -84,20 +87,48 @@ fs::path temp_dir(const std::string& name) {
   return dir;
 }
 
-// runs `spacedyn rt ARGS` with `lines` written to its stdin, waiting `pause_ms`
-// after each; returns the exit status, stdout and stderr in files of dir
-int run_rt(const fs::path& dir, const std::string& args, const std::vector<std::string>& lines,
-           int pause_ms) {
-  const std::string cmd = std::string("'") + SPACEDYN_CLI_PATH + "' rt " + args + " > '" +
-                          (dir / "out.txt").string() + "' 2> '" + (dir / "err.txt").string() + "'";
-  FILE* p = popen(cmd.c_str(), "w");
-  if (!p) return -1;
+// runs `spacedyn rt ARGS` (fork and exec with an argv: no shell) with `lines` written to its
+// stdin, waiting `pause_ms` after each; returns the exit status (-1: not started or killed),
+// stdout and stderr in the files out.txt and err.txt of dir
+int run_rt(const fs::path& dir, const std::vector<std::string>& args,
+           const std::vector<std::string>& lines, int pause_ms) {
+  std::vector<std::string> words = {SPACEDYN_CLI_PATH, "rt"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  std::signal(SIGPIPE, SIG_IGN);  // a child that exits early: EPIPE here, not a signal
+  int in[2];
+  if (pipe2(in, O_CLOEXEC) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    std::signal(SIGPIPE, SIG_DFL);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (o < 0 || e < 0 || dup2(in[0], 0) < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(in[0]);
+  if (pid < 0) {
+    close(in[1]);
+    return -1;
+  }
   for (const std::string& l : lines) {
-    std::fputs((l + "\n").c_str(), p);
-    std::fflush(p);
+    const std::string text = l + "\n";
+    for (std::size_t done = 0; done < text.size();) {
+      const ssize_t w = write(in[1], text.data() + done, text.size() - done);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) break;
+      done += static_cast<std::size_t>(w);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
   }
-  const int status = pclose(p);
+  close(in[1]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -139,11 +170,11 @@ void expect_commanded_motion(const Csv& csv, double tol, int& steps_checked) {
 TEST(RtCommand, LineProtocolEndToEnd) {
   const fs::path dir = temp_dir("protocol");
   const fs::path tel = dir / "telemetry.csv";
-  const int status =
-      run_rt(dir, "--rate 1000 --law sc_nsm --no-realtime --telemetry '" + tel.string() + "'",
-             {"# teleoperation session", "law pinv", "cmd 1 0 0 0 0 0 0.05", "",
-              "cmd 0 0 2 0 0 0 0.05", "stop"},
-             150);
+  const int status = run_rt(
+      dir, {"--rate", "1000", "--law", "sc_nsm", "--no-realtime", "--telemetry", tel.string()},
+      {"# teleoperation session", "law pinv", "cmd 1 0 0 0 0 0 0.05", "", "cmd 0 0 2 0 0 0 0.05",
+       "stop"},
+      150);
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
   const std::string report = slurp(dir / "out.txt");
   EXPECT_NE(report.find("stop_reason stop"), std::string::npos) << report;
@@ -188,8 +219,8 @@ TEST(RtCommand, ScriptedProfile) {
       << "# t [s], protocol line\n0 law pinv\n0 cmd 1 0 0 0 0 0 0.1\n"
          "0.05 cmd 0 1 0 0 0 0 0.1\n0.1 stop\n";
   const int status = run_rt(dir,
-                            "--rate 2000 --no-realtime --input '" + (dir / "profile.txt").string() +
-                                "' --telemetry '" + tel.string() + "'",
+                            {"--rate", "2000", "--no-realtime", "--input",
+                             (dir / "profile.txt").string(), "--telemetry", tel.string()},
                             {}, 0);
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
   const Csv csv = read_csv(tel);
@@ -240,8 +271,8 @@ TEST(RtCommand, UdpDatagramsOnLoopback) {
     close(fd);
   });
   const int status = run_rt(dir,
-                            "--no-realtime --duration 5 --input udp:" + std::to_string(port) +
-                                " --telemetry '" + tel.string() + "'",
+                            {"--no-realtime", "--duration", "5", "--input",
+                             "udp:" + std::to_string(port), "--telemetry", tel.string()},
                             {}, 0);
   sender.join();
   EXPECT_EQ(status, 0) << slurp(dir / "err.txt");
@@ -261,11 +292,11 @@ TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
       {"law fast", "line 2: law 'fast' is not one of"},
       {"cmd 1 0 0 0 0 0 -1", "line 2: cmd speed must be >= 0"},
       {"cmd 0 0 0 0 0 0 1", "line 2: cmd screw must be nonzero"},
-      {"cmd 1 0 0 0 0 nan 1", "line 2: cmd screw: 'nan' is not a finite number"},
+      {"cmd 1 0 0 0 0 nan 1", "line 2: cmd screw: 'nan' is not a decimal number"},
       {"jump", "line 2: unknown command 'jump'"}};
   for (const auto& [line, message] : cases) {
     const fs::path dir = temp_dir("bad");
-    EXPECT_EQ(run_rt(dir, "--no-realtime", {"hold", line}, 20), 2) << line;
+    EXPECT_EQ(run_rt(dir, {"--no-realtime"}, {"hold", line}, 20), 2) << line;
     const std::string err = slurp(dir / "err.txt");
     EXPECT_NE(err.find("spacedyn rt: error: " + message), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
@@ -275,14 +306,18 @@ TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
 
 TEST(RtCommand, HelpAndBadOptions) {
   const fs::path dir = temp_dir("options");
-  EXPECT_EQ(run_rt(dir, "--help", {}, 0), 0);
+  EXPECT_EQ(run_rt(dir, {"--help"}, {}, 0), 0);
   EXPECT_EQ(slurp(dir / "out.txt").rfind("usage: spacedyn rt", 0), 0u);
-  for (const std::string args : {"--rate 0", "--rate 1e6", "--law fast", "--bogus", "--rate",
-                                 "--config 3", "--duration -1", "--input /nonexistent/profile"}) {
-    EXPECT_EQ(run_rt(dir, args, {}, 0), 2) << args;
+  const std::vector<std::vector<std::string>> bad = {
+      {"--rate", "0"},      {"--rate", "1e6"},
+      {"--law", "fast"},    {"--bogus"},
+      {"--rate"},           {"--config", "3"},
+      {"--duration", "-1"}, {"--input", "/nonexistent/profile"}};
+  for (const std::vector<std::string>& args : bad) {
+    EXPECT_EQ(run_rt(dir, args, {}, 0), 2) << args[0];
     const std::string err = slurp(dir / "err.txt");
-    EXPECT_EQ(err.rfind("spacedyn rt: error: ", 0), 0u) << args << ": " << err;
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    EXPECT_EQ(err.rfind("spacedyn rt: error: ", 0), 0u) << args[0] << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args[0] << ": " << err;
   }
   fs::remove_all(dir);
 }
