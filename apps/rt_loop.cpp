@@ -192,7 +192,7 @@ bool LineReader::next(std::string& line) {
         ::poll(&p, 1, -1);
         continue;
       }
-      throw InputError(std::string("cannot read: ") + std::strerror(errno));
+      throw InputError(std::string("cannot read the input: ") + std::strerror(errno));
     }
     begin_ = 0;
     end_ = static_cast<std::size_t>(got);
