@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <pthread.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cfloat>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +60,9 @@ timespec to_timespec(std::int64_t ns) {
   return ts;
 }
 
+// How long the end of the run waits for a telemetry writer that makes no progress.
+constexpr std::chrono::seconds kDrainStall{3};
+
 // A finite number in (0, max] (parse_real's syntax).
 double positive_real(const std::string& option, const std::string& text, double max,
                      const char* range) {
@@ -70,7 +75,9 @@ double positive_real(const std::string& option, const std::string& text, double 
 struct Shared {
   std::atomic<bool> done{false};
   std::atomic<bool> input_closed{false};
-  std::atomic<bool> output_failed{false};  // the drain thread could not write the telemetry
+  std::atomic<bool> output_failed{false};      // the drain thread could not write the telemetry
+  std::atomic<std::uint64_t> drained_rows{0};  // progress of the drain thread
+  std::atomic<bool> drain_finished{false};     // every row written and the stream flushed
   std::string error;  // written by the input thread before it pushes an Error message
   std::atomic<std::uint64_t> udp_rejected{0};
   std::string first_reject;  // written by the UDP thread, read after it is joined
@@ -181,6 +188,11 @@ std::vector<Message> read_profile(const std::string& path, bool& has_stop) {
 
 // drain thread: telemetry rows to CSV (or discarded), outside the tick
 void drain(rt::Loop& loop, std::ostream* csv, Shared& shared) {
+  // a pipe whose reader went away: EPIPE (an error line, exit 1), not a SIGPIPE death
+  sigset_t pipe_signal;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
   char buf[64];
   for (;;) {
     const double* row = loop.front_row();
@@ -210,7 +222,14 @@ void drain(rt::Loop& loop, std::ostream* csv, Shared& shared) {
       }
     }
     loop.pop_row();
+    shared.drained_rows.fetch_add(1);
   }
+  // the last flush here, not in commit(): a FIFO nobody reads blocks this thread only
+  if (csv && !shared.output_failed.load()) {
+    csv->flush();
+    if (!*csv) shared.output_failed.store(true);
+  }
+  shared.drain_finished.store(true);
 }
 
 std::string us(std::int64_t ns) {
@@ -469,8 +488,28 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         reader.join();
       }
     }
-    drainer.join();
     if (udp_fd >= 0) close(udp_fd);
+    // the drain thread: a FIFO whose reader stopped reading must not hang the end of the run
+    std::uint64_t drained = shared.drained_rows.load();
+    auto progress = std::chrono::steady_clock::now();
+    while (!shared.drain_finished.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      const auto now = std::chrono::steady_clock::now();
+      if (shared.drained_rows.load() != drained) {
+        drained = shared.drained_rows.load();
+        progress = now;
+      } else if (now - progress > kDrainStall) {
+        // the thread is blocked in a write and keeps the stream: left alive until exit
+        drainer.detach();
+        (void)csv.release();
+        (void)model_owner.release();
+        (void)loop_owner.release();
+        (void)shared_owner.release();
+        throw OutputError("cannot write '" + io::shown_path(a.telemetry) +
+                          "': nothing read it for " + std::to_string(kDrainStall.count()) + " s");
+      }
+    }
+    drainer.join();
     if (csv) csv->commit();  // OutputError (exit 1) on any write failure; an old file kept
     if (error) {
       err << "spacedyn rt: error: " << shared.error << "\n";

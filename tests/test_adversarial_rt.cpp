@@ -56,6 +56,7 @@ struct Spec {
   std::size_t endless = 0;        // then this many bytes of 'a' (no newline), if the child reads
   bool hold_stdin = false;        // keep stdin open until the child exits (not end of input)
   std::string stdin_path;         // instead of a pipe: this file (opened read-only)
+  std::string stdout_path;        // instead of a temporary file: this file (opened write-only)
   rlim_t address_space = 0;       // RLIMIT_AS of the child [bytes], 0: none
   rlim_t file_size = 0;           // RLIMIT_FSIZE of the child [bytes] (SIGXFSZ ignored), 0: none
   int timeout_ms = 20000;         // killed after this (then status -1)
@@ -95,6 +96,8 @@ Child spawn(const Spec& spec) {
   Child c;
   c.out = std::tmpfile();
   c.err = std::tmpfile();
+  const int stdout_fd =
+      spec.stdout_path.empty() ? -1 : open(spec.stdout_path.c_str(), O_WRONLY | O_CLOEXEC);
   int pipe_fds[2] = {-1, -1};
   int stdin_fd = -1;
   if (!spec.stdin_path.empty()) {
@@ -103,7 +106,7 @@ Child spawn(const Spec& spec) {
     stdin_fd = pipe_fds[0];
   }
   if (!c.out || !c.err || stdin_fd < 0) return c;
-  const int out_fd = fileno(c.out), err_fd = fileno(c.err);
+  const int out_fd = stdout_fd >= 0 ? stdout_fd : fileno(c.out), err_fd = fileno(c.err);
   c.start = Clock::now();
   c.pid = fork();
   if (c.pid == 0) {  // only async-signal-safe calls until exec
@@ -122,6 +125,7 @@ Child spawn(const Spec& spec) {
     _exit(127);
   }
   close(stdin_fd);
+  if (stdout_fd >= 0) close(stdout_fd);
   c.in = pipe_fds[1];
   if (c.in >= 0) fcntl(c.in, F_SETFL, fcntl(c.in, F_GETFL) | O_NONBLOCK);
   return c;
@@ -780,6 +784,59 @@ TEST(AdversarialRt, TelemetryWriteFailuresExit1) {
     EXPECT_LT(r.seconds, 10.0) << path;
   }
   fs::remove_all(dir);
+}
+
+TEST(AdversarialRt, TelemetryPipeReadersThatGoAwayOrStall) {
+  const fs::path dir = temp_dir("fifo_reader");
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  // a reader that takes 1000 bytes and closes: EPIPE (not a SIGPIPE death), exit 1, promptly
+  {
+    const int reader = open(fifo.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    Spec spec;
+    spec.args = with(kQuick, {"--duration", "60", "--telemetry", fifo});
+    spec.hold_stdin = true;
+    spec.timeout_ms = 10000;
+    Child child = spawn(spec);
+    std::size_t got = 0;
+    char buf[1000];
+    const auto start = Clock::now();
+    while (got < sizeof buf && Clock::now() - start < std::chrono::seconds(5)) {
+      pollfd p{reader, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      const ssize_t n = read(reader, buf, sizeof buf - got);
+      if (n > 0) got += static_cast<std::size_t>(n);
+    }
+    close(reader);
+    const Outcome r = finish(child, spec);
+    expect_one_error_line(r, 1, "cannot write '" + fifo + "': Broken pipe", "reader gone");
+  }
+  // a reader that never reads: the end of the run gives up after 3 s without progress
+  {
+    const int reader = open(fifo.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    ASSERT_GE(reader, 0);
+    Spec spec;
+    spec.args = with(kQuick, {"--duration", "0.3", "--telemetry", fifo});
+    spec.hold_stdin = true;
+    spec.timeout_ms = 15000;
+    const Outcome r = run(spec);
+    close(reader);
+    expect_one_error_line(r, 1, "cannot write '" + fifo + "': nothing read it for 3 s",
+                          "reader stalled");
+    EXPECT_LT(r.seconds, 10.0);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(AdversarialRt, ReportToAFullDeviceExit1) {
+  Spec spec;
+  spec.args = with(kQuick, {"--duration", "0.01"});
+  spec.stdout_path = "/dev/full";
+  spec.hold_stdin = true;
+  const Outcome r = run(spec);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.err, "spacedyn: error: cannot write to standard output\n");
 }
 
 TEST(AdversarialRt, FailedTelemetryLeavesTheOldFile) {
