@@ -17,6 +17,7 @@ endfunction()
 
 spacedyn_fuzzer(fuzz_model_json spacedyn::spacedyn)
 spacedyn_fuzzer(fuzz_eval_input spacedyn_cli)
+spacedyn_fuzzer(fuzz_rt_line spacedyn_cli)
 if(EXISTS ${PROJECT_SOURCE_DIR}/libspacedyn/include/spacedyn/io/urdf.hpp)
   spacedyn_fuzzer(fuzz_urdf spacedyn::spacedyn)
 endif()

@@ -10,6 +10,7 @@
 
 #include "../fuzz/fuzz_contracts.hpp"
 #include "../fuzz/fuzz_eval_contract.hpp"
+#include "../fuzz/fuzz_rt_line_contract.hpp"
 #include "test_support.hpp"
 #if __has_include("spacedyn/io/urdf.hpp")
 #include "../fuzz/fuzz_urdf_contract.hpp"
@@ -57,6 +58,8 @@ void replay(const std::string& target, Check check) {
 TEST(FuzzRegressions, ModelJson) { replay("model_json", fuzz::check_model_json); }
 
 TEST(FuzzRegressions, EvalInput) { replay("eval_input", fuzz::check_eval_input); }
+
+TEST(FuzzRegressions, RtLine) { replay("rt_line", fuzz::check_rt_line); }
 
 TEST(FuzzRegressions, Urdf) {
 #if defined(SPACEDYN_HAS_URDF)
