@@ -60,6 +60,13 @@ timespec to_timespec(std::int64_t ns) {
   return ts;
 }
 
+// Objects a detached thread may still use: never destroyed, and reachable from this global
+// root until exit (so that a leak checker does not report them).
+void keep_alive(const void* object) {
+  static std::vector<const void*>* kept = new std::vector<const void*>();
+  if (object) kept->push_back(object);
+}
+
 // How long the end of the run waits for a telemetry writer that makes no progress.
 constexpr std::chrono::seconds kDrainStall{3};
 
@@ -481,9 +488,9 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         // stdin still open (duration ended): do not wait for the writer; the
         // thread may still touch the loop, so it is left alive until exit
         reader.detach();
-        model_owner.release();
-        loop_owner.release();
-        shared_owner.release();
+        keep_alive(model_owner.release());
+        keep_alive(loop_owner.release());
+        keep_alive(shared_owner.release());
       } else {
         reader.join();
       }
@@ -501,10 +508,10 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       } else if (now - progress > kDrainStall) {
         // the thread is blocked in a write and keeps the stream: left alive until exit
         drainer.detach();
-        (void)csv.release();
-        (void)model_owner.release();
-        (void)loop_owner.release();
-        (void)shared_owner.release();
+        keep_alive(csv.release());
+        keep_alive(model_owner.release());
+        keep_alive(loop_owner.release());
+        keep_alive(shared_owner.release());
         throw OutputError("cannot write '" + io::shown_path(a.telemetry) +
                           "': nothing read it for " + std::to_string(kDrainStall.count()) + " s");
       }

@@ -115,6 +115,18 @@ int run_rt(const fs::path& dir, const std::vector<std::string>& args,
     close(in[1]);
     return -1;
   }
+  if (!lines.empty()) {
+    // the first line only once the loop runs (its reader and drain threads started, and 0.1 s
+    // of ticks): a slow start (a sanitizer build) must not apply it before the first tick
+    const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+    for (int i = 0; i < 10000; ++i) {
+      std::error_code ec;
+      const auto n = std::distance(fs::directory_iterator(tasks, ec), fs::directory_iterator());
+      if (ec || n >= 3) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   for (const std::string& l : lines) {
     const std::string text = l + "\n";
     for (std::size_t done = 0; done < text.size();) {
