@@ -635,6 +635,21 @@ TEST(AdversarialRt, ProfilesAreRegularFilesOnly) {
   fs::remove_all(dir);
 }
 
+TEST(AdversarialRt, ProfileMessageLimit) {
+  // 1,000,001 messages in 7 MB: refused at the one past the limit, before the run
+  const fs::path dir = temp_dir("profile_limit");
+  const std::string p = (dir / "profile.txt").string();
+  std::string text;
+  for (int i = 0; i <= 1000000; ++i) text += "0 hold\n";
+  write_bytes(p, text);
+  Spec spec;
+  spec.args = with(kQuick, {"--input", p, "--duration", "1"});
+  expect_one_error_line(run(spec), 2,
+                        p + ": line 1000001: more than 1000000 messages (the profile limit)",
+                        "too many messages");
+  fs::remove_all(dir);
+}
+
 TEST(AdversarialRt, ProfileEdgesRun) {
   const fs::path dir = temp_dir("profile_edges");
   // no stop, but --duration; CRLF lines; a 4096-byte line; equal times
