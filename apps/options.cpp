@@ -35,8 +35,9 @@ double parse_real(const std::string& option, const std::string& text, double min
   char* end = nullptr;
   errno = 0;
   const double x = std::strtod(begin, &end);
+  // decimal only: digits, a sign, a point and an exponent (no hex floats, no words)
   const bool whole = !text.empty() && end == begin + text.size() &&
-                     text.find_first_of(" \t\n\r\f\v") == std::string::npos;
+                     text.find_first_not_of("0123456789+-.eE") == std::string::npos;
   if (!whole || std::isnan(x)) throw InputError(option + ": " + quoted(text) + " is not a number");
   if (!std::isfinite(x) || (errno == ERANGE && std::fabs(x) > 1.0))
     throw InputError(option + ": " + quoted(text) + " is out of the range of finite numbers");

@@ -177,6 +177,8 @@ OutputFile::OutputFile(const std::string& path) : impl_(std::make_unique<Impl>()
       // a device, FIFO or socket: written in place (never renamed over)
       // (O_NONBLOCK: a FIFO nobody reads is refused, ENXIO, instead of blocking the open)
       s.fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+      if (s.fd < 0 && errno == ENXIO && S_ISFIFO(st.st_mode))
+        fail("write", path, "is a FIFO that no process is reading");
       if (s.fd < 0) fail("write", path, errno_text(errno));
       ::fcntl(s.fd, F_SETFL, ::fcntl(s.fd, F_GETFL) & ~O_NONBLOCK);
     } else {
