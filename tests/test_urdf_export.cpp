@@ -125,9 +125,20 @@ TEST(UrdfExport, ModelToUrdfToModelForRandomTreesAndTheBuiltInModel) {
 
 TEST(UrdfExport, RefusesCollidingNames) {
   LinkParameters p = rrc7_parameters();
+  // link names that collide with each other are refused by Model itself (check_names) ...
   p.link_names = {"a", "b", "c", "d", "e", "f", "a"};
   try {
     export_urdf(p);
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_TRUE(contains_all(e.what(), {"link 7: name \"a\" is also the name of link 1"}));
+  }
+  // ... the export's own rule: an end-point frame named like a link
+  p.link_names = {"a", "b", "c", "d", "e", "f", "g"};
+  UrdfExportOptions o;
+  o.end_point_names = {"a"};
+  try {
+    export_urdf(p, o);
     FAIL() << "no error";
   } catch (const ModelError& e) {
     EXPECT_TRUE(contains_all(e.what(), {"link name 'a' is used twice"}));

@@ -2,8 +2,13 @@
 #include "spacedyn/model.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 #include "spacedyn/errors.hpp"
 #include "spacedyn/rotation.hpp"
@@ -68,7 +73,89 @@ void check_finite(const std::string& where, const char* field, const Eigen::Vect
   if (!v.allFinite()) fail(where, std::string(field) + " has a NaN or infinite entry");
 }
 
+// every Model gets its own id (copies keep it): Data remembers the model it was made for
+std::atomic<std::uint64_t> g_next_model_id{1};
+
+// a name as a message shows it: quoted, control characters and bytes >= 0x80 as \xNN
+std::string quoted(const std::string& name) {
+  std::string s = "\"";
+  for (const char ch : name.substr(0, 64)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\') {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
+    } else {
+      s += ch;
+    }
+  }
+  return s + (name.size() > 64 ? "...\"" : "\"");
+}
+
+// the rule of one name: empty string if it is non-empty UTF-8 without control characters
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "name is empty";
+  const auto* b = reinterpret_cast<const unsigned char*>(name.data());
+  const std::size_t n = name.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    if (c < 0x20 || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      return "name " + quoted(name) + " has a control character (byte " + std::to_string(i) +
+             " is " + code + ")";
+    }
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    // UTF-8: the sequence length from the lead byte, no overlong forms, no surrogates, at
+    // most U+10FFFF
+    int len = 0;
+    unsigned int cp = 0;
+    if (c >= 0xc2 && c <= 0xdf)
+      len = 2, cp = c & 0x1f;
+    else if (c >= 0xe0 && c <= 0xef)
+      len = 3, cp = c & 0x0f;
+    else if (c >= 0xf0 && c <= 0xf4)
+      len = 4, cp = c & 0x07;
+    bool valid = len > 0 && i + static_cast<std::size_t>(len) <= n;
+    for (int k = 1; valid && k < len; ++k) {
+      valid = (b[i + k] & 0xc0) == 0x80;
+      cp = (cp << 6) | (b[i + k] & 0x3f);
+    }
+    if (valid)
+      valid = !(len == 3 && cp < 0x800) && !(len == 4 && (cp < 0x10000 || cp > 0x10ffff)) &&
+              !(cp >= 0xd800 && cp <= 0xdfff);
+    if (!valid)
+      return "name " + quoted(name) + " is not valid UTF-8 (at byte " + std::to_string(i) + ")";
+    i += static_cast<std::size_t>(len);
+  }
+  return {};
+}
+
 }  // namespace
+
+std::string check_names(const LinkParameters& p) {
+  if (!p.base_name.empty()) {
+    const std::string bad = name_problem(p.base_name);
+    if (!bad.empty()) return "base: " + bad;
+  }
+  std::unordered_map<std::string_view, int> seen;  // name -> body (0 = base)
+  seen.reserve(p.link_names.size() + 1);
+  seen.emplace(p.base_name.empty() ? std::string_view("base") : std::string_view(p.base_name), 0);
+  for (std::size_t k = 0; k < p.link_names.size(); ++k) {
+    const std::string& name = p.link_names[k];
+    const std::string where = link_label(static_cast<int>(k) + 1) + ": ";
+    const std::string bad = name_problem(name);
+    if (!bad.empty()) return where + bad;
+    const auto [it, fresh] = seen.emplace(std::string_view(name), static_cast<int>(k) + 1);
+    if (!fresh)
+      return where + "name " + quoted(name) + " is also the name of " +
+             (it->second == 0 ? std::string("the base") : link_label(it->second));
+  }
+  return {};
+}
 
 SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
   SignedAxes a;
@@ -93,7 +180,7 @@ SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
   return a;
 }
 
-Model::Model(LinkParameters p) : params_(std::move(p)) {
+Model::Model(LinkParameters p) : params_(std::move(p)), id_(g_next_model_id.fetch_add(1)) {
   const LinkParameters& lp = params_;
   n_ = lp.num_q();
   base_ = lp.base;
@@ -114,6 +201,7 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
   check_size("Qi", lp.Qi.size());
   check_size("Qe", lp.Qe.size());
   if (!lp.link_names.empty()) check_size("link_names", lp.link_names.size());
+  if (const std::string bad = check_names(lp); !bad.empty()) throw ModelError(bad);
   if (!lp.gravity.allFinite()) fail("model", "gravity has a NaN or infinite entry");
   gravity_ = lp.gravity;
 
@@ -190,6 +278,8 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
       const Eigen::Vector3d r = cc(i, i);
       const double moment = lp.inertia[k](2, 2) + lp.m[k] * (r(0) * r(0) + r(1) * r(1));
       const double size = lp.inertia[k].cwiseAbs().maxCoeff() + lp.m[k] * r.squaredNorm();
+      if (!std::isfinite(moment) || !std::isfinite(size))
+        fail(where, "moment of inertia about its joint axis is not finite (Izz + m r^2 overflows)");
       if (!(moment > 1e-12 * size))
         fail(where,
              "moment of inertia about its joint axis is zero (a point mass or a rod on "
@@ -224,13 +314,25 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
       e.link = i;
       e.p_LE = lp.ce[k];
       e.R_LE = rpy_to_rotation(lp.Qe[k]);
-      for (int b = i; b != 0; b = parent_[b]) e.chain.insert(e.chain.begin(), b);
+      for (int b = i; b != 0; b = parent_[b]) e.chain.push_back(b);  // O(depth)
+      std::reverse(e.chain.begin(), e.chain.end());
       endpoint_of_link_[i] = static_cast<int>(endpoints_.size());
       endpoints_.push_back(std::move(e));
     }
   }
+  // derived constants must be finite: the total mass (every subtree's is at most that, all
+  // masses being >= 0), the joint-to-joint offsets, the composite constants
+  if (!std::isfinite(total_mass_))
+    fail("model",
+         "total mass m0 + sum m_i is not finite (it overflows: " + show(total_mass_) + " kg)");
   p_JJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
-  for (int b = 1; b <= n_; ++b) p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
+  for (int b = 1; b <= n_; ++b) {
+    p_JJ_[b] = p_PJ_[b] - p_LJ_[parent_[b]];
+    if (!p_JJ_[b].allFinite())
+      fail(link_label(b),
+           "the offset from the parent's joint to this joint (p_PJ - p_LJ of the parent) is not "
+           "finite (it overflows)");
+  }
   // composite constants: body b about its joint point (centroid at -p_LJ, parallel axis
   // I + m ((c.c) 1 - c c')), its subtree mass, and each revolute child's subtree mass at
   // the child's joint point (children have larger indices: subtree masses first)
@@ -255,6 +357,11 @@ Model::Model(LinkParameters p) : params_(std::move(p)) {
                                              I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2))
                                                 .finished();
   }
+  for (int b = 0; b <= n_; ++b)
+    if (!composite_constants_.col(b).allFinite())
+      fail(b == 0 ? std::string("base") : link_label(b),
+           "the composite inertia constants (its inertia about its joint point, its children's "
+           "subtree masses at their joint points) are not finite (they overflow)");
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);

@@ -1,6 +1,7 @@
 #pragma once
 // The link-tree model (SpaceDyn's LP): link parameters in, validated Model out.
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -48,6 +49,14 @@ struct LinkParameters {
   int num_q() const { return static_cast<int>(BB.size()); }
 };
 
+/// The body names' rule, checked by Model's constructor and by the JSON reader: every
+/// entry of link_names (when given) and base_name (when given; empty means "base") is
+/// non-empty, valid UTF-8 without control characters (no byte below 0x20, no 0x7f: no NUL,
+/// newline or tab), and all body names (base included) differ. Returns an empty string if
+/// valid, else a message naming the body, e.g. "link 3: name is empty" or
+/// "link 5: name \"arm\" is also the name of link 2".
+std::string check_names(const LinkParameters& parameters);
+
 /// A rotation made of quarter turns (a signed permutation): column j is
 /// sign[j] times unit axis axis[j]. Lets kinematics compose R_A R by reordering
 /// the columns of R_A instead of multiplying.
@@ -83,8 +92,16 @@ struct EndPoint {
 class Model {
  public:
   /// Validates the parameters and builds the model. Throws ModelError naming
-  /// the link and the rule on bad input.
+  /// the link and the rule on bad input: sizes, topology, masses, inertias, vectors and
+  /// angles finite, names (check_names), and every derived constant finite (total mass,
+  /// joint-to-joint offsets, composite constants; e.g. two masses of 1e308 overflow the
+  /// total). O(n depth) time (each end point's chain is O(depth)), O(n) memory.
   explicit Model(LinkParameters parameters);
+
+  /// This model's identity, unique in the process (a counter taken by the constructor)
+  /// and kept by copies: Data and ControllerData remember the id of the model they were
+  /// made for, and every algorithm checks it (InputError "... was made for another model").
+  std::uint64_t id() const { return id_; }
 
   int num_links() const { return n_; }        ///< n (joints = links besides the base)
   int num_q() const { return n_; }            ///< joint coordinates
@@ -148,6 +165,7 @@ class Model {
 
  private:
   LinkParameters params_;
+  std::uint64_t id_ = 0;
   int n_ = 0;
   int nv_ = 0;
   BaseType base_ = BaseType::Free;

@@ -169,6 +169,9 @@ LinkParameters read_model(Reader reader, const Json& model,
         reader, model, "link_names", n, "strings",
         [&](const Json& j, const std::string& f) { return reader.string(j, f); });
   }
+  // the names' rule is Model's (check_names), reported against the file here
+  if (const std::string bad = check_names(p); !bad.empty())
+    reader.fail(bad.rfind("base", 0) == 0 ? "base_name" : "link_names", bad);
   return p;
 }
 
