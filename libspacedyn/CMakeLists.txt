@@ -3,6 +3,7 @@ add_library(spacedyn
   src/rotation.cpp
   src/state.cpp
   src/data.cpp
+  src/checks.cpp
   src/spatial.cpp
   src/kinematics.cpp
   src/jacobians.cpp

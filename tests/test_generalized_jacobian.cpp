@@ -133,7 +133,17 @@ TEST(GeneralizedJacobian, MatchesFiniteDifferenceAlongFreeFloatingDynamics) {
   Data d(model);
   State sp = s, sm = s;
   rk4_step(model, d, sp, loads, kH);
-  rk4_step(model, d, sm, loads, -kH);
+  // one step back in time (rk4_step takes dt > 0 only): the dynamics are time-reversible
+  // (no loads, forces even in the velocities), so reversing the velocities, stepping forward
+  // and reversing them again is RK4's step of -kH, stage for stage
+  const auto reverse = [](State& x) {
+    x.v_WB = -x.v_WB;
+    x.w_WB = -x.w_WB;
+    x.qd = -x.qd;
+  };
+  reverse(sm);
+  rk4_step(model, d, sm, loads, kH);
+  reverse(sm);
   for (int k = 0; k < model.num_endpoints(); ++k) {
     const Matrix6Xd J = generalized_jacobian(model, d, s, k);
     EXPECT_TRUE(near(J * s.qd, endpoint_pose_fd(model, sp, sm, k), kFdTol)) << "end point " << k;

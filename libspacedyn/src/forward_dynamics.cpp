@@ -1,6 +1,7 @@
 // Forward dynamics: articulated-body algorithm, and HH + Cholesky (f_dyn).
 #include "spacedyn/forward_dynamics.hpp"
 
+#include "checks.hpp"
 #include "cholesky.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spatial.hpp"
@@ -9,6 +10,13 @@ namespace spacedyn {
 
 const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State& s,
                                         const Loads& loads) {
+  detail::check_call("forward_dynamics", model, d, s);
+  detail::check_loads_sizes("forward_dynamics", model, loads);
+  return detail::articulated_body(model, d, s, loads);
+}
+
+const Eigen::VectorXd& detail::articulated_body(const Model& model, Data& d, const State& s,
+                                                const Loads& loads) {
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
@@ -66,6 +74,8 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
 
 const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const State& s,
                                              const Loads& loads) {
+  detail::check_call("forward_dynamics_crba", model, d, s);
+  detail::check_loads_sizes("forward_dynamics_crba", model, loads);
   inertia_matrix(model, d, s);
   const int nb = model.base_dofs();
   // bias = r_ne at zero acceleration with the end-point wrenches (the joint angles are

@@ -1,6 +1,7 @@
 // Generalized Jacobian J_GJ = J_m - J_b H_b^-1 H_bm and its momentum drift.
 #include "spacedyn/generalized_jacobian.hpp"
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -26,6 +27,8 @@ void base_coupling_pass(const Model& model, Data& d) {
 }  // namespace detail
 
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
+  detail::check_call("generalized_jacobian", model, d, s);
+  detail::check_endpoint("generalized_jacobian", model, k);
   detail::kinematics_pass(model, d, s);
   detail::endpoint_jacobian_pass(model, d, k, d.J_GJ);
   if (!model.free_base()) return d.J_GJ;
@@ -48,6 +51,8 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
 
 Vector6d generalized_jacobian_drift(const Model& model, Data& d, const State& s, int k,
                                     const Vector6d& PL) {
+  detail::check_call("generalized_jacobian_drift", model, d, s);
+  detail::check_endpoint("generalized_jacobian_drift", model, k);
   if (!model.free_base()) return Vector6d::Zero();
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);

@@ -3,6 +3,7 @@
 
 #include <type_traits>
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -230,6 +231,7 @@ void crba(const Model& model, Data& d, const State& s) {
 }  // namespace
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
+  detail::check_call("inertia_matrix", model, d, s);
   if (model.revolute_quarter_turns())
     crba<true>(model, d, s);
   else

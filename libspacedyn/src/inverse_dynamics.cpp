@@ -1,6 +1,7 @@
 // Recursive Newton-Euler inverse dynamics with a moving base, in body frames.
 #include "spacedyn/inverse_dynamics.hpp"
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -164,6 +165,9 @@ void rnea_pass(const Model& model, Data& d, const State& s,
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State& s,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+  detail::check_call("inverse_dynamics", model, d, s);
+  detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
+  detail::check_wrenches("inverse_dynamics", "wrench_E", model, wrench_E.cols(), true);
   // link axes are needed only to bring end-point wrenches into body coordinates
   detail::joint_angles_pass(model, d, s);
   if (wrench_E.cols() > 0) detail::link_rotations(model, d, s);

@@ -1,6 +1,7 @@
 // End-point, link-centroid and base Jacobians.
 #include "spacedyn/jacobians.hpp"
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -26,12 +27,19 @@ void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref
 
 void endpoint_jacobian(const Model& model, Data& data, const State& state, int k,
                        Eigen::Ref<Matrix6Xd> J_m) {
+  detail::check_call("endpoint_jacobian", model, data, state);
+  detail::check_endpoint("endpoint_jacobian", model, k);
+  detail::check_out_columns("endpoint_jacobian", "J_m", J_m.cols(), model.num_q());
   detail::kinematics_pass(model, data, state);
   detail::endpoint_jacobian_pass(model, data, k, J_m);
 }
 
 void link_jacobian(const Model& model, Data& d, const State& s, int b, Eigen::Ref<Matrix3Xd> J_T,
                    Eigen::Ref<Matrix3Xd> J_R) {
+  detail::check_call("link_jacobian", model, d, s);
+  detail::check_link("link_jacobian", model, b);
+  detail::check_out_columns("link_jacobian", "J_T", J_T.cols(), model.num_q());
+  detail::check_out_columns("link_jacobian", "J_R", J_R.cols(), model.num_q());
   detail::kinematics_pass(model, d, s);
   J_T.setZero();
   J_R.setZero();

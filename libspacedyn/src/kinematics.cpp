@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
@@ -67,10 +68,26 @@ void inertia_pass(const Model& model, Data& d, const State& s) {
 }  // namespace detail
 
 void forward_kinematics(const Model& model, Data& data, const State& state) {
+  detail::check_call("forward_kinematics", model, data, state);
   detail::kinematics_pass(model, data, state);
 }
 
 void forward_velocities(const Model& model, Data& d, const State& s) {
+  detail::check_call("forward_velocities", model, d, s);
+  detail::velocities(model, d, s);
+}
+
+void forward_accelerations(const Model& model, Data& d, const State& s,
+                           const Eigen::Ref<const Eigen::VectorXd>& acc) {
+  detail::check_call("forward_accelerations", model, d, s);
+  detail::check_generalized("forward_accelerations", "acc", model, acc.size());
+  detail::velocities(model, d, s);
+  detail::accelerations(model, d, s, acc);
+}
+
+namespace detail {
+
+void velocities(const Model& model, Data& d, const State& s) {
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
@@ -81,9 +98,8 @@ void forward_velocities(const Model& model, Data& d, const State& s) {
   }
 }
 
-void forward_accelerations(const Model& model, Data& d, const State& s,
-                           const Eigen::Ref<const Eigen::VectorXd>& acc) {
-  forward_velocities(model, d, s);
+void accelerations(const Model& model, Data& d, const State& s,
+                   const Eigen::Ref<const Eigen::VectorXd>& acc) {
   const int nb = model.base_dofs();
   // base spatial acceleration about the fixed point O: (wd0; vd0 - w0 x v0)
   d.A[0].setZero();
@@ -101,5 +117,7 @@ void forward_accelerations(const Model& model, Data& d, const State& s,
         d.A[b].tail<3>() + d.wd_WL[b].cross(d.p_WL[b] - s.p_WB) + d.w_WL[b].cross(d.v_WL[b]);
   }
 }
+
+}  // namespace detail
 
 }  // namespace spacedyn

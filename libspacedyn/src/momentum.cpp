@@ -1,11 +1,13 @@
 // Momentum, system centroid and kinetic energy, summed over bodies.
 #include "spacedyn/momentum.hpp"
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
 
 Momentum momentum(const Model& model, Data& d, const State& s) {
+  detail::check_call("momentum", model, d, s);
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);

@@ -3,10 +3,12 @@
 
 #include <Eigen/SVD>
 
+#include "checks.hpp"
 #include "spatial.hpp"
 
 namespace spacedyn {
 void reaction_inertia(const Model& model, Data& d, const State& s) {
+  detail::check_call("reaction_inertia", model, d, s);
   d.Ht_w.setZero();
   d.Ht_wphi.setZero();
   if (!model.free_base()) return;
@@ -17,6 +19,7 @@ void reaction_inertia(const Model& model, Data& d, const State& s) {
 }
 
 int reaction_null_space(const Model& model, Data& d, const State& s, Eigen::MatrixXd& basis) {
+  detail::check_call("reaction_null_space", model, d, s);
   reaction_inertia(model, d, s);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(d.Ht_wphi, Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();

@@ -448,6 +448,22 @@ void endpoint_poses(const Model& model, Data& data);
 /// After axes_pass: body spatial velocities V_b.
 void velocity_pass(const Model& model, Data& data, const State& state);
 
+/// forward_velocities without its checks: kinematics_pass, axes_pass, velocity_pass and the
+/// centroid velocities.
+void velocities(const Model& model, Data& data, const State& state);
+
+/// After velocities: forward_accelerations' spatial and centroid accelerations.
+void accelerations(const Model& model, Data& data, const State& state,
+                   const Eigen::Ref<const Eigen::VectorXd>& acc);
+
+/// forward_dynamics without its checks (the articulated-body algorithm), into data.acc.
+const Eigen::VectorXd& articulated_body(const Model& model, Data& data, const State& state,
+                                        const Loads& loads);
+
+/// rk4_step without its checks; false (state unchanged) if the new state is not finite.
+bool rk4_step_unchecked(const Model& model, Data& data, State& state, const Loads& loads,
+                        double dt);
+
 /// After kinematics_pass: body inertias I_b about O.
 void inertia_pass(const Model& model, Data& data, const State& state);
 

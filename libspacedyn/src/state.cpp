@@ -4,9 +4,13 @@
 #include <cmath>
 #include <string>
 
+#include "checks.hpp"
+
 namespace spacedyn {
 
 void State::generalized_velocity(const Model& model, Eigen::Ref<Eigen::VectorXd> u) const {
+  detail::check_state_sizes("State::generalized_velocity", model, *this);
+  detail::check_generalized("State::generalized_velocity", "u", model, u.size());
   const int nb = model.base_dofs();
   if (nb == 6)
     u << v_WB, w_WB, qd;

@@ -59,6 +59,10 @@ struct BaseInertiaSolver {
 struct Data {
   explicit Data(const Model& model);
 
+  /// Model::id() of the model this workspace was made for (copies of that model share it);
+  /// every algorithm throws InputError if it is given another model's Data.
+  std::uint64_t model_id = 0;
+
   // --- kinematics (forward_kinematics) -----------------------------------
   std::vector<Eigen::Matrix3d> R_WL;  ///< AA: body frame -> inertial
   std::vector<Eigen::Vector3d> p_WL;  ///< RR: body centroid position, inertial [m]

@@ -12,11 +12,15 @@ namespace spacedyn {
 ///   A_0 = -IA_0^-1 pA_0,  qdd_i = (u_i - U_i' (A_p + c_i)) / D_i.
 /// Result units: vd0 [m/s^2] (classical acceleration of the base centroid), wd0 [rad/s^2], both
 /// inertial; qdd [rad/s^2 or m/s^2]. `loads` must be sized for the model (Loads(model)). O(n).
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries, loads.tau is not
+/// num_q or loads.wrench_E not num_endpoints columns (a default Loads is refused).
 const Eigen::VectorXd& forward_dynamics(const Model& model, Data& data, const State& state,
                                         const Loads& loads);
 
 /// The same result as SpaceDyn's f_dyn: HH acc = (F0, T0, tau) - r_ne(acc = 0,
 /// end-point wrenches), solved by Cholesky. O(n^3); fills data.HH too.
+/// Throws InputError as forward_dynamics.
 const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& data, const State& state,
                                              const Loads& loads);
 

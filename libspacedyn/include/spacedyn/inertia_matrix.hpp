@@ -16,6 +16,8 @@ namespace spacedyn {
 /// data.cos_q, sin_q, Ic_L and data.Ic[0] (the whole system about R0, inertial axes).
 /// Reads the configuration of `state` only (q_WB, q). Each entry is a momentum per unit
 /// velocity: kg, kg m or kg m^2. Symmetric, both halves filled. O(n d), d the depth of the tree.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries.
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& data, const State& state);
 
 }  // namespace spacedyn

@@ -20,6 +20,9 @@ namespace spacedyn {
 /// f_base; with end-point wrenches also the link rotations data.R_WL (not the positions).
 /// Units: acc as in forward_accelerations; F0 [N], T0 [N m] (inertial), tau [N m or N]. Reads
 /// the whole state (configuration and velocities). O(n).
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries, acc is not num_v
+/// or wrench_E has neither num_endpoints nor 0 columns.
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
                                         const Eigen::Ref<const Matrix6Xd>& wrench_E);

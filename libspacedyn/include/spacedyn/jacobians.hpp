@@ -11,6 +11,9 @@ namespace spacedyn {
 /// still (this is the fixed-base part of the end-point twist). Rows (v [m/s]; w [rad/s]) per unit
 /// qd, inertial. `J_m` must already be 6 x n (it is overwritten, not resized). Reads the
 /// configuration of `state`.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries, k is not an end point
+/// (0 <= k < num_endpoints) or J_m does not have n columns.
 void endpoint_jacobian(const Model& model, Data& data, const State& state, int k,
                        Eigen::Ref<Matrix6Xd> J_m);
 
@@ -19,6 +22,9 @@ void endpoint_jacobian(const Model& model, Data& data, const State& state, int k
 /// v_b = v0 + w0 x (RR_b - R0) + J_T qd,  w_b = w0 + J_R qd.
 /// `J_T`, `J_R` must already be 3 x n (overwritten, not resized); columns off the chain of b are
 /// zero. Reads the configuration of `state`.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries, b is not in 1..n or J_T, J_R
+/// do not have n columns.
 void link_jacobian(const Model& model, Data& data, const State& state, int b,
                    Eigen::Ref<Matrix3Xd> J_T, Eigen::Ref<Matrix3Xd> J_R);
 

@@ -13,6 +13,8 @@ namespace spacedyn {
 ///   POS_e = RR_i + R_i ce_i,  ORI_e = R_i Rx Ry Rz(Qe_i)
 /// Reads the configuration of `state` (p_WB, q_WB, q, size n); data.*[b] for b = 0..n (0 =
 /// base), data.p_WE[k] / R_WE[k] for each end point k. Units m; rotations map body -> inertial.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries.
 void forward_kinematics(const Model& model, Data& data, const State& state);
 
 /// forward_kinematics, then centroid velocities data.v_WL (vv) and angular
@@ -21,6 +23,8 @@ void forward_kinematics(const Model& model, Data& data, const State& state);
 ///   (P)]
 /// Also reads v_WB [m/s], w_WB [rad/s] (inertial; ignored for a fixed base) and qd (size n).
 /// Results in m/s and rad/s.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries.
 void forward_velocities(const Model& model, Data& data, const State& state);
 
 /// forward_velocities, then centroid accelerations data.vd_WL (vd) and angular
@@ -29,6 +33,8 @@ void forward_velocities(const Model& model, Data& data, const State& state);
 /// Gravity is not included (SpaceDyn's calc_acc). vd0 [m/s^2] is the classical acceleration of
 /// the base centroid, wd0 [rad/s^2], both inertial; qdd [rad/s^2 or m/s^2]. Results in the
 /// same units, inertial.
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries, or acc not num_v.
 void forward_accelerations(const Model& model, Data& data, const State& state,
                            const Eigen::Ref<const Eigen::VectorXd>& acc);
 

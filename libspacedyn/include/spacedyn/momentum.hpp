@@ -18,6 +18,8 @@ struct Momentum {
 /// L_G = L_B - (r_g - R0) x P, r_g = sum m_i r_i / w,
 /// T = 1/2 sum (m_i v_i.v_i + w_i' I_i w_i). For a fixed base the base is at rest.
 /// Sums over the base and every link; w the total mass; reads the whole state. O(n).
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries.
 Momentum momentum(const Model& model, Data& data, const State& state);
 
 }  // namespace spacedyn

@@ -12,6 +12,8 @@ namespace spacedyn {
 /// with w the total mass, r_0g = r_g - R0, H_w = HH[3:6, 3:6], H_wphi =
 /// HH[3:6, 6:], J_Tg = HH[0:3, 6:]. Inertial frame. O(n). Free base only
 /// (for a fixed base both are left zero).
+/// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
+/// not have num_q entries.
 void reaction_inertia(const Model& model, Data& data, const State& state);
 
 /// An orthonormal basis of the reaction null space ker(Ht_wphi): joint rates
@@ -20,6 +22,7 @@ void reaction_inertia(const Model& model, Data& data, const State& state);
 /// rank of Ht_wphi found (singular values above 1e-12 of the largest).
 /// Units: Ht_w [kg m^2]; a column of Ht_wphi [kg m^2] (revolute joint) or [kg m] (prismatic).
 /// Allocates (SVD); not for the hot path.
+/// Throws InputError as reaction_inertia.
 int reaction_null_space(const Model& model, Data& data, const State& state, Eigen::MatrixXd& basis);
 
 }  // namespace spacedyn

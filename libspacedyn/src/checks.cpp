@@ -1,0 +1,48 @@
+// The failure paths of the API precondition checks (checks.hpp): the messages.
+#include "checks.hpp"
+
+#include <string>
+
+#include "spacedyn/errors.hpp"
+
+namespace spacedyn::detail {
+namespace {
+
+// "1 joint", "7 joints", "no end points"
+std::string count(Eigen::Index k, const std::string& unit) {
+  const std::string plural =
+      unit.back() == 'y' ? unit.substr(0, unit.size() - 1) + "ies" : unit + "s";
+  if (k == 0) return "no " + plural;
+  return std::to_string(k) + " " + (k == 1 ? unit : plural);
+}
+
+}  // namespace
+
+void fail_foreign(const char* function, const char* argument) {
+  throw InputError(std::string(function) + ": " + argument + " was made for another model");
+}
+
+void fail_entries(const char* function, const char* argument, Eigen::Index got, Eigen::Index want,
+                  const char* unit) {
+  throw InputError(std::string(function) + ": " + argument + " has " + std::to_string(got) +
+                   (got == 1 ? " entry" : " entries") + ", model has " + count(want, unit));
+}
+
+void fail_columns(const char* function, const char* argument, Eigen::Index got, Eigen::Index want,
+                  const char* unit) {
+  throw InputError(std::string(function) + ": " + argument + " has " + std::to_string(got) +
+                   (got == 1 ? " column" : " columns") + ", model has " + count(want, unit));
+}
+
+void fail_endpoint(const char* function, long long k, int n) {
+  throw InputError(std::string(function) + ": end point " + std::to_string(k) +
+                   " out of range (model has " + count(n, "end point") + ")");
+}
+
+void fail_link(const char* function, long long b, int n) {
+  throw InputError(std::string(function) + ": link " + std::to_string(b) +
+                   " out of range (model has " +
+                   (n == 0 ? std::string("no links") : "links 1.." + std::to_string(n)) + ")");
+}
+
+}  // namespace spacedyn::detail

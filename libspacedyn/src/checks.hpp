@@ -1,0 +1,83 @@
+#pragma once
+// Internal: the API precondition checks every public algorithm runs at entry (Data made for
+// this Model, state, acceleration and load sizes, end-point and link indices, out-argument
+// sizes). A violation throws InputError "<function>: <argument> <what>, <the model's size>";
+// the message is built only then, out of line (checks.cpp), so the checks allocate nothing
+// and cost a few compares on the success path.
+#include <Eigen/Core>
+
+#include "spacedyn/data.hpp"
+
+namespace spacedyn::detail {
+
+#define SPACEDYN_UNLIKELY(x) __builtin_expect(!!(x), 0)
+
+// the failure paths (checks.cpp): each builds its message and throws InputError
+[[noreturn]] void fail_foreign(const char* function, const char* argument);
+[[noreturn]] void fail_entries(const char* function, const char* argument, Eigen::Index got,
+                               Eigen::Index want, const char* unit);
+[[noreturn]] void fail_columns(const char* function, const char* argument, Eigen::Index got,
+                               Eigen::Index want, const char* unit);
+[[noreturn]] void fail_endpoint(const char* function, long long k, int count);
+[[noreturn]] void fail_link(const char* function, long long b, int n);
+
+/// `data` was made for `model` (or a copy of it).
+inline void check_data(const char* function, const Model& model, const Data& data) {
+  if (SPACEDYN_UNLIKELY(data.model_id != model.id())) fail_foreign(function, "data");
+}
+
+/// state.q and state.qd have num_q entries.
+inline void check_state_sizes(const char* function, const Model& model, const State& state) {
+  const Eigen::Index n = model.num_q();
+  if (SPACEDYN_UNLIKELY(state.q.size() != n))
+    fail_entries(function, "state.q", state.q.size(), n, "joint");
+  if (SPACEDYN_UNLIKELY(state.qd.size() != n))
+    fail_entries(function, "state.qd", state.qd.size(), n, "joint");
+}
+
+/// The checks of every algorithm that takes (model, data, state).
+inline void check_call(const char* function, const Model& model, const Data& data,
+                       const State& state) {
+  check_data(function, model, data);
+  check_state_sizes(function, model, state);
+}
+
+/// A generalized acceleration (or velocity) of num_v entries.
+inline void check_generalized(const char* function, const char* argument, const Model& model,
+                              Eigen::Index size) {
+  if (SPACEDYN_UNLIKELY(size != model.num_v()))
+    fail_entries(function, argument, size, model.num_v(), "generalized velocity");
+}
+
+/// End-point wrenches: 6 x num_endpoints (or 6 x 0, none, where `none_ok`).
+inline void check_wrenches(const char* function, const char* argument, const Model& model,
+                           Eigen::Index columns, bool none_ok) {
+  if (SPACEDYN_UNLIKELY(columns != model.num_endpoints() && !(none_ok && columns == 0)))
+    fail_columns(function, argument, columns, model.num_endpoints(), "end point");
+}
+
+/// loads.tau has num_q entries, loads.wrench_E num_endpoints columns.
+inline void check_loads_sizes(const char* function, const Model& model, const Loads& loads) {
+  if (SPACEDYN_UNLIKELY(loads.tau.size() != model.num_q()))
+    fail_entries(function, "loads.tau", loads.tau.size(), model.num_q(), "joint");
+  check_wrenches(function, "loads.wrench_E", model, loads.wrench_E.cols(), false);
+}
+
+/// End point k in [0, num_endpoints).
+inline void check_endpoint(const char* function, const Model& model, int k) {
+  if (SPACEDYN_UNLIKELY(k < 0 || k >= model.num_endpoints()))
+    fail_endpoint(function, k, model.num_endpoints());
+}
+
+/// Link b in [1, n].
+inline void check_link(const char* function, const Model& model, int b) {
+  if (SPACEDYN_UNLIKELY(b < 1 || b > model.num_links())) fail_link(function, b, model.num_links());
+}
+
+/// An out-argument with `want` columns (one per joint).
+inline void check_out_columns(const char* function, const char* argument, Eigen::Index got,
+                              Eigen::Index want) {
+  if (SPACEDYN_UNLIKELY(got != want)) fail_columns(function, argument, got, want, "joint");
+}
+
+}  // namespace spacedyn::detail
