@@ -5,10 +5,14 @@
 #include "spacedyn/controllers/controller.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
+#include "../checks.hpp"
 #include "../spatial.hpp"
+#include "spacedyn/errors.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 
 namespace spacedyn {
@@ -91,6 +95,7 @@ int jacobi_sweeps(double* GU, int n) {
 }  // namespace
 
 void JacobianSvd::compute(const Matrix6Xd& J) {
+  detail::check_out_columns("JacobianSvd::compute", "J", J.cols(), G.rows());
   // start from the previous U (warm) or the eigenvectors of J J' (cold) ...
   if (!(warm && warm_start)) {
     M.noalias() = J * J.transpose();
@@ -109,7 +114,8 @@ void JacobianSvd::compute(const Matrix6Xd& J) {
 }
 
 ControllerData::ControllerData(const Model& model)
-    : svd(model.num_q()),
+    : model_id(model.id()),
+      svd(model.num_q()),
       n(Eigen::VectorXd::Zero(model.num_q())),
       n_previous(Eigen::VectorXd::Zero(model.num_q())),
       y(Eigen::VectorXd::Zero(model.num_q())) {}
@@ -182,14 +188,64 @@ void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previo
   n.normalize();
 }
 
+// a positive option: at least the smallest normal double (a subnormal's reciprocal overflows)
+bool positive(double x) { return std::isfinite(x) && x >= DBL_MIN; }
+
+bool options_ok(const ControllerOptions& o) {
+  return static_cast<unsigned>(o.law) <= static_cast<unsigned>(ControlLaw::DampedLeastSquares) &&
+         static_cast<unsigned>(o.sigma_rule) <= static_cast<unsigned>(SigmaRule::Literal) &&
+         static_cast<unsigned>(o.null_vector) <= static_cast<unsigned>(NullVectorRule::Cofactor) &&
+         positive(o.epsilon) && (o.d_ref == 0.0 || positive(o.d_ref)) &&
+         positive(o.dls_sigma_threshold) && positive(o.dls_lambda_max);
+}
+
+// the last guard of every law: rates that are not finite become zero, NonFiniteRates
+ControlStatus finite_rates(ControlStatus st, Eigen::Ref<Eigen::VectorXd> qd) {
+  if (!qd.allFinite()) {
+    qd.setZero();
+    if (st.ok()) st.code = ControlCode::NonFiniteRates;
+  }
+  return st;
+}
+
 bool command_ok(const Command& c) {
   return c.S.allFinite() && std::isfinite(c.l) && c.l >= 0.0 && std::abs(c.S.norm() - 1.0) <= 1e-9;
 }
 
 }  // namespace
 
+std::string check_controller_options(const ControllerOptions& o) {
+  if (options_ok(o)) return {};
+  std::ostringstream os;
+  os.precision(17);
+  const auto bad = [&](const char* field, double v, const char* rule) {
+    os << "controller." << field << " = " << v << ": must be " << rule;
+    return os.str();
+  };
+  if (static_cast<unsigned>(o.law) > static_cast<unsigned>(ControlLaw::DampedLeastSquares))
+    return bad("law", static_cast<int>(o.law), "one of the five ControlLaw values");
+  if (static_cast<unsigned>(o.sigma_rule) > static_cast<unsigned>(SigmaRule::Literal))
+    return bad("sigma_rule", static_cast<int>(o.sigma_rule), "one of the SigmaRule values");
+  if (static_cast<unsigned>(o.null_vector) > static_cast<unsigned>(NullVectorRule::Cofactor))
+    return bad("null_vector", static_cast<int>(o.null_vector), "one of the NullVectorRule values");
+  const std::string pos = "finite and positive (>= " + [] {
+    std::ostringstream m;
+    m.precision(17);
+    m << DBL_MIN;
+    return m.str();
+  }() + ")";
+  if (!positive(o.epsilon)) return bad("epsilon", o.epsilon, pos.c_str());
+  if (!(o.d_ref == 0.0 || positive(o.d_ref)))
+    return bad("d_ref", o.d_ref, ("0 (no scaling) or " + pos).c_str());
+  if (!positive(o.dls_sigma_threshold))
+    return bad("dls_sigma_threshold", o.dls_sigma_threshold, pos.c_str());
+  return bad("dls_lambda_max", o.dls_lambda_max, pos.c_str());
+}
+
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out) {
+  if (out.size() != svd.G.rows())
+    detail::fail_entries("adjugate_product", "out", out.size(), svd.G.rows(), "joint");
   const Vector6d& lambda = svd.sigma2;
   const double s = d_ref > 0.0 ? std::pow(d_ref, 1.0 / 6.0) : lambda.maxCoeff();
   if (!(s > 0.0)) {
@@ -208,10 +264,15 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
                               const Command& command, const ControllerOptions& opt,
                               Eigen::Ref<Eigen::VectorXd> qd);
 
-// bad command or law undefined for the model: the status, else Ok
-ControlCode check(const Model& model, const Command& command, const ControllerOptions& opt) {
-  if (!command_ok(command)) return ControlCode::BadCommand;
+// bad arguments, options or command, or a law undefined for the model: the status, else Ok
+ControlCode check(const Model& model, const Data& data, const ControllerData& cd,
+                  const Command& command, const ControllerOptions& opt, Eigen::Index qd_size) {
   const int n = model.num_q();
+  if (data.model_id != model.id() || cd.model_id != model.id() || qd_size != n ||
+      cd.n.size() != n || opt.endpoint < 0 || opt.endpoint >= model.num_endpoints())
+    return ControlCode::BadArgument;
+  if (!options_ok(opt)) return ControlCode::BadOptions;
+  if (!command_ok(command)) return ControlCode::BadCommand;
   const bool null_space_law =
       opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
   if (n < 6 || (null_space_law && n != 7)) return ControlCode::NotRedundant;
@@ -224,21 +285,23 @@ ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, co
                           const Command& command, const ControllerOptions& opt,
                           Eigen::Ref<Eigen::VectorXd> qd) {
   ControlStatus st;
-  qd.setZero();
-  st.code = check(model, command, opt);
+  if (qd.size() == model.num_q()) qd.setZero();
+  st.code = check(model, data, cd, command, opt, qd.size());
+  if (st.ok() && (state.q.size() != model.num_q() || state.qd.size() != model.num_q()))
+    st.code = ControlCode::BadArgument;
   if (!st.ok()) return st;
   generalized_jacobian(model, data, state, opt.endpoint);
-  return controller_step(model, data, cd, command, opt, qd);
+  return finite_rates(controller_step(model, data, cd, command, opt, qd), qd);
 }
 
 ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cd,
                                         const Command& command, const ControllerOptions& opt,
                                         Eigen::Ref<Eigen::VectorXd> qd) {
   ControlStatus st;
-  qd.setZero();
-  st.code = check(model, command, opt);
+  if (qd.size() == model.num_q()) qd.setZero();
+  st.code = check(model, data, cd, command, opt, qd.size());
   if (!st.ok()) return st;
-  return controller_step(model, data, cd, command, opt, qd);
+  return finite_rates(controller_step(model, data, cd, command, opt, qd), qd);
 }
 
 namespace {

@@ -2,9 +2,11 @@
 // (kinematic mode) or a computed-torque velocity servo (dynamic mode).
 #include "spacedyn/teleop/simulation.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
 
 #include "../spatial.hpp"
 #include "spacedyn/errors.hpp"
@@ -13,6 +15,7 @@
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/momentum.hpp"
 #include "spacedyn/reaction.hpp"
+#include "spacedyn/state.hpp"
 
 namespace spacedyn {
 namespace {
@@ -28,7 +31,62 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("teleop: " + what);
 }
 
+bool positive(double x) { return !std::isnan(x) && x >= DBL_MIN; }  // may be infinite
+
+bool finite(const State& x) {
+  return x.p_WB.allFinite() && x.q_WB.coeffs().allFinite() && x.v_WB.allFinite() &&
+         x.w_WB.allFinite() && x.q.allFinite() && x.qd.allFinite();
+}
+
+// every number a CSV row or a report shows is finite (cTc may be NaN: "not defined")
+bool finite(const TeleopSample& x) {
+  const double scalars[] = {x.t,         x.base_angle,        x.det_JJt,
+                            x.sigma_min, x.orientation_error, x.coupling_momentum,
+                            x.travel,    x.path_deviation,    x.momentum_error};
+  for (const double v : scalars)
+    if (!std::isfinite(v)) return false;
+  return x.q.allFinite() && x.qd.allFinite() && x.p_WE.allFinite() && x.w_WB.allFinite() &&
+         !std::isinf(x.cTc);
+}
+
 }  // namespace
+
+std::string check_teleop_options(const TeleopOptions& o) {
+  std::ostringstream os;
+  os.precision(17);
+  const auto bad = [&](const char* field, double v, const char* unit, const std::string& rule) {
+    os << field << " = " << v << unit << ": must be " << rule;
+    return os.str();
+  };
+  const std::string pos = "positive (>= 2.2250738585072014e-308)";
+  const std::string fpos = "finite and " + pos;
+  if (static_cast<unsigned>(o.mode) > static_cast<unsigned>(TeleopMode::Dynamic))
+    return bad("mode", static_cast<int>(o.mode), "", "Kinematic or Dynamic");
+  if (!(std::isfinite(o.dt) && positive(o.dt))) return bad("dt", o.dt, " s", fpos);
+  if (!(std::isfinite(o.min_dt) && positive(o.min_dt))) return bad("min_dt", o.min_dt, " s", fpos);
+  if (!(std::isfinite(o.max_joint_step) && (o.max_joint_step == 0.0 || positive(o.max_joint_step))))
+    return bad("max_joint_step", o.max_joint_step, "", "finite, 0 (fixed step) or " + pos);
+  if (!(std::isfinite(o.t_max) && o.t_max >= 0.0))
+    return bad("t_max", o.t_max, " s", "finite, >= 0");
+  if (!positive(o.max_travel)) return bad("max_travel", o.max_travel, " m", pos + " or inf");
+  if (!positive(o.blowup_joint_speed))
+    return bad("blowup_joint_speed", o.blowup_joint_speed, " rad/s", pos + " or inf");
+  if (!(std::isfinite(o.servo_gain) && positive(o.servo_gain)))
+    return bad("servo_gain", o.servo_gain, " 1/s", fpos);
+  if (o.record_every < 1) return bad("record_every", o.record_every, "", ">= 1");
+  if (!o.momentum.allFinite()) return "momentum has a NaN or infinite entry: must be finite";
+  const bool no_command = o.command.S.isZero(0.0) && o.command.l == 0.0;  // none yet
+  if (!no_command && (!o.command.S.allFinite() || std::abs(o.command.S.norm() - 1.0) > 1e-9))
+    return "command.S (norm " + [&] {
+      std::ostringstream t;
+      t.precision(17);
+      t << o.command.S.norm();
+      return t.str();
+    }() + "): must be a finite unit screw (norm 1 within 1e-9)";
+  if (!(std::isfinite(o.command.l) && o.command.l >= 0.0))
+    return bad("command.l", o.command.l, "", "finite, >= 0");
+  return check_controller_options(o.controller);
+}
 
 TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& options,
                                    const State& initial)
@@ -41,23 +99,16 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
       loads_(model),
       qd_cmd_(Eigen::VectorXd::Zero(model.num_q())),
       qd_scratch_(Eigen::VectorXd::Zero(model.num_q())),
-      qdd0_(Eigen::VectorXd::Zero(model.num_q())) {
+      qdd0_(Eigen::VectorXd::Zero(model.num_q())),
+      previous_state_(initial) {
   // options and state are checked once, here
   const std::string bad_state = check_state(model, initial);
   require(bad_state.empty(), bad_state);
   require(opt_.controller.endpoint >= 0 && opt_.controller.endpoint < model.num_endpoints(),
           "end point " + std::to_string(opt_.controller.endpoint) + " does not exist (model has " +
               std::to_string(model.num_endpoints()) + ")");
-  require(std::isfinite(opt_.dt) && opt_.dt > 0.0, "dt must be positive");
-  require(std::isfinite(opt_.max_joint_step) && opt_.max_joint_step >= 0.0,
-          "max_joint_step must be >= 0");
-  require(std::isfinite(opt_.min_dt) && opt_.min_dt > 0.0, "min_dt must be positive");
-  require(std::isfinite(opt_.t_max) && opt_.t_max >= 0.0, "t_max must be >= 0");
-  require(!std::isnan(opt_.max_travel) && opt_.max_travel > 0.0, "max_travel must be positive");
-  require(opt_.blowup_joint_speed > 0.0, "blowup_joint_speed must be positive");
-  require(opt_.momentum.allFinite(), "momentum must be finite");
-  require(std::isfinite(opt_.servo_gain) && opt_.servo_gain > 0.0, "servo_gain must be positive");
-  require(opt_.record_every >= 1, "record_every must be >= 1");
+  const std::string bad_options = check_teleop_options(opt_);
+  require(bad_options.empty(), bad_options);
   require(model.free_base() || opt_.momentum.isZero(0.0), "a fixed base has no conserved momentum");
   for (auto& k : k_) k = Eigen::VectorXd::Zero(7 + model.num_q());
   const Eigen::Vector3d Sv = opt_.command.S.head<3>();
@@ -71,6 +122,10 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   R_WE0_ = data_.R_WE[opt_.controller.endpoint];
   qd_cmd_ = state_.qd;
   update_sample(status);
+  require(finite(state_) && finite(sample_),
+          "the initial state gives rates or diagnostics that are not finite (a model, state or "
+          "momentum too large?)");
+  previous_sample_ = sample_;
 }
 
 void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
@@ -191,7 +246,8 @@ StopReason TeleopSimulation::dynamic_step(double h) {
   // computed torque for qdd = K (qd_cmd - qd), held over the step
   qd_scratch_ = opt_.servo_gain * (qd_cmd_ - state_.qd) - qdd0_;
   loads_.tau.noalias() = data_.H_star * qd_scratch_;
-  rk4_step(model_, data_, state_, loads_, h);
+  if (!loads_.tau.allFinite() || !detail::rk4_step_unchecked(model_, data_, state_, loads_, h))
+    return StopReason::NonFinite;  // state_ unchanged
   // commanded rates at the new state (used by the next step) and diagnostics
   evaluate(state_, qd_cmd_, v0, w0, status);
   update_sample(status);
@@ -199,6 +255,7 @@ StopReason TeleopSimulation::dynamic_step(double h) {
 }
 
 StopReason TeleopSimulation::step() {
+  if (non_finite_) return StopReason::NonFinite;
   // step size: fixed, or limited so that no joint moves more than max_joint_step
   double h = opt_.dt;
   if (opt_.max_joint_step > 0.0) {
@@ -209,8 +266,18 @@ StopReason TeleopSimulation::step() {
   if (remaining <= 1e-12 * std::max(1.0, opt_.t_max)) return StopReason::Time;
   h = std::min(h, remaining);
   const double t = sample_.t + h;
-  const StopReason r = opt_.mode == TeleopMode::Kinematic ? kinematic_step(h) : dynamic_step(h);
+  if (!(t > sample_.t)) return StopReason::Time;  // the clock cannot advance any further
+  previous_state_ = state_;                       // same sizes: copies without allocation
+  previous_sample_ = sample_;
+  StopReason r = opt_.mode == TeleopMode::Kinematic ? kinematic_step(h) : dynamic_step(h);
   sample_.t = t;
+  if (r == StopReason::NonFinite || !finite(state_) || !finite(sample_)) {
+    // undo the step: the last finite state and sample stay
+    state_ = previous_state_;
+    sample_ = previous_sample_;
+    non_finite_ = true;
+    return StopReason::NonFinite;
+  }
   last_h_ = h;
   if (r != StopReason::None) return r;
   if (state_.qd.cwiseAbs().maxCoeff() > opt_.blowup_joint_speed || !state_.qd.allFinite())
@@ -227,12 +294,18 @@ TeleopResult run_teleop(const Model& model, const TeleopOptions& options, const 
   result.samples.push_back(sim.sample());
   // integrate to a stop condition, keeping every record_every-th sample and the last
   StopReason r = StopReason::None;
+  bool recorded = true;  // the last finite sample is in the result
   while (r == StopReason::None) {
     r = sim.step();
+    if (r == StopReason::NonFinite) {
+      // the step was undone: sample() is the last finite one, recorded once
+      if (!recorded) result.samples.push_back(sim.sample());
+      break;
+    }
     ++result.steps;
     if (observer) observer(sim.sample());
-    if (result.steps % options.record_every == 0 || r != StopReason::None)
-      result.samples.push_back(sim.sample());
+    recorded = result.steps % options.record_every == 0 || r != StopReason::None;
+    if (recorded) result.samples.push_back(sim.sample());
   }
   result.reason = r;
   return result;
@@ -279,6 +352,8 @@ const char* to_string(StopReason r) {
       return "blow_up";
     case StopReason::ControllerError:
       return "controller_error";
+    case StopReason::NonFinite:
+      return "non_finite";
   }
   return "none";
 }

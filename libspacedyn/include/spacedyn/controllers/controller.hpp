@@ -3,7 +3,9 @@
 // (Nenchev & Yoshida 1999; equations as corrected in docs/teleoperation.md): one
 // interface, five laws, allocation-free per call after set-up.
 #include <Eigen/Eigenvalues>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 #include "spacedyn/data.hpp"
 
@@ -30,18 +32,33 @@ enum class NullVectorRule {
   Cofactor,        ///< n_i = (-1)^(i+1) det(J without column i): J n = 0, |n|^2 = det(J J')
 };
 
+/// Controller options. The rules (check_controller_options) hold for every field whatever the
+/// law, so that switching laws never meets an invalid value. "Positive" means at least
+/// DBL_MIN (2.2e-308, the smallest normal double): a subnormal such as 1e-320 is refused,
+/// its reciprocal (which the laws form) overflows.
 struct ControllerOptions {
   ControlLaw law = ControlLaw::ScPseudoinverse;
-  int endpoint = 0;       ///< end point k commanded (0-based, by increasing link)
-  double epsilon = 0.01;  ///< Eq. (13) threshold on c'c (units of Ht_wphi n squared)
+  /// end point k commanded (0-based, by increasing link); must exist in the model (checked by
+  /// joint_rates against the model: ControlCode::BadArgument)
+  int endpoint = 0;
+  /// Eq. (13) threshold on c'c (units of Ht_wphi n squared); finite, positive (sigma_c is
+  /// 1 / max(c'c, epsilon): epsilon = 0 divides 0 by 0 at c = 0)
+  double epsilon = 0.01;
   SigmaRule sigma_rule = SigmaRule::InverseClamped;
   NullVectorRule null_vector = NullVectorRule::UnitContinuous;
   /// SC laws: if > 0, divide the rates by d_ref (set it to det(J J') at the
-  /// start to make l the initial end-point speed). 0: no scaling (the paper).
+  /// start to make l the initial end-point speed). 0: no scaling (the paper). Finite, and 0
+  /// or positive (>= DBL_MIN; d_ref^(-1/6) scales the adjugate).
   double d_ref = 0.0;
-  double dls_sigma_threshold = 0.1;  ///< DLS: damping acts when sigma_min < this
-  double dls_lambda_max = 0.05;      ///< DLS: damping at sigma_min = 0
+  double dls_sigma_threshold = 0.1;  ///< DLS: damping acts when sigma_min < this; finite, positive
+  double dls_lambda_max = 0.05;      ///< DLS: damping at sigma_min = 0; finite, positive
 };
+
+/// The rules above (and the enums in range). Returns an empty string if the options are valid,
+/// else a message naming the field and the value, e.g. "controller.epsilon = 0: must be
+/// finite and positive (>= 2.2250738585072014e-308)". joint_rates returns ControlCode::
+/// BadOptions for invalid options; TeleopSimulation throws InputError with this message.
+std::string check_controller_options(const ControllerOptions& options);
 
 /// Command: end-point twist xd = l S, S = (v; w) a unit screw in the inertial
 /// frame [m/s; rad/s per unit l], l >= 0.
@@ -58,6 +75,12 @@ enum class ControlCode {
   VanishingC,    ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
   NotRedundant,  ///< null-space laws need n = 7 (one degree of redundancy): zero rates
   BadState,      ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
+  /// an argument does not fit the model: data or cdata made for another model, state.q / qd or
+  /// the rates qd not of size n, options.endpoint not an end point of the model (or the model
+  /// has none): zero rates (where qd has the right size)
+  BadArgument,
+  BadOptions,      ///< check_controller_options refused the options: zero rates
+  NonFiniteRates,  ///< the law's rates overflowed (e.g. l = 1e308): zero rates
 };
 
 /// Diagnostics of one controller evaluation.
@@ -82,6 +105,7 @@ struct ControlStatus {
 /// No allocation.
 struct JacobianSvd {
   explicit JacobianSvd(int n);
+  /// Throws InputError if J does not have the n columns this SVD was made for.
   void compute(const Matrix6Xd& J);
   /// Make the next compute start cold (from the eigenvectors of J J').
   void reset() { warm = false; }
@@ -101,6 +125,8 @@ struct JacobianSvd {
 /// previous null vector for sign continuity.
 struct ControllerData {
   explicit ControllerData(const Model& model);
+  /// Model::id() of the model it was made for (joint_rates: ControlCode::BadArgument otherwise)
+  std::uint64_t model_id = 0;
   /// Forget the previous null vector and SVD (start of a new trajectory).
   void reset() {
     has_previous_n = false;
@@ -121,22 +147,23 @@ struct ControllerData {
 /// from `svd` of J, divided by d_ref if d_ref > 0; exact at every rank (no
 /// division by sigma). The products are formed from sigma^2 / s with
 /// s = d_ref^(1/6) (or sigma_max^2) so they neither overflow nor underflow for
-/// arms of any scale. x is 6, out is n.
+/// arms of any scale. x is 6, out is n (InputError otherwise).
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out);
 
 /// The controller alone: as joint_rates, from the J_GJ and base coupling that
 /// the last generalized_jacobian(model, data, state, options.endpoint) left in
 /// `data` (the caller guarantees it is that of the wanted state). For loops
-/// that need J_GJ anyway.
+/// that need J_GJ anyway. Never throws; the arguments are checked as by joint_rates.
 ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cdata,
                                         const Command& command, const ControllerOptions& options,
                                         Eigen::Ref<Eigen::VectorXd> qd);
 
 /// Evaluates the controller at `state` (only the configuration is used) for
 /// `command`; writes the joint rates into qd (size n) and returns the status.
-/// Never throws, never returns NaN rates: on a bad command or an undefined
-/// law the rates are zero and the status says why.
+/// Never throws, never returns NaN or infinite rates: on a bad argument (BadArgument), bad
+/// options (BadOptions), a bad command, an undefined law or rates that would not be finite
+/// (NonFiniteRates) the rates are zero (if qd has size n) and the status says why.
 ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cdata, const State& state,
                           const Command& command, const ControllerOptions& options,
                           Eigen::Ref<Eigen::VectorXd> qd);

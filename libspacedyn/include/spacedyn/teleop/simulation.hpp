@@ -20,27 +20,50 @@ enum class TeleopMode {
               ///< over a step
 };
 
-enum class StopReason { None, Time, Travel, BlowUp, ControllerError };
+enum class StopReason {
+  None,
+  Time,
+  Travel,
+  BlowUp,
+  ControllerError,
+  /// the step would have left the finite numbers (state or sample): it was not taken, state()
+  /// and sample() are those of the last finite step, and every later step() returns NonFinite
+  NonFinite,
+};
 
+/// Options of a teleoperation run. check_teleop_options states the rules; "positive" means at
+/// least DBL_MIN (the smallest normal double, as for ControllerOptions).
 struct TeleopOptions {
   ControllerOptions controller;
   Command command;
   TeleopMode mode = TeleopMode::Kinematic;
-  double dt = 1e-3;  ///< step [s] (the largest step when adaptive)
+  /// step [s] (the largest step when adaptive): finite, positive. A run whose clock can no
+  /// longer advance (t + step == t in double precision) stops with StopReason::Time.
+  double dt = 1e-3;
   /// > 0: adaptive step, dt shrinks so that no joint moves more than this per
-  /// step [rad or m] (for the fast self-motion of Eq. 13). 0: fixed step.
+  /// step [rad or m] (for the fast self-motion of Eq. 13). 0: fixed step. Finite, 0 or positive.
   double max_joint_step = 0.0;
-  double min_dt = 1e-7;  ///< adaptive step floor [s]
-  double t_max = 10.0;   ///< stop after this time [s]
-  double max_travel =
-      std::numeric_limits<double>::infinity();  ///< stop after this end-point travel [m]
-  double blowup_joint_speed = 10.0;             ///< stop when max |qd_i| exceeds this [rad/s]
+  double min_dt = 1e-7;  ///< adaptive step floor [s]; finite, positive
+  double t_max = 10.0;   ///< stop after this time [s]; finite, >= 0
+  /// stop after this end-point travel [m]; positive, may be infinite (no limit)
+  double max_travel = std::numeric_limits<double>::infinity();
+  /// stop when max |qd_i| exceeds this [rad/s]; positive, may be infinite (never)
+  double blowup_joint_speed = 10.0;
   /// Conserved momentum (P; L about the inertial origin) [kg m/s; kg m^2/s];
   /// zero for the paper's scenarios.
-  Vector6d momentum = Vector6d::Zero();
-  double servo_gain = 200.0;  ///< dynamic mode: qdd = K (qd_cmd - qd) [1/s]
-  int record_every = 1;       ///< keep every k-th step in the trajectory
+  Vector6d momentum = Vector6d::Zero();  ///< finite
+  double servo_gain = 200.0;  ///< dynamic mode: qdd = K (qd_cmd - qd) [1/s]; finite, positive
+  int record_every = 1;       ///< keep every k-th step in the trajectory; >= 1
 };
+
+/// The rules of TeleopOptions (the fields above, mode in range, the command: S a finite unit
+/// screw to 1e-9 and l finite and >= 0, or no command yet, S = 0 and l = 0, which the first
+/// step meets as ControlCode::BadCommand unless set_command gives one; and
+/// check_controller_options for `controller`). Returns
+/// an empty string if valid, else a message naming the field and value, e.g.
+/// "dt = nan s: must be finite and positive". Model-free: the end point and a fixed base's zero
+/// momentum are checked by TeleopSimulation's constructor.
+std::string check_teleop_options(const TeleopOptions& options);
 
 /// One recorded instant. Frames inertial; see docs/teleoperation.md.
 struct TeleopSample {
@@ -64,7 +87,7 @@ struct TeleopSample {
 struct TeleopResult {
   std::vector<TeleopSample> samples;  ///< recorded trajectory, first = initial state
   StopReason reason = StopReason::None;
-  int steps = 0;
+  int steps = 0;  ///< steps taken (a step refused with NonFinite is not counted)
 };
 
 /// A running teleoperation simulation; after construction no call allocates.
@@ -72,15 +95,19 @@ struct TeleopResult {
 class TeleopSimulation {
  public:
   /// Starts at `initial` (its v_WB, w_WB, qd are replaced by the momentum
-  /// solution for the commanded rates). Throws InputError on invalid options
-  /// or state.
+  /// solution for the commanded rates). Throws InputError ("teleop: <message>") on invalid
+  /// options (check_teleop_options), an end point the model does not have (or a model without
+  /// end points), an invalid state (check_state), momentum for a fixed base, or an initial
+  /// sample that is not finite.
   TeleopSimulation(const Model& model, const TeleopOptions& options, const State& initial);
 
-  /// Advances one step; returns the stop reason (None while running).
+  /// Advances one step; returns the stop reason (None while running). Never leaves a state or
+  /// sample that is not finite: such a step is undone and NonFinite returned.
   StopReason step();
   /// Changes the command from the next step on (teleoperation): travel and
   /// path deviation are then measured along the new S from the current end
-  /// point. No allocation.
+  /// point. No allocation. Does not throw: an invalid command stops the next step with
+  /// ControllerError (ControlCode::BadCommand).
   void set_command(const Command& command);
   /// Changes the law from the next step on (starts a new null-vector trajectory).
   void set_law(ControlLaw law);
@@ -111,6 +138,9 @@ class TeleopSimulation {
   Eigen::VectorXd qd_cmd_, qd_scratch_;
   Eigen::VectorXd qdd0_;
   double last_h_ = 0.0;
+  State previous_state_;  // the state and sample before the current step, to undo it
+  TeleopSample previous_sample_;
+  bool non_finite_ = false;  // a step was refused: the run is over
 };
 
 /// Runs a simulation to its stop condition, recording every
@@ -129,7 +159,8 @@ void write_trajectory_csv(const TeleopResult& result, std::ostream& out);
 void write_trajectory_csv_header(int n, std::ostream& out);
 void write_trajectory_csv_row(const TeleopSample& sample, std::ostream& out);
 
-/// Name of a stop reason ("none", "time", "travel", "blow_up", "controller_error").
+/// Name of a stop reason ("none", "time", "travel", "blow_up", "controller_error",
+/// "non_finite").
 const char* to_string(StopReason reason);
 
 }  // namespace spacedyn
