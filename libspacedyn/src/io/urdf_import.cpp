@@ -121,6 +121,9 @@ struct XJoint {
   int parent_link = -1, child_link = -1;
   bool has_axis = false;
   bool has_dynamics = false;
+  Vector3d axis = Vector3d::UnitX();  // unit (normalised scale-safely), URDF's default
+  std::string axis_text;              // the xyz attribute as written
+  bool axis_normalised = false;       // the file's axis did not have length 1 (1e-9)
 };
 
 struct XRobot {
@@ -409,10 +412,20 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
     joint.has_axis = true;
     bool given = false, ok = false;
     const Vector3d a = r.vector(*axis, "xyz", Vector3d::Zero(), &given, &ok);
-    if (!given)
+    if (given) joint.axis_text = axis->Attribute("xyz");
+    // normalised scale-safely: divided by its largest |component| first, so that neither
+    // 1e200 1e200 0 (whose squared norm overflows) nor 1e-320 0 0 (underflows) is lost
+    const double scale = a.cwiseAbs().maxCoeff();
+    if (!given) {
       r.add(axis->GetLineNum(), "<axis> has no xyz attribute (urdfdom would use a zero axis)");
-    else if (ok && a.norm() == 0.0)
-      r.add(axis->GetLineNum(), "axis is zero (xyz=\"0 0 0\")");
+    } else if (ok && scale == 0.0) {
+      r.add(axis->GetLineNum(), "axis is zero (xyz=\"" + shown(joint.axis_text) + "\")");
+    } else if (ok) {
+      const Vector3d u = a / scale;
+      const double norm = u.norm();
+      joint.axis = u / norm;
+      joint.axis_normalised = std::abs(scale * norm - 1.0) > 1e-9;
+    }
   }
   // limits: required on revolute and prismatic joints; lower <= upper
   const XMLElement* limit = r.single("limit");
@@ -751,11 +764,11 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
         b.joint = link.parent_joint;
         b.parent = pb;
         b.joint_in_parent = joint_pose;
-        b.axis = Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
-        if (std::abs(b.axis.norm() - 1.0) > 1e-9)
-          out.notes.push_back("joint " + named(xj.name) + ": axis (" + vec_text(b.axis) +
-                              ") normalised");
-        b.axis.normalize();
+        // our own reading of the axis (urdfdom's is the same numbers, unnormalised)
+        b.axis = xj.axis;
+        if (xj.axis_normalised)
+          out.notes.push_back("joint " + named(xj.name) + ": axis (xyz=\"" + shown(xj.axis_text) +
+                              "\") normalised");
         if (!xj.has_axis)
           out.notes.push_back("joint " + named(xj.name) +
                               " has no <axis>: URDF's default (1, 0, 0) used");
