@@ -34,6 +34,12 @@ void fail_columns(const char* function, const char* argument, Eigen::Index got, 
                    (got == 1 ? " column" : " columns") + ", model has " + count(want, unit));
 }
 
+void fail_call(const char* function, const Model& model, const Data& data, const State& state) {
+  check_data(function, model, data);
+  check_state_sizes(function, model, state);
+  throw InputError(std::string(function) + ": invalid arguments");  // not reached
+}
+
 void fail_endpoint(const char* function, long long k, int n) {
   throw InputError(std::string(function) + ": end point " + std::to_string(k) +
                    " out of range (model has " + count(n, "end point") + ")");

@@ -12,14 +12,18 @@ namespace spacedyn::detail {
 
 #define SPACEDYN_UNLIKELY(x) __builtin_expect(!!(x), 0)
 
-// the failure paths (checks.cpp): each builds its message and throws InputError
-[[noreturn]] void fail_foreign(const char* function, const char* argument);
-[[noreturn]] void fail_entries(const char* function, const char* argument, Eigen::Index got,
-                               Eigen::Index want, const char* unit);
-[[noreturn]] void fail_columns(const char* function, const char* argument, Eigen::Index got,
-                               Eigen::Index want, const char* unit);
-[[noreturn]] void fail_endpoint(const char* function, long long k, int count);
-[[noreturn]] void fail_link(const char* function, long long b, int n);
+// the failure paths (checks.cpp, cold, out of line): each builds its message and throws
+#define SPACEDYN_COLD __attribute__((cold, noinline))
+[[noreturn]] SPACEDYN_COLD void fail_foreign(const char* function, const char* argument);
+[[noreturn]] SPACEDYN_COLD void fail_entries(const char* function, const char* argument,
+                                             Eigen::Index got, Eigen::Index want, const char* unit);
+[[noreturn]] SPACEDYN_COLD void fail_columns(const char* function, const char* argument,
+                                             Eigen::Index got, Eigen::Index want, const char* unit);
+[[noreturn]] SPACEDYN_COLD void fail_endpoint(const char* function, long long k, int count);
+[[noreturn]] SPACEDYN_COLD void fail_link(const char* function, long long b, int n);
+/// check_call's failure: finds the argument that is wrong and throws
+[[noreturn]] SPACEDYN_COLD void fail_call(const char* function, const Model& model,
+                                          const Data& data, const State& state);
 
 /// `data` was made for `model` (or a copy of it).
 inline void check_data(const char* function, const Model& model, const Data& data) {
@@ -35,11 +39,14 @@ inline void check_state_sizes(const char* function, const Model& model, const St
     fail_entries(function, "state.qd", state.qd.size(), n, "joint");
 }
 
-/// The checks of every algorithm that takes (model, data, state).
+/// The checks of every algorithm that takes (model, data, state): one branch on the success
+/// path (the conditions or-ed without short-circuit).
 inline void check_call(const char* function, const Model& model, const Data& data,
                        const State& state) {
-  check_data(function, model, data);
-  check_state_sizes(function, model, state);
+  const Eigen::Index n = model.num_q();
+  if (SPACEDYN_UNLIKELY((data.model_id != model.id()) | (state.q.size() != n) |
+                        (state.qd.size() != n)))
+    fail_call(function, model, data, state);
 }
 
 /// A generalized acceleration (or velocity) of num_v entries.

@@ -177,7 +177,11 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
 
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State& s,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc) {
-  return inverse_dynamics(model, d, s, acc, Matrix6Xd(6, 0));
+  detail::check_call("inverse_dynamics", model, d, s);
+  detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
+  detail::joint_angles_pass(model, d, s);
+  detail::rnea_pass(model, d, s, acc, Matrix6Xd(6, 0));
+  return d.tau;
 }
 
 }  // namespace spacedyn
