@@ -461,6 +461,10 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         reason = "controller_error";
         break;
       }
+      if (stop == rt::LoopStop::NonFinite) {
+        reason = "non_finite";
+        break;
+      }
       if (shared.input_closed.load() && !loop.inbox.front()) {
         reason = "eof";
         break;
@@ -539,7 +543,7 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         << "momentum_error " << loop.simulation().sample().momentum_error << "\n"
         << "stop_reason " << reason << "\n";
     if (udp_port != 0) out << "udp_rejected " << shared.udp_rejected.load() << "\n";
-    return reason == "blow_up" || reason == "controller_error" ? 1 : 0;
+    return reason == "blow_up" || reason == "controller_error" || reason == "non_finite" ? 1 : 0;
   } catch (const OutputError& e) {
     err << "spacedyn rt: error: " << e.what() << "\n";
     return 1;

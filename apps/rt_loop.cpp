@@ -288,6 +288,7 @@ LoopStop Loop::tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns)
   }
   if (r == StopReason::BlowUp) return LoopStop::BlowUp;
   if (r == StopReason::ControllerError) return LoopStop::ControllerError;
+  if (r == StopReason::NonFinite) return LoopStop::NonFinite;
   return LoopStop::None;
 }
 

@@ -143,7 +143,9 @@ struct LoopOptions {
   std::size_t telemetry_capacity = 1 << 16;  ///< rows in the ring
 };
 
-enum class LoopStop { None, StopCommand, InputError, BlowUp, ControllerError };
+/// Why tick() ends the run (None: keep going). NonFinite: the simulation refused a step that
+/// would leave the finite numbers (TeleopSimulation's StopReason::NonFinite).
+enum class LoopStop { None, StopCommand, InputError, BlowUp, ControllerError, NonFinite };
 
 /// The simulation, its command inbox and telemetry outbox. tick() is the
 /// timed work: apply queued messages, one simulation step, one telemetry row.

@@ -656,6 +656,12 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     while (reason == StopReason::None) {
       reason = sim.step();
       ++steps;
+      if (reason == StopReason::NonFinite) {
+        std::ostringstream what;
+        what << "the simulation left the finite numbers after t = " << sim.sample().t << " s (step "
+             << steps << "); no row written for it";
+        throw InputError(what.str());
+      }
       check(steps);
       if (steps % o.record_every == 0 || reason != StopReason::None)
         write_trajectory_csv_row(sim.sample(), csv);

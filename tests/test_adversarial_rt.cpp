@@ -283,15 +283,16 @@ const std::vector<OptionCase> kBadOptions = {
     {{"--rate", "abc"}, "--rate: 'abc' is not a number"},
     {{"--rate", ""}, "--rate: '' is not a number"},
     {{"--rate", "nan"}, "--rate: 'nan' is not a number"},
-    {{"--rate", "inf"}, "--rate: 'inf' is out of the range of finite numbers"},
+    {{"--rate", "inf"}, "--rate: 'inf' is not a number"},
     {{"--rate", "1000x"}, "--rate: '1000x' is not a number"},
+    {{"--rate", "0x10"}, "--rate: '0x10' is not a number"},  // decimal only
     {{"--rate", "1e400"}, "--rate: '1e400' is out of the range of finite numbers"},
     // --duration: a real in (0, 1e9]
     {{"--duration", "0"}, "--duration: '0' is not in (0, 1e9]"},
     {{"--duration", "-1"}, "--duration: '-1' is not in (0, 1e9]"},
     {{"--duration", "1e10"}, "--duration: '1e10' is not in (0, 1e9]"},
     {{"--duration", "nan"}, "--duration: 'nan' is not a number"},
-    {{"--duration", "inf"}, "--duration: 'inf' is out of the range of finite numbers"},
+    {{"--duration", "inf"}, "--duration: 'inf' is not a number"},
     {{"--duration", ""}, "--duration: '' is not a number"},
     {{"--duration", "5s"}, "--duration: '5s' is not a number"},
     // --telemetry-every: an integer >= 1
@@ -323,7 +324,7 @@ const std::vector<OptionCase> kBadOptions = {
     // --max-joint-speed: a positive finite real
     {{"--max-joint-speed", "0"}, "--max-joint-speed: '0' is not a positive number"},
     {{"--max-joint-speed", "-1"}, "--max-joint-speed: '-1' is not a positive number"},
-    {{"--max-joint-speed", "inf"}, "--max-joint-speed: 'inf' is out of the range"},
+    {{"--max-joint-speed", "inf"}, "--max-joint-speed: 'inf' is not a number"},
     {{"--max-joint-speed", "nan"}, "--max-joint-speed: 'nan' is not a number"},
     {{"--max-joint-speed", ""}, "--max-joint-speed: '' is not a number"},
     {{"--max-joint-speed", "1e400"}, "--max-joint-speed: '1e400' is out of the range"},
@@ -785,7 +786,8 @@ TEST(AdversarialRt, TelemetryWriteFailuresExit1) {
        "cannot write '" + (dir / "missing" / "t.csv").string() + "': No such file or directory"},
       {dir.string(), "cannot write '" + dir.string() + "': is a directory"},
       {dir.string() + "/", "is a directory"},
-      {fifo, "cannot write '" + fifo + "': No such device or address"},  // nobody reads it
+      {fifo,
+       "cannot write '" + fifo + "': is a FIFO that no process is reading"},  // nobody reads it
   };
   for (const auto& [path, message] : cases) {
     Spec spec;
