@@ -41,16 +41,6 @@ Command paper_command() {
   return c;
 }
 
-// Every number of a sample is finite (cTc may be NaN: undefined for the law).
-bool finite_sample(const TeleopSample& x) {
-  const double scalars[] = {x.t,         x.base_angle,        x.det_JJt,
-                            x.sigma_min, x.orientation_error, x.coupling_momentum,
-                            x.travel,    x.path_deviation,    x.momentum_error};
-  for (const double v : scalars)
-    if (!std::isfinite(v)) return false;
-  return x.q.allFinite() && x.qd.allFinite() && x.p_WE.allFinite() && !std::isinf(x.cTc);
-}
-
 Json number_or_null(double x) { return std::isnan(x) ? Json(nullptr) : Json(x); }
 
 // keep at most ~max_rows samples evenly spaced in time, plus the last one
@@ -636,19 +626,12 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     const Model& model = *setup.model;
     const TeleopOptions& o = setup.options;
     const State& initial = setup.initial;
-    // run, streaming the rows (O(1) memory); a regular file replaces OUT only when complete
+    // run, streaming the rows (O(1) memory); a regular file replaces OUT only when complete.
+    // Every sample is finite: TeleopSimulation refuses a step that is not (StopReason::NonFinite).
     std::unique_ptr<io::OutputFile> file;
     if (!out_path.empty()) file = std::make_unique<io::OutputFile>(out_path);
     std::ostream& csv = file ? file->stream() : out;
     TeleopSimulation sim(model, o, initial);
-    const auto check = [&](long long step) {
-      if (finite_sample(sim.sample())) return;
-      std::ostringstream what;
-      what << "the simulation left the finite numbers at t = " << sim.sample().t << " s (step "
-           << step << "); no row written for it";
-      throw InputError(what.str());
-    };
-    check(0);
     write_trajectory_csv_header(model.num_q(), csv);
     write_trajectory_csv_row(sim.sample(), csv);
     StopReason reason = StopReason::None;
@@ -662,7 +645,6 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
              << steps << "); no row written for it";
         throw InputError(what.str());
       }
-      check(steps);
       if (steps % o.record_every == 0 || reason != StopReason::None)
         write_trajectory_csv_row(sim.sample(), csv);
       if (!csv) break;  // the write error is reported below

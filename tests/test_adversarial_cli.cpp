@@ -468,7 +468,8 @@ TEST_F(AdversarialCli, TeleopNeverWritesANonFiniteRowAndKeepsTheOldFile) {
                                               {"--epsilon", "0"},
                                               {"--law", "sc_nsm", "--epsilon", "-1"},
                                               {"--dls-lambda", "nan"},
-                                              {"--dt", "0"}}) {
+                                              {"--dt", "0"},
+                                              {"--mode", "dynamic", "--servo-gain", "1e300"}}) {
     std::vector<std::string> args = {"teleop", "--t-max", "0.01", "--out", target};
     args.insert(args.end(), bad.begin(), bad.end());
     const Run r = run(args);
@@ -476,6 +477,16 @@ TEST_F(AdversarialCli, TeleopNeverWritesANonFiniteRowAndKeepsTheOldFile) {
     EXPECT_EQ(count_lines(r.err), 1) << r.err;
     EXPECT_EQ(read_text(target), "old content\n") << bad[1];
   }
+  // a run that leaves the finite numbers (computed torque with a servo gain of 1e300, step 2)
+  // stops before it: to standard output, the rows before it and nothing non-finite
+  const Run overflow =
+      run({"teleop", "--t-max", "1", "--mode", "dynamic", "--servo-gain", "1e300"});
+  EXPECT_EQ(overflow.status, 2);
+  EXPECT_TRUE(test::contains_all(overflow.err, {"left the finite numbers", "step 2"}))
+      << overflow.err;
+  EXPECT_EQ(count_lines(overflow.out), 3);  // header, t = 0, step 1
+  EXPECT_EQ(overflow.out.find("nan"), std::string::npos);
+  EXPECT_EQ(overflow.out.find("inf"), std::string::npos);
   // no temporary is left beside it
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_))
