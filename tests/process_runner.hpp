@@ -29,6 +29,7 @@ struct ProcessOptions {
   double timeout_s = 60.0;            ///< killed after this
   std::string out_path;               ///< if set, standard output goes to this file instead
   std::size_t max_capture = 1 << 26;  ///< bytes of stdout/stderr kept (the rest is read, dropped)
+  std::size_t file_size = 0;  ///< RLIMIT_FSIZE [bytes], a full disk for the child (SIGXFSZ ignored)
 };
 
 /// Sanitizer builds reserve terabytes of address space: no RLIMIT_AS there.
@@ -66,6 +67,11 @@ inline ProcessResult run_process(const std::vector<std::string>& argv,
     }
     dup2(err[1], 2);
     for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]}) close(fd);
+    if (options.file_size > 0) {
+      signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG, as on a full disk
+      const rlimit limit{options.file_size, options.file_size};
+      setrlimit(RLIMIT_FSIZE, &limit);
+    }
     if (options.address_space > 0 && address_space_limits_work()) {
       const rlimit limit{options.address_space, options.address_space};
       setrlimit(RLIMIT_AS, &limit);

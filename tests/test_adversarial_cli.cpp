@@ -510,6 +510,42 @@ TEST_F(AdversarialCli, TeleopNeverWritesANonFiniteRowAndKeepsTheOldFile) {
   EXPECT_EQ(csv.find("inf"), std::string::npos);
 }
 
+TEST_F(AdversarialCli, AFullDiskLeavesEveryOldFileIntact) {
+  // RLIMIT_FSIZE of 1 KiB: the first write past it fails with EFBIG, as on a full disk
+  test::ProcessOptions full;
+  full.file_size = 1024;
+  const std::string csv = text_file("full.csv", "old trajectory\n");
+  const std::string json = text_file("full.json", "old model\n");
+  const std::string urdf = text_file("full.urdf", "old urdf\n");
+  const fs::path out = dir_ / "full_reproduce";
+  fs::create_directories(out);
+  write_text(out / "summary.json", "old summary\n");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> runs = {
+      {{"teleop", "--t-max", "1", "--out", csv}, csv},
+      {{"convert", "rrc7", json}, json},
+      {{"convert", "rrc7", urdf}, urdf},
+      {{"reproduce", "--out", out.string(), "--no-plots"}, (out / "fig1_pinv.csv").string()},
+  };
+  for (const auto& [args, target] : runs) {
+    std::vector<std::string> argv = {SPACEDYN_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const test::ProcessResult r = test::run_process(argv, full);
+    EXPECT_EQ(r.status, 1) << args[0] << ": " << r.err;
+    EXPECT_TRUE(test::contains_all(r.err, {"cannot write", "File too large"})) << r.err;
+    // one error line, the last (reproduce prints its progress before)
+    const std::size_t error_at = r.err.find(": error: ");
+    EXPECT_NE(error_at, std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n', error_at), r.err.size() - 1) << r.err;
+  }
+  EXPECT_EQ(read_text(csv), "old trajectory\n");
+  EXPECT_EQ(read_text(json), "old model\n");
+  EXPECT_EQ(read_text(urdf), "old urdf\n");
+  EXPECT_EQ(read_text(out / "summary.json"), "old summary\n");
+  EXPECT_FALSE(fs::exists(out / "fig1_pinv.csv"));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 // --- spacedyn reproduce ---------------------------------------------------------------------
 
 TEST_F(AdversarialCli, ReproduceRefusesBadUsage) {
