@@ -318,9 +318,9 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
     std::map<std::string, TeleopResult> results;
     OrderedJson summary;
     summary["model"] = "rrc7";
-    summary["command"] = {
-        {"S", std::vector<double>(paper_command().S.data(), paper_command().S.data() + 6)},
-        {"l", paper_command().l}};
+    const Command command = paper_command();
+    summary["command"] = {{"S", std::vector<double>(command.S.data(), command.S.data() + 6)},
+                          {"l", command.l}};
     summary["epsilon"] = 0.01;
     // run every scenario, reporting progress
     int index = 0;
