@@ -10,10 +10,16 @@
 
 namespace spacedyn::detail {
 
+// branch hints for GCC and clang; plain C++ elsewhere
+#if defined(__GNUC__) || defined(__clang__)
 #define SPACEDYN_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#define SPACEDYN_COLD __attribute__((cold, noinline))
+#else
+#define SPACEDYN_UNLIKELY(x) (x)
+#define SPACEDYN_COLD
+#endif
 
 // the failure paths (checks.cpp, cold, out of line): each builds its message and throws
-#define SPACEDYN_COLD __attribute__((cold, noinline))
 [[noreturn]] SPACEDYN_COLD void fail_foreign(const char* function, const char* argument);
 [[noreturn]] SPACEDYN_COLD void fail_entries(const char* function, const char* argument,
                                              Eigen::Index got, Eigen::Index want, const char* unit);
@@ -44,8 +50,10 @@ inline void check_state_sizes(const char* function, const Model& model, const St
 inline void check_call(const char* function, const Model& model, const Data& data,
                        const State& state) {
   const Eigen::Index n = model.num_q();
-  if (SPACEDYN_UNLIKELY((data.model_id != model.id()) | (state.q.size() != n) |
-                        (state.qd.size() != n)))
+  // one branch: the three conditions or-ed as integers (no short-circuit jumps)
+  if (SPACEDYN_UNLIKELY(static_cast<int>(data.model_id != model.id()) |
+                        static_cast<int>(state.q.size() != n) |
+                        static_cast<int>(state.qd.size() != n)))
     fail_call(function, model, data, state);
 }
 
