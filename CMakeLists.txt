@@ -16,12 +16,16 @@ option(BUILD_SHARED_LIBS "Build libspacedyn as a shared library (default: static
 option(SPACEDYN_INSTALL "Generate the install rules (cmake --install)" ${PROJECT_IS_TOP_LEVEL})
 option(SPACEDYN_EIGEN_NO_MALLOC_CHECK "Build with EIGEN_RUNTIME_NO_MALLOC (test_no_alloc then forbids Eigen heap use; Debug)" OFF)
 option(SPACEDYN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+option(SPACEDYN_PORTABLE "Build the plain C++ fallbacks of libspacedyn/src/compiler.hpp (no vector extension, builtins or attributes)" OFF)
 
 # Warnings are errors in every target of this project.
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 if(SPACEDYN_SANITIZE)
   add_compile_options(-fsanitize=${SPACEDYN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SPACEDYN_SANITIZE})
+endif()
+if(SPACEDYN_PORTABLE)
+  add_compile_definitions(SPACEDYN_PORTABLE)  # every target: the tests include private headers
 endif()
 if(SPACEDYN_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer coverage in every target (clang)

@@ -4,7 +4,6 @@ add_library(spacedyn
   src/state.cpp
   src/data.cpp
   src/checks.cpp
-  src/spatial.cpp
   src/kinematics.cpp
   src/jacobians.cpp
   src/inertia_matrix.cpp

@@ -6,18 +6,10 @@
 // and cost a few compares on the success path.
 #include <Eigen/Core>
 
+#include "compiler.hpp"
 #include "spacedyn/data.hpp"
 
 namespace spacedyn::detail {
-
-// branch hints for GCC and clang; plain C++ elsewhere
-#if defined(__GNUC__) || defined(__clang__)
-#define SPACEDYN_UNLIKELY(x) __builtin_expect(!!(x), 0)
-#define SPACEDYN_COLD __attribute__((cold, noinline))
-#else
-#define SPACEDYN_UNLIKELY(x) (x)
-#define SPACEDYN_COLD
-#endif
 
 // the failure paths (checks.cpp, cold, out of line): each builds its message and throws
 [[noreturn]] SPACEDYN_COLD void fail_foreign(const char* function, const char* argument);

@@ -31,7 +31,7 @@ enum : int { kM, kHx, kHy, kHz, kXX, kYY, kZZ, kXY, kXZ, kYZ };
 // then g = R h and h' = R h. kFast (here and below): Model::revolute_quarter_turns(), the
 // other cases compiled out.
 template <bool kFast>
-[[gnu::always_inline]] inline void add_inertia_to_parent(const detail::JointFrame& X, bool revolute,
+SPACEDYN_ALWAYS_INLINE inline void add_inertia_to_parent(const detail::JointFrame& X, bool revolute,
                                                          const double* r, const double* I,
                                                          double* out) {
   // B = Rz Ibar Rz' in double-angle form (c2 = cos 2q, s2 = sin 2q), hz = Rz h
@@ -87,7 +87,7 @@ template <bool kFast>
 // F = Ic_b S_b in b's frame, S_b = (e_z; 0) revolute, (0; e_z) prismatic, with
 // Ic (w; v) = (Ibar w + h x v; m v - h x w)
 template <bool kFast>
-[[gnu::always_inline]] inline void column_force(const Model& model, const Data& d, int b,
+SPACEDYN_ALWAYS_INLINE inline void column_force(const Model& model, const Data& d, int b,
                                                 double* F) {
   const double* I = d.Ic_L.col(b).data();
   if (kFast || model.joint_type(b) == JointType::Revolute) {
@@ -99,7 +99,7 @@ template <bool kFast>
 
 // S_a' F for a force F in a's frame: its z moment (revolute) or z force (prismatic)
 template <bool kFast, class T>
-[[gnu::always_inline]] inline T axis_part(const Model& model, int a, T n_z, T f_z) {
+SPACEDYN_ALWAYS_INLINE inline T axis_part(const Model& model, int a, T n_z, T f_z) {
   return kFast || model.joint_type(a) == JointType::Revolute ? n_z : f_z;
 }
 
@@ -107,12 +107,14 @@ template <bool kFast, class T>
 // force_to_parent's arithmetic with the offset and the mount's signs loaded as pairs from
 // Model::joint_pairs instead of broadcast from doubles (two SSE2 instructions each).
 template <bool kFast, class T>
-[[gnu::always_inline]] inline void hop(const Model& model, const Data& d, const State& s, int j,
+SPACEDYN_ALWAYS_INLINE inline void hop(const Model& model, const Data& d, const State& s, int j,
                                        T* F) {
   if constexpr (kFast && std::is_same_v<T, detail::Pair>) {
-    typedef detail::Pair Lanes __attribute__((may_alias));
-    const Lanes* r = reinterpret_cast<const Lanes*>(model.joint_pairs(j));
-    const Lanes* sg = r + 3;
+    const double* pairs = model.joint_pairs(j);
+    const T r[3] = {detail::load_pair(pairs), detail::load_pair(pairs + 2),
+                    detail::load_pair(pairs + 4)};
+    const T sg[3] = {detail::load_pair(pairs + 6), detail::load_pair(pairs + 8),
+                     detail::load_pair(pairs + 10)};
     const double c = d.cos_q[j], sn = d.sin_q[j];
     const T n[3] = {(c * F[0] - sn * F[1]) * sg[0], (sn * F[0] + c * F[1]) * sg[1], F[2] * sg[2]};
     const T f[3] = {(c * F[3] - sn * F[4]) * sg[0], (sn * F[3] + c * F[4]) * sg[1], F[5] * sg[2]};
@@ -181,7 +183,7 @@ void crba(const Model& model, Data& d, const State& s) {
   // columns' independent work overlaps the chain of composite updates.
   const Eigen::Matrix3d R0 = s.q_WB.toRotationMatrix();
   int next = n;  // composites next, next - 1, .. are still to be added to their parents'
-  const auto add_composites_down_to = [&](int last) __attribute__((always_inline)) {
+  const auto add_composites_down_to = [&](int last) SPACEDYN_ALWAYS_INLINE {
     for (; next >= last; --next) {
       const int p = model.parent(next);
       if (p == 0 && nb == 0) continue;

@@ -11,7 +11,7 @@ namespace {
 
 // v + w x r for a spatial vector (w; v) moved by r (the same for velocities and
 // accelerations): the linear part at the child's origin, parent axes, before rotating.
-[[gnu::always_inline]] inline void shift(const double* x, const double* r, double* y) {
+SPACEDYN_ALWAYS_INLINE inline void shift(const double* x, const double* r, double* y) {
   y[0] = x[3] + x[1] * r[2] - x[2] * r[1];
   y[1] = x[4] + x[2] * r[0] - x[0] * r[2];
   y[2] = x[5] + x[0] * r[1] - x[1] * r[0];
@@ -22,7 +22,7 @@ namespace {
 // a_c = A_lin + wd x c + w x (v + w x c), F = m a_c, N = Ic wd + w x Ic w,
 // f = (N + c x F; F).
 // forced inline, like the other per-body helpers: out of line it costs 6 % of the pass
-[[gnu::always_inline]] inline void body_force(const Eigen::Matrix3d& Ic, bool diagonal, double m,
+SPACEDYN_ALWAYS_INLINE inline void body_force(const Eigen::Matrix3d& Ic, bool diagonal, double m,
                                               const Eigen::Vector3d& c, const double* V,
                                               const double* A, double* f) {
   // plain scalars: Eigen's 3-vectors mix a packet with a scalar lane, and the

@@ -5,99 +5,12 @@
 // and written with head/tail blocks (no comma initialisers) for speed.
 #include <cmath>
 
+#include "compiler.hpp"
+#include "sin_cos.hpp"
 #include "spacedyn/data.hpp"
 #include "spacedyn/rotation.hpp"
 
 namespace spacedyn::detail {
-
-/// Two doubles in one SSE2 register (GCC/Clang vector extension): the same operation on
-/// both lanes, for two independent values at once.
-typedef double Pair __attribute__((vector_size(16)));
-
-/// sin_cos_reduced's constants, each in both lanes (defined in spatial.cpp, out of the
-/// compiler's sight: GCC 12 builds a pair constant it can see from a double at run time,
-/// two instructions, instead of loading it).
-enum SinCosConstant : int {
-  kRound,    // 1.5 * 2^52
-  kTwoByPi,  // 2 / pi
-  kPio2Hi,   // fdlibm's pi/2 in two parts
-  kPio2Lo,
-  kS1,  // __kernel_sin's S1..S6
-  kS6 = kS1 + 5,
-  kC1,  // __kernel_cos's C1..C6
-  kC6 = kC1 + 5,
-  kHalf,
-  kOne,
-  kNumSinCosConstants
-};
-extern const Pair kSinCosConstants[kNumSinCosConstants];
-
-/// The core of sin_cos for one double or a pair (a GCC/Clang vector of two, one SSE2
-/// register): Cody-Waite reduction x = kf pi/2 + r, |r| <= pi/4 (fdlibm's two-part
-/// pi/2, kf rounded to nearest by adding 1.5 * 2^52), and fdlibm's minimax kernels
-/// __kernel_sin / __kernel_cos for sr = sin r, cr = cos r.
-template <class T>
-inline void sin_cos_reduced(T x, T& kf, T& sr, T& cr) {
-  const auto k = [](int i) {
-    if constexpr (sizeof(T) == sizeof(Pair))
-      return kSinCosConstants[i];
-    else
-      return kSinCosConstants[i][0];
-  };
-  kf = (x * k(kTwoByPi) + k(kRound)) - k(kRound);
-  const T r = (x - kf * k(kPio2Hi)) - kf * k(kPio2Lo);
-  // Both kernels' polynomials in z = r^2 by Estrin's scheme (pairs of terms, then z^2 and
-  // z^4 weights) instead of Horner's: the same terms in a chain half as deep, which the
-  // joint-angle pass, bound by that chain's latency, feels.
-  const T z = r * r, z2 = z * z, z4 = z2 * z2;
-  const T ps = (k(kS1) + z * k(kS1 + 1)) + z2 * (k(kS1 + 2) + z * k(kS1 + 3)) +
-               z4 * (k(kS1 + 4) + z * k(kS1 + 5));
-  sr = r + r * z * ps;
-  const T pc = (k(kC1) + z * k(kC1 + 1)) + z2 * (k(kC1 + 2) + z * k(kC1 + 3)) +
-               z4 * (k(kC1 + 4) + z * k(kC1 + 5));
-  const T hz = k(kHalf) * z;
-  const T w = k(kOne) - hz;
-  cr = w + (((k(kOne) - w) - hz) + z2 * pc);
-}
-
-/// (sin x, cos x) from the reduced pair: quadrant kf mod 4 rotates (sr, cr) by kf
-/// quarter turns, through a table of 0/+-1 weights (exact) instead of a switch, so
-/// random angles cost no mispredicted branch.
-inline void sin_cos_quadrant(double kf, double sr, double cr, double& s, double& c) {
-  static constexpr double kTurn[4][4] = {
-      {1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
-  const double* t = kTurn[static_cast<long>(kf) & 3];
-  s = t[0] * sr + t[1] * cr;
-  c = t[2] * sr + t[3] * cr;
-}
-
-/// sin and cos of x at once, within an ulp or two of libm and about three times
-/// cheaper than glibc's sincos. Falls back to std::sin/std::cos for |x| > 1e5 or
-/// non-finite x.
-inline void sin_cos(double x, double& s, double& c) {
-  if (!(std::abs(x) <= 1e5)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
-  double kf, sr, cr;
-  sin_cos_reduced(x, kf, sr, cr);
-  sin_cos_quadrant(kf, sr, cr, s, c);
-}
-
-/// sin_cos of a and b at once: the same operations on both lanes of a vector.
-inline void sin_cos(double a, double b, double& sa, double& ca, double& sb, double& cb) {
-  if (!(std::abs(a) <= 1e5 && std::abs(b) <= 1e5)) {
-    sin_cos(a, sa, ca);
-    sin_cos(b, sb, cb);
-    return;
-  }
-  const Pair x = {a, b};
-  Pair kf, sr, cr;
-  sin_cos_reduced(x, kf, sr, cr);
-  sin_cos_quadrant(kf[0], sr[0], cr[0], sa, ca);
-  sin_cos_quadrant(kf[1], sr[1], cr[1], sb, cb);
-}
 
 inline Eigen::Vector3d ang(const Vector6d& x) { return x.head<3>(); }
 inline Eigen::Vector3d lin(const Vector6d& x) { return x.tail<3>(); }
@@ -213,7 +126,7 @@ inline Vector6d wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& F,
 // (a mount's permutation is fixed, so the branch is predicted).
 // T is double or Pair (two columns at once).
 template <class T>
-[[gnu::always_inline]] inline void scatter(const SignedAxes& ax, const T* x, T* y) {
+SPACEDYN_ALWAYS_INLINE inline void scatter(const SignedAxes& ax, const T* x, T* y) {
   const T x0 = x[0], x1 = x[1], x2 = x[2];
   switch (ax.permutation) {
     case 1:
@@ -235,11 +148,11 @@ template <class T>
       y[2] = x0, y[1] = x1, y[0] = x2;
       return;  // (2 1 0)
     default:
-      __builtin_unreachable();  // SignedAxes::permutation is one of the above
+      SPACEDYN_UNREACHABLE();  // SignedAxes::permutation is one of the above
   }
 }
 template <class T>
-[[gnu::always_inline]] inline void gather(const SignedAxes& ax, const T* x, T* y) {
+SPACEDYN_ALWAYS_INLINE inline void gather(const SignedAxes& ax, const T* x, T* y) {
   const T x0 = x[0], x1 = x[1], x2 = x[2];
   switch (ax.permutation) {
     case 1:
@@ -257,9 +170,11 @@ template <class T>
     case 6:
       y[0] = x2, y[1] = x0, y[2] = x1;
       return;
-    default:
+    case 7:
       y[0] = x2, y[1] = x1, y[2] = x0;
       return;
+    default:
+      SPACEDYN_UNREACHABLE();  // SignedAxes::permutation is one of the above
   }
 }
 
@@ -270,7 +185,7 @@ struct JointFrame {
 
   // y = R_pb' x = Rz(q)' R_PJ' x (parent axes -> body axes); kSigned: axes.valid is known
   template <bool kSigned = false>
-  [[gnu::always_inline]] void to_child(const double* x, double* y) const {
+  SPACEDYN_ALWAYS_INLINE void to_child(const double* x, double* y) const {
     double t[3];
     if (kSigned || axes.valid) {
       gather(axes, x, t);
@@ -284,7 +199,7 @@ struct JointFrame {
   }
   // y = R_pb x = R_PJ Rz(q) x (body axes -> parent axes); kSigned: axes.valid is known
   template <bool kSigned = false, class T>
-  [[gnu::always_inline]] void to_parent(const T* x, T* y) const {
+  SPACEDYN_ALWAYS_INLINE void to_parent(const T* x, T* y) const {
     T t[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
     if (kSigned || axes.valid) {
       for (int j = 0; j < 3; ++j) t[j] *= axes.sign[j];
@@ -302,7 +217,7 @@ inline JointFrame joint_frame(const Model& model, const Data& d, int b) {
 // r_b: parent frame origin -> body b's frame origin, parent axes: p_JJ(b), moved by q
 // along the joint axis R_PJ e_z for a prismatic joint (kRevolute: b is known revolute).
 template <bool kRevolute = false>
-[[gnu::always_inline]] inline void joint_offset(const Model& model, int b, double q, double* r) {
+SPACEDYN_ALWAYS_INLINE inline void joint_offset(const Model& model, int b, double q, double* r) {
   const Eigen::Vector3d& p = model.p_JJ(b);
   for (int i = 0; i < 3; ++i) r[i] = p(i);
   if (!kRevolute && model.joint_type(b) == JointType::Prismatic)
@@ -312,7 +227,7 @@ template <bool kRevolute = false>
 // f_p = X_b' f: a spatial force (n; F) about body b's frame origin in its axes, moved to
 // its parent's frame, (R_pb n + r_b x R_pb F; R_pb F).
 template <bool kSigned = false, class T>
-[[gnu::always_inline]] inline void force_to_parent(const JointFrame& X, const double* r, const T* f,
+SPACEDYN_ALWAYS_INLINE inline void force_to_parent(const JointFrame& X, const double* r, const T* f,
                                                    T* fp) {
   T N[3], F[3];
   X.template to_parent<kSigned>(f, N);
@@ -333,7 +248,7 @@ void joint_angles_pass(const Model& model, Data& data, const State& state);
 /// Link b's rotation R_WP R_PJ Rz(q) (no Rz(q) for prismatic) into Rb, from its parent's
 /// R_WP and the joint angles, both column-major 3x3 (9 values). Rz(q) mixes the first two
 /// columns, col0 = c a0 + s a1, col1 = c a1 - s a0, of R_WP R_PJ = (a0 a1 a2).
-[[gnu::always_inline]] inline void link_rotation(const Model& model, const Data& d, int b,
+SPACEDYN_ALWAYS_INLINE inline void link_rotation(const Model& model, const Data& d, int b,
                                                  const double* R_WP, double* Rb) {
   const double cq = d.cos_q[b], sq = d.sin_q[b];
   const SignedAxes& ax = model.R_PJ_axes(b);
