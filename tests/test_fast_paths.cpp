@@ -114,5 +114,50 @@ TEST(FastPaths, AgreeWithTheGeneralPath) {
   }
 }
 
+// The joint-angle pass's prismatic fix-up (sin q = 0, cos q = 1, so that q moves the link
+// along its axis and does not turn it) runs unless every joint is revolute, whatever the
+// mounts: a prismatic joint on a quarter-turn mount, beside revolute ones.
+TEST(FastPaths, PrismaticJointOnQuarterTurnMountSlidesWithoutTurning) {
+  for (unsigned seed : {3u, 4u, 5u}) {
+    const Model model(structured(seed, false, 0.3));
+    int b = 1;
+    while (b <= model.num_links() && model.joint_type(b) != JointType::Prismatic) ++b;
+    ASSERT_LE(b, model.num_links()) << seed;
+    ASSERT_TRUE(model.R_PJ_axes(b).valid);
+    ASSERT_FALSE(model.all_revolute());
+    ASSERT_FALSE(model.revolute_quarter_turns());
+    Data d(model);
+    State s = test::random_state(model, seed);
+    s.q(b - 1) = 0.7;
+    forward_kinematics(model, d, s);
+    EXPECT_EQ(d.sin_q[b], 0.0);
+    EXPECT_EQ(d.cos_q[b], 1.0);
+    const Eigen::Matrix3d R = d.R_WL[b];
+    const Eigen::Vector3d p = d.p_WL[b], z = d.z_WJ[b];
+    s.q(b - 1) += 0.25;
+    forward_kinematics(model, d, s);
+    EXPECT_TRUE(near(d.R_WL[b], R, 1e-15)) << seed;
+    EXPECT_TRUE(near(d.p_WL[b] - p, 0.25 * z, 1e-12)) << seed;
+  }
+}
+
+// all_revolute is about the joints alone, revolute_quarter_turns about joints and mounts
+TEST(FastPaths, AllRevoluteIgnoresTheMounts) {
+  const Model quarter(structured(6, false, 0.0)), general(structured(6, true, 0.0)),
+      prismatic(structured(3, false, 0.3));
+  EXPECT_TRUE(quarter.all_revolute() && quarter.revolute_quarter_turns());
+  EXPECT_TRUE(general.all_revolute());
+  EXPECT_FALSE(general.revolute_quarter_turns());
+  EXPECT_FALSE(prismatic.all_revolute() || prismatic.revolute_quarter_turns());
+  // all revolute on general mounts: the fix-up skipped, every joint turns by its angle
+  Data d(general);
+  const State s = test::random_state(general, 6);
+  forward_kinematics(general, d, s);
+  for (int b = 1; b <= general.num_links(); ++b) {
+    EXPECT_NEAR(d.sin_q[b], std::sin(s.q(b - 1)), 4e-16) << b;
+    EXPECT_NEAR(d.cos_q[b], std::cos(s.q(b - 1)), 4e-16) << b;
+  }
+}
+
 }  // namespace
 }  // namespace spacedyn

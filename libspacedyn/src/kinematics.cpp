@@ -21,7 +21,7 @@ void joint_angles_pass(const Model& model, Data& d, const State& s) {
   for (; b + 1 <= n; b += 2)
     sin_cos(s.q(b - 1), s.q(b), d.sin_q[b], d.cos_q[b], d.sin_q[b + 1], d.cos_q[b + 1]);
   if (b == n) sin_cos(s.q(b - 1), d.sin_q[b], d.cos_q[b]);
-  if (model.revolute_quarter_turns()) return;  // every joint revolute
+  if (model.all_revolute()) return;  // no prismatic joint to fix up
   for (b = 1; b <= n; ++b) {
     if (model.joint_type(b) == JointType::Prismatic) {
       d.sin_q[b] = 0.0;

@@ -373,10 +373,12 @@ Model::Model(LinkParameters p) : params_(std::move(p)), id_(g_next_model_id.fetc
       joint_pairs_(6 + 2 * i, b) = joint_pairs_(7 + 2 * i, b) = R_PJ_axes_[b].sign[i];
     }
   }
-  revolute_quarter_turns_ = true;
+  all_revolute_ = true;
   for (int b = 1; b <= n_; ++b)
-    revolute_quarter_turns_ =
-        revolute_quarter_turns_ && joint_type_[b] == JointType::Revolute && R_PJ_axes_[b].valid;
+    all_revolute_ = all_revolute_ && joint_type_[b] == JointType::Revolute;
+  revolute_quarter_turns_ = all_revolute_;
+  for (int b = 1; b <= n_; ++b)
+    revolute_quarter_turns_ = revolute_quarter_turns_ && R_PJ_axes_[b].valid;
   // inertias given in principal axes rotate to the inertial frame in fewer flops
   inertia_diagonal_.assign(n_ + 1, 0);
   for (int b = 0; b <= n_; ++b) {

@@ -155,6 +155,9 @@ class Model {
   /// rrc7 and most URDF arms: inertia_matrix and inverse_dynamics then run copies compiled
   /// without the other cases.
   bool revolute_quarter_turns() const { return revolute_quarter_turns_; }
+  /// Every joint is revolute (whatever its mount): the joint-angle pass then skips its
+  /// prismatic fix-up (sin q = 0, cos q = 1).
+  bool all_revolute() const { return all_revolute_; }
   const std::string& body_name(int b) const { return names_[b]; }
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
@@ -182,6 +185,7 @@ class Model {
   std::vector<SignedAxes> R_PJ_axes_;
   Eigen::Matrix<double, 12, Eigen::Dynamic> joint_pairs_;
   bool revolute_quarter_turns_ = false;
+  bool all_revolute_ = false;
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
