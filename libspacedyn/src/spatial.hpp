@@ -253,15 +253,22 @@ SPACEDYN_ALWAYS_INLINE inline void link_rotation(const Model& model, const Data&
   const double cq = d.cos_q[b], sq = d.sin_q[b];
   const SignedAxes& ax = model.R_PJ_axes(b);
   if (ax.valid) {
-    // a_j = sign_j R_WP.col(axis_j), R_WP's columns read in place; the signs folded into c, s
-    const double *a0 = R_WP + 3 * ax.axis[0], *a1 = R_WP + 3 * ax.axis[1],
-                 *a2 = R_WP + 3 * ax.axis[2];
+    // a_j = sign_j R_WP.col(axis_j), the columns picked by a switch (gather) so that a
+    // caller's R_WP can stay in registers; the signs folded into c and s
+    struct Col {
+      double x[3];
+    };
+    const Col cols[3] = {{{R_WP[0], R_WP[1], R_WP[2]}},
+                         {{R_WP[3], R_WP[4], R_WP[5]}},
+                         {{R_WP[6], R_WP[7], R_WP[8]}}};
+    Col a[3];
+    gather(ax, cols, a);
     const double c0 = cq * ax.sign[0], s0 = sq * ax.sign[0];
     const double c1 = cq * ax.sign[1], s1 = sq * ax.sign[1];
     for (int i = 0; i < 3; ++i) {
-      Rb[i] = c0 * a0[i] + s1 * a1[i];
-      Rb[3 + i] = c1 * a1[i] - s0 * a0[i];
-      Rb[6 + i] = ax.sign[2] * a2[i];
+      Rb[i] = c0 * a[0].x[i] + s1 * a[1].x[i];
+      Rb[3 + i] = c1 * a[1].x[i] - s0 * a[0].x[i];
+      Rb[6 + i] = ax.sign[2] * a[2].x[i];
     }
   } else {
     Eigen::Map<Eigen::Matrix3d> R(Rb);
@@ -291,8 +298,22 @@ void link_poses(const Model& model, Data& d, const State& s, PerLink&& per_link)
     const Eigen::Vector3d& p_WP = d.p_WL[p];
     const double qb = s.q(b - 1);
     const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation as in link_rotation, but for quarter-turn mounts with R_WP's columns
+    // read in place: next to the positions, link_rotation's register form measured slower
+    // (FK 240 -> 258 ns), alone (link_rotations) faster
     Eigen::Matrix3d Rb;
-    link_rotation(model, d, b, R_WP.data(), Rb.data());
+    {
+      const double cq = d.cos_q[b], sq = d.sin_q[b];
+      const SignedAxes& ax = model.R_PJ_axes(b);
+      if (ax.valid) {
+        const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+        Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+        Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+        Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+      } else {
+        link_rotation(model, d, b, R_WP.data(), Rb.data());
+      }
+    }
     // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
     // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
     const Eigen::Vector3d& p_PJ = model.p_PJ(b);
