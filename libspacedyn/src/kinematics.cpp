@@ -15,14 +15,11 @@ void kinematics_pass(const Model& model, Data& d, const State& s) {
 }
 
 void joint_angles_pass(const Model& model, Data& d, const State& s) {
-  // two at a time (prismatic joints' values are overwritten below)
+  // (prismatic joints' values are overwritten below)
   const int n = model.num_links();
-  int b = 1;
-  for (; b + 1 <= n; b += 2)
-    sin_cos(s.q(b - 1), s.q(b), d.sin_q[b], d.cos_q[b], d.sin_q[b + 1], d.cos_q[b + 1]);
-  if (b == n) sin_cos(s.q(b - 1), d.sin_q[b], d.cos_q[b]);
+  for (int b = 1; b <= n; ++b) sin_cos(s.q(b - 1), d.sin_q[b], d.cos_q[b]);
   if (model.all_revolute()) return;  // no prismatic joint to fix up
-  for (b = 1; b <= n; ++b) {
+  for (int b = 1; b <= n; ++b) {
     if (model.joint_type(b) == JointType::Prismatic) {
       d.sin_q[b] = 0.0;
       d.cos_q[b] = 1.0;
