@@ -1,5 +1,6 @@
 add_library(spacedyn
   src/model.cpp
+  src/inertia_rules.cpp
   src/rotation.cpp
   src/state.cpp
   src/data.cpp

@@ -1,7 +1,6 @@
 // Model: validation of SpaceDyn link parameters and the derived constants.
 #include "spacedyn/model.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "inertia_rules.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/rotation.hpp"
 
@@ -37,35 +37,34 @@ std::string show(const Eigen::Vector3d& v) {
   return "(" + show(v(0)) + ", " + show(v(1)) + ", " + show(v(2)) + ")";
 }
 
-// a rigid body's inertia about its centroid: symmetric, positive definite (the
-// base) or positive semi-definite (a moving link: zero is a point mass, a rank-one
-// inertia a thin rod), principal moments obeying the triangle inequality (relative
-// tolerance 1e-9)
+// a rigid body's inertia about its centroid by the shared rules (inertia_rules.hpp): zero is
+// a point mass (point_mass_ok), a rank-one inertia a thin rod
 void check_inertia(const std::string& where, const Eigen::Matrix3d& I, bool point_mass_ok) {
-  if (!finite(I)) fail(where, "inertia has a NaN or infinite entry");
-  const double scale = I.cwiseAbs().maxCoeff();
-  if (scale == 0.0) {
-    if (point_mass_ok) return;
-    fail(where, "inertia is zero (not positive definite)");
-  }
-  Eigen::Index r = 0, c = 0;
-  if ((I - I.transpose()).cwiseAbs().maxCoeff(&r, &c) > 1e-9 * scale)
-    fail(where, "inertia is not symmetric (I(" + std::to_string(r) + "," + std::to_string(c) +
-                    ") = " + show(I(r, c)) + " but I(" + std::to_string(c) + "," +
-                    std::to_string(r) + ") = " + show(I(c, r)) + ", they differ by " +
-                    show(std::abs(I(r, c) - I(c, r))) + ")");
-  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
-  if (point_mass_ok ? ev(0) < -1e-12 * scale : ev(0) <= 1e-12 * scale) {
-    std::ostringstream os;
-    os << "inertia is not positive " << (point_mass_ok ? "semi-definite" : "definite")
-       << " (principal moments " << ev.transpose() << ")";
-    fail(where, os.str());
-  }
-  if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9)) {
-    std::ostringstream os;
-    os << "inertia breaks the triangle inequality (principal moments " << ev.transpose() << ": "
-       << ev(0) << " + " << ev(1) << " < " << ev(2) << ")";
-    fail(where, os.str());
+  const detail::InertiaCheck check = detail::check_inertia(I, point_mass_ok);
+  const Eigen::Vector3d& ev = check.moments;
+  const Eigen::Index r = check.row, c = check.col;
+  std::ostringstream os;
+  switch (check.failed) {
+    case detail::InertiaRule::None:
+      return;
+    case detail::InertiaRule::NotFinite:
+      fail(where, "inertia has a NaN or infinite entry");
+    case detail::InertiaRule::Zero:
+      fail(where, "inertia is zero (not positive definite)");
+    case detail::InertiaRule::NotSymmetric:
+      fail(where, "inertia is not symmetric (I(" + std::to_string(r) + "," + std::to_string(c) +
+                      ") = " + show(I(r, c)) + " but I(" + std::to_string(c) + "," +
+                      std::to_string(r) + ") = " + show(I(c, r)) + ", they differ by " +
+                      show(std::abs(I(r, c) - I(c, r))) + ")");
+    case detail::InertiaRule::NotDefinite:
+    case detail::InertiaRule::NotSemiDefinite:
+      os << "inertia is not positive " << (point_mass_ok ? "semi-definite" : "definite")
+         << " (principal moments " << ev.transpose() << ")";
+      fail(where, os.str());
+    case detail::InertiaRule::Triangle:
+      os << "inertia breaks the triangle inequality (principal moments " << ev.transpose() << ": "
+         << ev(0) << " + " << ev(1) << " < " << ev(2) << ")";
+      fail(where, os.str());
   }
 }
 
@@ -277,11 +276,11 @@ Model::Model(LinkParameters p, ModelOptions options)
     // recursion never divides by zero and HH stays positive definite
     if (jt == 'R') {
       const Eigen::Vector3d r = cc(i, i);
-      const double moment = lp.inertia[k](2, 2) + lp.m[k] * (r(0) * r(0) + r(1) * r(1));
-      const double size = lp.inertia[k].cwiseAbs().maxCoeff() + lp.m[k] * r.squaredNorm();
-      if (!std::isfinite(moment) || !std::isfinite(size))
+      const detail::AxisMoment axis = detail::moment_about_axis(
+          lp.inertia[k], r, lp.m[k], detail::body_size(lp.inertia[k], r, lp.m[k]));
+      if (!axis.finite())
         fail(where, "moment of inertia about its joint axis is not finite (Izz + m r^2 overflows)");
-      if (!(moment > 1e-12 * size))
+      if (!axis.positive())
         fail(where,
              "moment of inertia about its joint axis is zero (a point mass or a rod on "
              "the axis of a revolute joint: Izz = " +
