@@ -4,7 +4,6 @@
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cctype>
 #include <cerrno>
@@ -18,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "inertia_rules.hpp"
 #include "io/files.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/urdf.hpp"
@@ -33,8 +33,6 @@ using tinyxml2::XMLElement;
 
 // At most this many problems are listed; the rest are counted.
 constexpr std::size_t kMaxProblems = 40;
-// Relative tolerance of the inertia checks (as Model's).
-constexpr double kInertiaTolerance = 1e-9;
 
 // A name as it may appear in a one-line message.
 std::string shown(const std::string& name) {
@@ -243,11 +241,6 @@ class Reader {
   std::string label_;
 };
 
-// Principal moments (ascending) of a symmetric 3x3 matrix.
-Vector3d principal_moments(const Matrix3d& I) {
-  return Eigen::SelfAdjointEigenSolver<Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
-}
-
 // <inertial>: mass >= 0 and finite, inertia positive semi-definite with the
 // triangle inequality (zero = point mass), no inertia without mass.
 void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
@@ -291,15 +284,14 @@ void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
   if (!all) return;
   Matrix3d I;
   I << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
-  const Vector3d ev = principal_moments(I);
-  const double tol = kInertiaTolerance * ev.cwiseAbs().maxCoeff();
+  const detail::InertiaCheck check = detail::check_urdf_inertia(I);
   link.zero_inertia = I.isZero(0.0);
-  if (ev(0) < -tol) {
-    r.add(inertia->GetLineNum(),
-          "inertia is not positive semi-definite (principal moments " + vec_text(ev) + " kg m^2)");
-  } else if (ev(0) + ev(1) < ev(2) - tol) {
+  if (check.failed == detail::InertiaRule::NotSemiDefinite) {
+    r.add(inertia->GetLineNum(), "inertia is not positive semi-definite (principal moments " +
+                                     vec_text(check.moments) + " kg m^2)");
+  } else if (check.failed == detail::InertiaRule::Triangle) {
     r.add(inertia->GetLineNum(), "inertia breaks the triangle inequality (principal moments " +
-                                     vec_text(ev) +
+                                     vec_text(check.moments) +
                                      ": the two smaller sum to less than the largest)");
   }
   if (mass_ok && link.mass == 0.0 && !link.zero_inertia)
@@ -685,17 +677,13 @@ Matrix3d axes_for(const Vector3d& a) {
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
 }
 
-// Model's rule for the free-floating base: inertia positive definite (1e-12 of its scale).
-bool model_accepts_inertia(const Matrix3d& I) {
-  const double scale = I.cwiseAbs().maxCoeff();
-  return scale > 0.0 && principal_moments(I)(0) > 1e-12 * scale;
-}
-
-// Model's rule for a revolute body: its own moment of inertia about the joint axis
-// (z of the joint frame C; c = centroid from the joint origin) is positive.
-double moment_about_axis(const Matrix3d& I, const Vector3d& c, double m, const Matrix3d& C) {
-  const Vector3d r = C.transpose() * c;
-  return (C.transpose() * I * C)(2, 2) + m * (r(0) * r(0) + r(1) * r(1));
+// Model's rule for a revolute body: its own moment of inertia about the joint axis (z of the
+// joint frame C; c = centroid from the joint origin, in U) is positive, its size measured in U.
+bool axis_moment_positive(const Body& b) {
+  const Matrix3d I_joint = b.C.transpose() * b.I * b.C;
+  const Vector3d c_joint = b.C.transpose() * b.c;
+  return detail::moment_about_axis(I_joint, c_joint, b.m, detail::body_size(b.I, b.c, b.m))
+      .positive();
 }
 
 std::string join(const std::vector<std::string>& names) {
@@ -878,10 +866,11 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
         problems.add(line, "link " + named(robot.links[b.link].name),
                      "the free-floating base has no mass" + with +
                          ": give it an <inertial>, or load it with a fixed base");
-      else if (!model_accepts_inertia(b.I))
+      else if (!detail::positive_definite(b.I))
         problems.add(line, "link " + named(robot.links[b.link].name),
                      "the free-floating base's inertia" + with +
-                         " is singular (principal moments " + vec_text(principal_moments(b.I)) +
+                         " is singular (principal moments " +
+                         vec_text(detail::principal_moments(b.I)) +
                          "): a floating body needs a positive-definite inertia");
       continue;
     }
@@ -895,9 +884,7 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
                        (lacking.empty() ? std::string(": every mass is 0")
                                         : ": no <inertial> on " + join(lacking)) +
                        "; a moving body needs mass");
-    } else if (robot.joints[b.joint].type != "prismatic" &&
-               !(moment_about_axis(b.I, b.c, b.m, b.C) >
-                 1e-12 * (b.I.cwiseAbs().maxCoeff() + b.m * b.c.squaredNorm()))) {
+    } else if (robot.joints[b.joint].type != "prismatic" && !axis_moment_positive(b)) {
       problems.add(line, link_label(b.link),
                    "moment of inertia about the axis of joint " +
                        named(robot.joints[b.joint].name) + with +
