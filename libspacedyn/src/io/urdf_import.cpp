@@ -692,121 +692,140 @@ std::string join(const std::vector<std::string>& names) {
   return s;
 }
 
-UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const UrdfOptions& options,
-                 Problems& problems) {
-  UrdfImport out;
-  out.source = problems.source();
-  out.robot_name = robot.name;
-  const int num_links = static_cast<int>(robot.links.size());
-  const auto link_label = [&](int l) { return "link " + named(robot.links[l].name); };
+// build()'s inputs, and the SpaceDyn tree its phases make.
+struct Tree {
+  Tree(const XRobot& r, const urdf::ModelInterface& u, const UrdfOptions& o)
+      : robot(r), um(u), options(o) {}
+  const XRobot& robot;
+  const urdf::ModelInterface& um;
+  const UrdfOptions& options;
+  int base_link = -1;         // URDF link of the base
+  std::vector<Body> bodies;   // [0] the base; parents before children
+  std::vector<int> body_of;   // body of each URDF link (-1: a dropped root)
+  std::vector<Pose> in_body;  // each URDF link frame in its body's U
+  std::vector<int> end_link;  // URDF link carrying each body's end point (-1: none)
+};
 
-  // urdfdom (TinyXML 1) must have read the same links and joints as the TinyXML2 pass
+std::string link_label(const XRobot& robot, int l) { return "link " + named(robot.links[l].name); }
+
+// urdfdom (TinyXML 1) must have read the same links and joints as the TinyXML2 pass.
+void check_urdfdom_agrees(const Tree& t, Problems& problems) {
   bool missing = false;
-  for (const XLink& l : robot.links)
-    if (!um.getLink(l.name)) {
+  for (const XLink& l : t.robot.links)
+    if (!t.um.getLink(l.name)) {
       problems.add(l.line, "link " + named(l.name), "urdfdom did not read this link");
       missing = true;
     }
-  for (const XJoint& j : robot.joints)
-    if (!um.getJoint(j.name)) {
+  for (const XJoint& j : t.robot.joints)
+    if (!t.um.getJoint(j.name)) {
       problems.add(j.line, "joint " + named(j.name), "urdfdom did not read this joint");
       missing = true;
     }
   if (missing || problems.any_hard()) problems.throw_if_any();
+}
 
-  // base: the root, or the child of a massless root's floating joint
-  int base_link = robot.root;
+// The base: the root, or the child of a massless root's floating joint.
+void choose_base(Tree& t, std::vector<std::string>& notes) {
+  const XRobot& robot = t.robot;
+  t.base_link = robot.root;
   const XLink& root = robot.links[robot.root];
   if (root.child_joints.size() == 1 && robot.joints[root.child_joints[0]].type == "floating") {
     const XJoint& floating = robot.joints[root.child_joints[0]];
-    base_link = floating.child_link;
-    out.notes.push_back("root link " + named(root.name) + " (massless) and its floating joint " +
-                        named(floating.name) + " dropped: " + named(floating.child) +
-                        " is the base");
+    t.base_link = floating.child_link;
+    notes.push_back("root link " + named(root.name) + " (massless) and its floating joint " +
+                    named(floating.name) + " dropped: " + named(floating.child) + " is the base");
   }
+}
 
-  // bodies: each moving link with the links fixed to it (depth-first from the base)
-  std::vector<Body> bodies(1);
-  bodies[0].link = base_link;
-  std::vector<int> body_of(num_links, -1);
-  std::vector<Pose> in_body(num_links);  // URDF link frame in its body's U
-  std::vector<int> stack = {base_link};
+// Link l (not the base) into its parent's body by a fixed joint, else as a new moving body;
+// notes on a moving joint's axis.
+void place_link(Tree& t, int l, std::vector<std::string>& notes) {
+  const XJoint& xj = t.robot.joints[t.robot.links[l].parent_joint];
+  const urdf::JointConstSharedPtr uj = t.um.getJoint(xj.name);
+  const Pose joint_pose = t.in_body[xj.parent_link] * pose_of(uj->parent_to_joint_origin_transform);
+  if (xj.type == "fixed") {
+    t.body_of[l] = t.body_of[xj.parent_link];
+    t.in_body[l] = joint_pose;
+    return;
+  }
+  Body b;
+  b.link = l;
+  b.joint = t.robot.links[l].parent_joint;
+  b.parent = t.body_of[xj.parent_link];
+  b.joint_in_parent = joint_pose;
+  // our own reading of the axis (urdfdom's is the same numbers, unnormalised)
+  b.axis = xj.axis;
+  if (xj.axis_normalised)
+    notes.push_back("joint " + named(xj.name) + ": axis (xyz=\"" + shown(xj.axis_text) +
+                    "\") normalised");
+  if (!xj.has_axis)
+    notes.push_back("joint " + named(xj.name) + " has no <axis>: URDF's default (1, 0, 0) used");
+  t.body_of[l] = static_cast<int>(t.bodies.size());
+  t.bodies.push_back(b);
+}
+
+// Bodies: each moving link with the links fixed to it (depth-first from the base).
+void merge_fixed_joints(Tree& t, std::vector<std::string>& notes) {
+  const std::size_t num_links = t.robot.links.size();
+  t.bodies.assign(1, Body());
+  t.bodies[0].link = t.base_link;
+  t.body_of.assign(num_links, -1);
+  t.in_body.assign(num_links, Pose());
+  std::vector<int> stack = {t.base_link};
   while (!stack.empty()) {
     const int l = stack.back();
     stack.pop_back();
-    const XLink& link = robot.links[l];
-    if (l == base_link) {
-      body_of[l] = 0;
-    } else {
-      const XJoint& xj = robot.joints[link.parent_joint];
-      const urdf::JointConstSharedPtr uj = um.getJoint(xj.name);
-      const int pb = body_of[xj.parent_link];
-      const Pose joint_pose =
-          in_body[xj.parent_link] * pose_of(uj->parent_to_joint_origin_transform);
-      if (xj.type == "fixed") {
-        body_of[l] = pb;
-        in_body[l] = joint_pose;
-      } else {
-        Body b;
-        b.link = l;
-        b.joint = link.parent_joint;
-        b.parent = pb;
-        b.joint_in_parent = joint_pose;
-        // our own reading of the axis (urdfdom's is the same numbers, unnormalised)
-        b.axis = xj.axis;
-        if (xj.axis_normalised)
-          out.notes.push_back("joint " + named(xj.name) + ": axis (xyz=\"" + shown(xj.axis_text) +
-                              "\") normalised");
-        if (!xj.has_axis)
-          out.notes.push_back("joint " + named(xj.name) +
-                              " has no <axis>: URDF's default (1, 0, 0) used");
-        body_of[l] = static_cast<int>(bodies.size());
-        bodies.push_back(b);
-      }
-    }
-    bodies[body_of[l]].members.push_back(l);
+    if (l == t.base_link)
+      t.body_of[l] = 0;
+    else
+      place_link(t, l, notes);
+    t.bodies[t.body_of[l]].members.push_back(l);
+    const XLink& link = t.robot.links[l];
     for (auto it = link.child_joints.rbegin(); it != link.child_joints.rend(); ++it)
-      stack.push_back(robot.joints[*it].child_link);
+      stack.push_back(t.robot.joints[*it].child_link);
   }
+}
 
-  // number the links in the file order of their joints, parents first (so BB[i] < i)
-  {
-    const int count = static_cast<int>(bodies.size());
-    std::vector<std::vector<int>> kids(count);
-    for (int b = 1; b < count; ++b) kids[bodies[b].parent].push_back(b);
-    std::vector<int> order = {0}, renumber(count, 0);
-    std::set<std::pair<int, int>> ready;  // (joint index in the file, body)
-    for (int b : kids[0]) ready.insert({bodies[b].joint, b});
-    while (!ready.empty()) {
-      const int b = ready.begin()->second;
-      ready.erase(ready.begin());
-      renumber[b] = static_cast<int>(order.size());
-      order.push_back(b);
-      for (int c : kids[b]) ready.insert({bodies[c].joint, c});
-    }
-    std::vector<Body> sorted;
-    for (int b : order) sorted.push_back(bodies[b]);
-    for (std::size_t b = 1; b < sorted.size(); ++b) sorted[b].parent = renumber[sorted[b].parent];
-    for (int& b : body_of)
-      if (b >= 0) b = renumber[b];
-    bodies = std::move(sorted);
+// Number the bodies in the file order of their joints, parents first (so BB[i] < i).
+void number_bodies(Tree& t) {
+  std::vector<Body>& bodies = t.bodies;
+  const int count = static_cast<int>(bodies.size());
+  std::vector<std::vector<int>> kids(count);
+  for (int b = 1; b < count; ++b) kids[bodies[b].parent].push_back(b);
+  std::vector<int> order = {0}, renumber(count, 0);
+  std::set<std::pair<int, int>> ready;  // (joint index in the file, body)
+  for (int b : kids[0]) ready.insert({bodies[b].joint, b});
+  while (!ready.empty()) {
+    const int b = ready.begin()->second;
+    ready.erase(ready.begin());
+    renumber[b] = static_cast<int>(order.size());
+    order.push_back(b);
+    for (int c : kids[b]) ready.insert({bodies[c].joint, c});
   }
+  std::vector<Body> sorted;
+  for (int b : order) sorted.push_back(bodies[b]);
+  for (std::size_t b = 1; b < sorted.size(); ++b) sorted[b].parent = renumber[sorted[b].parent];
+  for (int& b : t.body_of)
+    if (b >= 0) b = renumber[b];
+  bodies = std::move(sorted);
+}
 
-  // mass properties of each body: sum, centroid, rotated and shifted inertias
-  for (Body& b : bodies) {
+// Each body's mass, centroid and inertia (its links' rotated and shifted), and its axes C.
+void add_mass_properties(Tree& t) {
+  for (Body& b : t.bodies) {
     Vector3d first_moment = Vector3d::Zero();
     for (int l : b.members) {
-      const urdf::InertialSharedPtr in = um.getLink(robot.links[l].name)->inertial;
+      const urdf::InertialSharedPtr in = t.um.getLink(t.robot.links[l].name)->inertial;
       if (!in || in->mass == 0.0) continue;
-      const Pose p = in_body[l] * pose_of(in->origin);
+      const Pose p = t.in_body[l] * pose_of(in->origin);
       b.m += in->mass;
       first_moment += in->mass * p.p;
     }
     if (b.m > 0.0) b.c = first_moment / b.m;
     for (int l : b.members) {
-      const urdf::InertialSharedPtr in = um.getLink(robot.links[l].name)->inertial;
+      const urdf::InertialSharedPtr in = t.um.getLink(t.robot.links[l].name)->inertial;
       if (!in || in->mass == 0.0) continue;
-      const Pose p = in_body[l] * pose_of(in->origin);
+      const Pose p = t.in_body[l] * pose_of(in->origin);
       Matrix3d Ii;
       Ii << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
       const Vector3d d = p.p - b.c;
@@ -816,133 +835,189 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     b.I = 0.5 * (b.I + b.I.transpose());
     if (b.joint >= 0) b.C = axes_for(b.axis);
   }
+}
 
-  // merges, geometry, ignored elements: say what was assumed
-  for (const Body& b : bodies) {
+// Notes on the merges by fixed joints and on point masses.
+void note_merges(const Tree& t, std::vector<std::string>& notes) {
+  const XRobot& robot = t.robot;
+  for (const Body& b : t.bodies) {
     std::vector<std::string> merged;
     for (std::size_t k = 1; k < b.members.size(); ++k)
       merged.push_back(robot.links[b.members[k]].name);
     if (!merged.empty())
-      out.notes.push_back("merged into " + named(robot.links[b.link].name) +
-                          " by fixed joints: " + join(merged));
+      notes.push_back("merged into " + named(robot.links[b.link].name) +
+                      " by fixed joints: " + join(merged));
     for (int l : b.members)
       if (robot.links[l].has_inertial && robot.links[l].mass > 0.0 && robot.links[l].zero_inertia)
-        out.notes.push_back("link " + named(robot.links[l].name) +
-                            " has mass but zero inertia: a point mass");
+        notes.push_back("link " + named(robot.links[l].name) +
+                        " has mass but zero inertia: a point mass");
   }
-  {
-    int geometry = 0;
-    for (const XLink& l : robot.links) geometry += l.geometry;
-    if (geometry > 0)
-      out.notes.push_back(
-          std::to_string(geometry) +
-          " <visual>/<collision> elements ignored (geometry and meshes are not read)");
-    std::vector<std::string> damped;
-    for (const XJoint& j : robot.joints)
-      if (j.has_dynamics && j.type != "fixed") damped.push_back(j.name);
-    if (!damped.empty())
-      out.notes.push_back("<dynamics> (damping, friction) ignored on joints " + join(damped));
-    std::vector<std::string> ignored(robot.ignored.begin(), robot.ignored.end());
-    if (!ignored.empty()) {
-      std::string list;
-      for (const auto& s : ignored) list += (list.empty() ? "<" : ", <") + shown(s) + ">";
-      out.notes.push_back("top-level elements ignored: " + list);
-    }
-  }
+}
 
-  // every moving body needs mass, and a revolute one a moment of inertia about its axis
-  const bool fixed = options.fixed_base;
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const Body& b = bodies[k];
-    std::vector<std::string> others;
-    for (std::size_t i = 1; i < b.members.size(); ++i)
-      others.push_back(robot.links[b.members[i]].name);
-    const std::string with =
-        others.empty() ? "" : " (with the links fixed to it: " + join(others) + ")";
-    const int line = robot.links[b.link].line;
-    if (k == 0) {
-      if (fixed) continue;
-      if (b.m == 0.0)
-        problems.add(line, "link " + named(robot.links[b.link].name),
-                     "the free-floating base has no mass" + with +
-                         ": give it an <inertial>, or load it with a fixed base");
-      else if (!detail::positive_definite(b.I))
-        problems.add(line, "link " + named(robot.links[b.link].name),
-                     "the free-floating base's inertia" + with +
-                         " is singular (principal moments " +
-                         vec_text(detail::principal_moments(b.I)) +
-                         "): a floating body needs a positive-definite inertia");
+// Notes on what is not read: geometry, joint dynamics, other top-level elements.
+void note_ignored(const XRobot& robot, std::vector<std::string>& notes) {
+  int geometry = 0;
+  for (const XLink& l : robot.links) geometry += l.geometry;
+  if (geometry > 0)
+    notes.push_back(std::to_string(geometry) +
+                    " <visual>/<collision> elements ignored (geometry and meshes are not read)");
+  std::vector<std::string> damped;
+  for (const XJoint& j : robot.joints)
+    if (j.has_dynamics && j.type != "fixed") damped.push_back(j.name);
+  if (!damped.empty())
+    notes.push_back("<dynamics> (damping, friction) ignored on joints " + join(damped));
+  std::vector<std::string> ignored(robot.ignored.begin(), robot.ignored.end());
+  if (!ignored.empty()) {
+    std::string list;
+    for (const auto& s : ignored) list += (list.empty() ? "<" : ", <") + shown(s) + ">";
+    notes.push_back("top-level elements ignored: " + list);
+  }
+}
+
+// " (with the links fixed to it: ...)" when body b has merged links, else "".
+std::string with_fixed_links(const XRobot& robot, const Body& b) {
+  std::vector<std::string> others;
+  for (std::size_t i = 1; i < b.members.size(); ++i)
+    others.push_back(robot.links[b.members[i]].name);
+  return others.empty() ? "" : " (with the links fixed to it: " + join(others) + ")";
+}
+
+// A free-floating base needs mass and a positive-definite inertia.
+void check_base_body(const Tree& t, Problems& problems) {
+  if (t.options.fixed_base) return;
+  const Body& b = t.bodies[0];
+  const std::string with = with_fixed_links(t.robot, b);
+  const int line = t.robot.links[b.link].line;
+  if (b.m == 0.0)
+    problems.add(line, link_label(t.robot, b.link),
+                 "the free-floating base has no mass" + with +
+                     ": give it an <inertial>, or load it with a fixed base");
+  else if (!detail::positive_definite(b.I))
+    problems.add(line, link_label(t.robot, b.link),
+                 "the free-floating base's inertia" + with + " is singular (principal moments " +
+                     vec_text(detail::principal_moments(b.I)) +
+                     "): a floating body needs a positive-definite inertia");
+}
+
+// A moving body needs mass, and a revolute one a moment of inertia about its axis.
+void check_moving_body(const Tree& t, const Body& b, Problems& problems) {
+  const XRobot& robot = t.robot;
+  const std::string with = with_fixed_links(robot, b);
+  const int line = robot.links[b.link].line;
+  const std::string moved = "moved by joint " + named(robot.joints[b.joint].name);
+  if (b.m == 0.0) {
+    std::vector<std::string> lacking;
+    for (int l : b.members)
+      if (!robot.links[l].has_inertial) lacking.push_back(robot.links[l].name);
+    problems.add(line, link_label(robot, b.link),
+                 "has no mass (" + moved + ")" + with +
+                     (lacking.empty() ? std::string(": every mass is 0")
+                                      : ": no <inertial> on " + join(lacking)) +
+                     "; a moving body needs mass");
+  } else if (robot.joints[b.joint].type != "prismatic" && !axis_moment_positive(b)) {
+    problems.add(line, link_label(robot, b.link),
+                 "moment of inertia about the axis of joint " + named(robot.joints[b.joint].name) +
+                     with +
+                     " is zero (a point mass or a rod on the joint axis): the mass matrix "
+                     "would be singular; move the centroid off the axis or give it inertia");
+  }
+}
+
+// The physical checks of every body.
+void check_bodies(const Tree& t, Problems& problems) {
+  check_base_body(t, problems);
+  for (std::size_t k = 1; k < t.bodies.size(); ++k) check_moving_body(t, t.bodies[k], problems);
+}
+
+// End points named in the options: links on moving bodies, one per body.
+void named_end_points(Tree& t, Problems& problems) {
+  const XRobot& robot = t.robot;
+  for (const std::string& name : t.options.end_points) {
+    const auto it = robot.link_index.find(name);
+    if (it == robot.link_index.end() || t.body_of[it->second] < 0) {
+      problems.add(0, "end point " + named(name), "no such link in the URDF");
       continue;
     }
-    const std::string moved = "moved by joint " + named(robot.joints[b.joint].name);
-    if (b.m == 0.0) {
-      std::vector<std::string> lacking;
-      for (int l : b.members)
-        if (!robot.links[l].has_inertial) lacking.push_back(robot.links[l].name);
-      problems.add(line, link_label(b.link),
-                   "has no mass (" + moved + ")" + with +
-                       (lacking.empty() ? std::string(": every mass is 0")
-                                        : ": no <inertial> on " + join(lacking)) +
-                       "; a moving body needs mass");
-    } else if (robot.joints[b.joint].type != "prismatic" && !axis_moment_positive(b)) {
-      problems.add(line, link_label(b.link),
-                   "moment of inertia about the axis of joint " +
-                       named(robot.joints[b.joint].name) + with +
-                       " is zero (a point mass or a rod on the joint axis): the mass matrix "
-                       "would be singular; move the centroid off the axis or give it inertia");
+    const int b = t.body_of[it->second];
+    if (b == 0) {
+      problems.add(robot.links[it->second].line, "end point " + named(name),
+                   "is on the base; end points must be on moving links");
+    } else if (t.end_link[b] >= 0) {
+      problems.add(robot.links[it->second].line, "end point " + named(name),
+                   "link " + named(robot.links[t.bodies[b].link].name) +
+                       " already carries end point " + named(robot.links[t.end_link[b]].name) +
+                       " (one end point per moving link)");
+    } else {
+      t.end_link[b] = it->second;
     }
   }
+}
 
-  // end points: the chosen links, else every leaf on a moving body (one per body)
-  const int n = static_cast<int>(bodies.size()) - 1;
-  std::vector<int> end_link(bodies.size(), -1);
-  if (!options.end_points.empty()) {
-    for (const std::string& name : options.end_points) {
-      const auto it = robot.link_index.find(name);
-      if (it == robot.link_index.end() || body_of[it->second] < 0) {
-        problems.add(0, "end point " + named(name), "no such link in the URDF");
-        continue;
-      }
-      const int b = body_of[it->second];
-      if (b == 0) {
-        problems.add(robot.links[it->second].line, "end point " + named(name),
-                     "is on the base; end points must be on moving links");
-      } else if (end_link[b] >= 0) {
-        problems.add(robot.links[it->second].line, "end point " + named(name),
-                     "link " + named(robot.links[bodies[b].link].name) +
-                         " already carries end point " + named(robot.links[end_link[b]].name) +
-                         " (one end point per moving link)");
-      } else {
-        end_link[b] = it->second;
-      }
-    }
-  } else {
-    for (int l = 0; l < num_links; ++l) {
-      if (!robot.links[l].child_joints.empty() || body_of[l] < 0) continue;
-      const int b = body_of[l];
-      if (b == 0) {
-        out.notes.push_back("leaf link " + named(robot.links[l].name) +
-                            " is on the base: not an end point");
-      } else if (end_link[b] >= 0) {
-        out.notes.push_back(
-            "leaf link " + named(robot.links[l].name) + " is on the same moving link as " +
-            named(robot.links[end_link[b]].name) +
-            ", which carries the end point (choose end points by name to change this)");
-      } else {
-        end_link[b] = l;
-      }
+// Default end points: every leaf link on a moving body, the first one per body.
+void leaf_end_points(Tree& t, std::vector<std::string>& notes) {
+  const XRobot& robot = t.robot;
+  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+    if (!robot.links[l].child_joints.empty() || t.body_of[l] < 0) continue;
+    const int b = t.body_of[l];
+    if (b == 0) {
+      notes.push_back("leaf link " + named(robot.links[l].name) +
+                      " is on the base: not an end point");
+    } else if (t.end_link[b] >= 0) {
+      notes.push_back("leaf link " + named(robot.links[l].name) +
+                      " is on the same moving link as " + named(robot.links[t.end_link[b]].name) +
+                      ", which carries the end point (choose end points by name to change this)");
+    } else {
+      t.end_link[b] = l;
     }
   }
-  problems.throw_if_any();
+}
 
-  // SpaceDyn link parameters (docs/urdf.md): L axes = U axes * C, origin at the centroid
-  LinkParameters& p = out.parameters;
-  p.name = robot.name;
-  p.base = fixed ? BaseType::Fixed : BaseType::Free;
-  p.gravity = options.gravity;
-  p.base_name = robot.links[base_link].name;
-  p.m0 = bodies[0].m;
-  p.inertia0 = bodies[0].I;
+// End points: the chosen links, else every leaf on a moving body (one per body).
+void choose_end_points(Tree& t, std::vector<std::string>& notes, Problems& problems) {
+  t.end_link.assign(t.bodies.size(), -1);
+  if (!t.options.end_points.empty())
+    named_end_points(t, problems);
+  else
+    leaf_end_points(t, notes);
+}
+
+// Link i of the SpaceDyn parameters from body i: L axes = U axes * C, origin at the centroid.
+void add_link(const Tree& t, int i, LinkParameters& p) {
+  const Body& b = t.bodies[i];
+  const Body& parent = t.bodies[b.parent];
+  const int k = i - 1;
+  p.BB[k] = b.parent;
+  p.J_type[k] = t.robot.joints[b.joint].type == "prismatic" ? 'P' : 'R';
+  p.m[k] = b.m;
+  p.inertia[k] = b.C.transpose() * b.I * b.C;
+  p.link_names[k] = t.robot.links[b.link].name;
+  // R_PL(q = 0) = C_p' R_UpJ C  (C e_z = axis, so Rot(axis, q) C = C Rz(q))
+  p.Qi[k] = urdf_detail::spacedyn_rpy(parent.C.transpose() * b.joint_in_parent.R * b.C);
+  // centroid -> own joint (the U origin); parent centroid -> this joint
+  p.cc[{i, i}] = -(b.C.transpose() * b.c);
+  const Vector3d to_joint = parent.C.transpose() * (b.joint_in_parent.p - parent.c);
+  if (b.parent == 0)
+    p.c0[k] = to_joint;
+  else
+    p.cc[{b.parent, i}] = to_joint;
+  if (t.end_link[i] >= 0) {
+    const Pose& f = t.in_body[t.end_link[i]];
+    p.SE[k] = 1;
+    p.ce[k] = b.C.transpose() * (f.p - b.c);
+    p.Qe[k] = urdf_detail::spacedyn_rpy(b.C.transpose() * f.R);
+  }
+}
+
+// The SpaceDyn link parameters of the tree (docs/urdf.md).
+LinkParameters link_parameters(const Tree& t) {
+  const int n = static_cast<int>(t.bodies.size()) - 1;
+  LinkParameters p;
+  p.name = t.robot.name;
+  p.base = t.options.fixed_base ? BaseType::Fixed : BaseType::Free;
+  p.gravity = t.options.gravity;
+  p.base_name = t.robot.links[t.base_link].name;
+  p.m0 = t.bodies[0].m;
+  p.inertia0 = t.bodies[0].I;
   p.BB.resize(n);
   p.J_type.assign(n, 'R');
   p.SE.assign(n, 0);
@@ -953,40 +1028,23 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   p.Qi.resize(n);
   p.Qe.assign(n, Vector3d::Zero());
   p.link_names.resize(n);
-  for (int i = 1; i <= n; ++i) {
-    const Body& b = bodies[i];
-    const Body& parent = bodies[b.parent];
-    const XJoint& xj = robot.joints[b.joint];
-    const int k = i - 1;
-    p.BB[k] = b.parent;
-    p.J_type[k] = xj.type == "prismatic" ? 'P' : 'R';
-    p.m[k] = b.m;
-    p.inertia[k] = b.C.transpose() * b.I * b.C;
-    p.link_names[k] = robot.links[b.link].name;
-    // R_PL(q = 0) = C_p' R_UpJ C  (C e_z = axis, so Rot(axis, q) C = C Rz(q))
-    p.Qi[k] = urdf_detail::spacedyn_rpy(parent.C.transpose() * b.joint_in_parent.R * b.C);
-    // centroid -> own joint (the U origin); parent centroid -> this joint
-    p.cc[{i, i}] = -(b.C.transpose() * b.c);
-    const Vector3d to_joint = parent.C.transpose() * (b.joint_in_parent.p - parent.c);
-    if (b.parent == 0)
-      p.c0[k] = to_joint;
-    else
-      p.cc[{b.parent, i}] = to_joint;
-    if (end_link[i] >= 0) {
-      const Pose& f = in_body[end_link[i]];
-      p.SE[k] = 1;
-      p.ce[k] = b.C.transpose() * (f.p - b.c);
-      p.Qe[k] = urdf_detail::spacedyn_rpy(b.C.transpose() * f.R);
-      out.end_points.push_back(robot.links[end_link[i]].name);
-    }
+  for (int i = 1; i <= n; ++i) add_link(t, i, p);
+  return p;
+}
+
+// Each moving body's URDF joint (limits as urdfdom read them) and end-point link.
+void list_joints(const Tree& t, UrdfImport& out) {
+  for (std::size_t i = 1; i < t.bodies.size(); ++i) {
+    const XJoint& xj = t.robot.joints[t.bodies[i].joint];
+    if (t.end_link[i] >= 0) out.end_points.push_back(t.robot.links[t.end_link[i]].name);
     UrdfJoint j;
     j.name = xj.name;
     j.type = xj.type;
     j.parent = xj.parent;
     j.child = xj.child;
-    j.axis = b.axis;
+    j.axis = t.bodies[i].axis;
     j.line = xj.line;
-    const urdf::JointConstSharedPtr uj = um.getJoint(xj.name);
+    const urdf::JointConstSharedPtr uj = t.um.getJoint(xj.name);
     if (uj->limits && xj.type != "continuous") {
       j.has_limits = true;
       j.lower = uj->limits->lower;
@@ -996,25 +1054,60 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
     }
     out.joints.push_back(j);
   }
-  // every URDF link as a frame on its body: R_LF = C' R_UF, p_LF = C' (p_UF - c)
-  for (int l = 0; l < num_links; ++l) {
-    if (body_of[l] < 0) continue;
-    const Body& b = bodies[body_of[l]];
+}
+
+// Every URDF link as a frame on its body: R_LF = C' R_UF, p_LF = C' (p_UF - c).
+void list_frames(const Tree& t, UrdfImport& out) {
+  for (int l = 0; l < static_cast<int>(t.robot.links.size()); ++l) {
+    if (t.body_of[l] < 0) continue;
+    const Body& b = t.bodies[t.body_of[l]];
     UrdfFrame f;
-    f.name = robot.links[l].name;
-    f.body = body_of[l];
+    f.name = t.robot.links[l].name;
+    f.body = t.body_of[l];
     f.merged = l != b.link;
-    f.mass = robot.links[l].mass;
-    f.R_LF = b.C.transpose() * in_body[l].R;
-    f.p_LF = b.C.transpose() * (in_body[l].p - b.c);
-    f.line = robot.links[l].line;
+    f.mass = t.robot.links[l].mass;
+    f.R_LF = b.C.transpose() * t.in_body[l].R;
+    f.p_LF = b.C.transpose() * (t.in_body[l].p - b.c);
+    f.line = t.robot.links[l].line;
     out.frames.push_back(f);
   }
-  if (fixed && robot.root != base_link)
+}
+
+// The base as the first note; a fixed base held where a dropped root was.
+void note_base(const Tree& t, UrdfImport& out) {
+  const bool fixed = t.options.fixed_base;
+  const LinkParameters& p = out.parameters;
+  if (fixed && t.robot.root != t.base_link)
     out.notes.push_back("fixed base: the base " + named(p.base_name) +
                         " is held where the dropped root was");
   out.notes.insert(out.notes.begin(), std::string(fixed ? "fixed" : "free-floating") + " base " +
                                           named(p.base_name) + " (" + mass_text(p.m0) + " kg)");
+}
+
+// The SpaceDyn tree of a checked URDF: its bodies, their checks, parameters and notes.
+UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const UrdfOptions& options,
+                 Problems& problems) {
+  UrdfImport out;
+  out.source = problems.source();
+  out.robot_name = robot.name;
+  Tree t(robot, um, options);
+  // the bodies, their mass properties and what was assumed
+  check_urdfdom_agrees(t, problems);
+  choose_base(t, out.notes);
+  merge_fixed_joints(t, out.notes);
+  number_bodies(t);
+  add_mass_properties(t);
+  note_merges(t, out.notes);
+  note_ignored(robot, out.notes);
+  // the physical checks and the end points: any problem refuses the file here
+  check_bodies(t, problems);
+  choose_end_points(t, out.notes, problems);
+  problems.throw_if_any();
+  // the result: link parameters, joints, frames
+  out.parameters = link_parameters(t);
+  list_joints(t, out);
+  list_frames(t, out);
+  note_base(t, out);
   return out;
 }
 
