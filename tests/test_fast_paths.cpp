@@ -5,6 +5,7 @@
 // reference algorithms).
 #include <gtest/gtest.h>
 
+#include "model_cache.hpp"
 #include "spacedyn/spacedyn.hpp"
 #include "test_support.hpp"
 
@@ -30,14 +31,21 @@ TEST(SignedAxes, QuarterTurnsRoundToExactSignedPermutations) {
           EXPECT_EQ(R.col(j), e);
         }
         EXPECT_EQ(R.transpose() * R, Eigen::Matrix3d::Identity());
-        // R S R' of a symmetric S: the entry off the diagonal missing index k moves to the
-        // one missing axis[k], signed by sign_pair[k]
+        // as a joint mount: R S R' of a symmetric S moves the entry off the diagonal missing
+        // index k to the one missing axis[k], signed by the model's sign_pair[k]
+        LinkParameters p = test::random_parameters(1);
+        p.Qi[0] = Eigen::Vector3d(a, b, c) * test::kPi / 2.0;
+        const Model model(p);
+        const detail::SignedMount& mount = detail::cache(model).mounts[1];
+        ASSERT_TRUE(mount.valid);
+        for (int j = 0; j < 3; ++j) ASSERT_EQ(mount.axis[j], s.axis[j]);
+        EXPECT_EQ(mount.permutation, s.axis[0] * 3 + s.axis[1]);
         Eigen::Matrix3d S;
         S << 1.0, 2.0, 3.0, 2.0, 5.0, 6.0, 3.0, 6.0, 9.0;
         const Eigen::Matrix3d C = R * S * R.transpose();
         for (int k = 0; k < 3; ++k) {
           const int i = (k + 1) % 3, j = (k + 2) % 3;
-          EXPECT_EQ(C(s.axis[i], s.axis[j]), s.sign_pair[k] * S(i, j));
+          EXPECT_EQ(C(s.axis[i], s.axis[j]), mount.sign_pair[k] * S(i, j));
         }
         ++count;
       }
@@ -87,8 +95,8 @@ TEST(FastPaths, AgreeWithTheGeneralPath) {
     ASSERT_TRUE(fast.endpoints()[0].R_LE_axes.valid);
     ASSERT_FALSE(general.R_PJ_axes(1).valid || general.inertia_diagonal(1));
     ASSERT_FALSE(general.endpoints()[0].R_LE_axes.valid);
-    ASSERT_EQ(fast.revolute_quarter_turns(), prismatic == 0.0);
-    ASSERT_FALSE(general.revolute_quarter_turns());
+    ASSERT_EQ(detail::cache(fast).revolute_quarter_turns, prismatic == 0.0);
+    ASSERT_FALSE(detail::cache(general).revolute_quarter_turns);
     Data df(fast), dg(general);
     const State s = test::random_state(fast, seed);
     const Eigen::VectorXd acc = test::random_vector(fast.num_v(), seed + 1);
@@ -119,7 +127,7 @@ TEST(FastPaths, DefaultOptionsKeepThem) {
   // ModelOptions{} is the default constructor's: the same flags, bit for bit the same results
   const LinkParameters p = rrc7_parameters();
   const Model a(p), b(p, ModelOptions{});
-  ASSERT_TRUE(a.revolute_quarter_turns() && b.revolute_quarter_turns());
+  ASSERT_TRUE(detail::cache(a).revolute_quarter_turns && detail::cache(b).revolute_quarter_turns);
   Data da(a), db(b);
   const State s = test::random_state(a, 8);
   EXPECT_EQ(inertia_matrix(a, da, s), inertia_matrix(b, db, s));
@@ -137,8 +145,8 @@ TEST(FastPaths, PrismaticJointOnQuarterTurnMountSlidesWithoutTurning) {
     while (b <= model.num_links() && model.joint_type(b) != JointType::Prismatic) ++b;
     ASSERT_LE(b, model.num_links()) << seed;
     ASSERT_TRUE(model.R_PJ_axes(b).valid);
-    ASSERT_FALSE(model.all_revolute());
-    ASSERT_FALSE(model.revolute_quarter_turns());
+    ASSERT_FALSE(detail::cache(model).all_revolute);
+    ASSERT_FALSE(detail::cache(model).revolute_quarter_turns);
     Data d(model);
     State s = test::random_state(model, seed);
     s.q(b - 1) = 0.7;
@@ -159,10 +167,11 @@ TEST(FastPaths, AllRevoluteIgnoresTheMounts) {
   LinkParameters oblique = structured(6, 0.0);
   for (Eigen::Vector3d& q : oblique.Qi) q.x() += 1e-3;  // no mount is a quarter turn now
   const Model quarter(structured(6, 0.0)), general(oblique), prismatic(structured(3, 0.3));
-  EXPECT_TRUE(quarter.all_revolute() && quarter.revolute_quarter_turns());
-  EXPECT_TRUE(general.all_revolute());
-  EXPECT_FALSE(general.revolute_quarter_turns());
-  EXPECT_FALSE(prismatic.all_revolute() || prismatic.revolute_quarter_turns());
+  EXPECT_TRUE(detail::cache(quarter).all_revolute && detail::cache(quarter).revolute_quarter_turns);
+  EXPECT_TRUE(detail::cache(general).all_revolute);
+  EXPECT_FALSE(detail::cache(general).revolute_quarter_turns);
+  EXPECT_FALSE(detail::cache(prismatic).all_revolute ||
+               detail::cache(prismatic).revolute_quarter_turns);
   // all revolute on general mounts: the fix-up skipped, every joint turns by its angle
   Data d(general);
   const State s = test::random_state(general, 6);

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <limits>
 
+#include "model_cache.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
 #include "spacedyn/kinematics.hpp"
@@ -150,7 +151,7 @@ TEST_P(InertiaMatrix, ReusedDataIsOverwrittenEverywhere) {
 // Data::Ic_L against the composites summed body by body from the link poses of
 // forward_kinematics: subtree b's mass, first moment and rotational inertia about its body
 // frame (axes R_WL[b], origin at joint point b = centroid + R_WL[b] p_LJ(b); the centroid for
-// the base), every body inertia rotated and moved there. Checks Model::composite_constants and
+// the base), every body inertia rotated and moved there. Checks the model's composite constants and
 // the order of CRBA's interleaved loops on the general copy (random trees with prismatic joints
 // and general mounts) and the revolute quarter-turn copy (rrc7).
 void expect_body_frame_composites(const Model& m, const State& s) {
@@ -195,7 +196,7 @@ TEST_P(InertiaMatrix, CompositesInBodyFramesEqualSumsOverSubtrees) {
 
 TEST(InertiaMatrixRrc7, CompositesInBodyFramesEqualSumsOverSubtrees) {
   const Model m(rrc7_parameters());
-  ASSERT_TRUE(m.revolute_quarter_turns());
+  ASSERT_TRUE(detail::cache(m).revolute_quarter_turns);
   for (unsigned seed = 1; seed <= 3; ++seed)
     expect_body_frame_composites(m, test::random_state(m, seed));
 }

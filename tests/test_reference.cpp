@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "model_cache.hpp"
 #include "spacedyn/spacedyn.hpp"
 #include "test_support.hpp"
 
@@ -136,14 +137,14 @@ TEST(Reference, CasesCoverEveryPath) {
   int quarter_turns = 0, signed_prismatic = 0, diagonal = 0, general = 0, fixed = 0, grav = 0;
   for (const RefCase& c : ref_cases()) {
     const Model fast(c.p), slow(c.p, ref_general());
-    quarter_turns += fast.revolute_quarter_turns();
-    signed_prismatic += !fast.revolute_quarter_turns() && fast.R_PJ_axes(1).valid;
+    quarter_turns += detail::cache(fast).revolute_quarter_turns;
+    signed_prismatic += !detail::cache(fast).revolute_quarter_turns && fast.R_PJ_axes(1).valid;
     diagonal += fast.inertia_diagonal(1);
     general += !fast.R_PJ_axes(1).valid;
     fixed += !fast.free_base();
     grav += !fast.gravity().isZero();
     // the general copy: the same constants, every fast path off
-    EXPECT_FALSE(slow.revolute_quarter_turns()) << c.name;
+    EXPECT_FALSE(detail::cache(slow).revolute_quarter_turns) << c.name;
     EXPECT_TRUE(slow.options().fast_paths == false && fast.options().fast_paths) << c.name;
     for (int b = 0; b <= fast.num_links(); ++b) {
       EXPECT_FALSE(slow.R_PJ_axes(b).valid || slow.inertia_diagonal(b)) << c.name << b;

@@ -5,7 +5,7 @@
 #include <limits>
 #include <random>
 
-#include "../libspacedyn/src/spatial.hpp"
+#include "../libspacedyn/src/sin_cos.hpp"
 
 namespace {
 

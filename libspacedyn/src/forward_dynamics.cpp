@@ -3,8 +3,8 @@
 
 #include "checks.hpp"
 #include "cholesky.hpp"
+#include "passes.hpp"
 #include "spacedyn/inertia_matrix.hpp"
-#include "spatial.hpp"
 
 namespace spacedyn {
 

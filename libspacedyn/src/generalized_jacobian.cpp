@@ -2,7 +2,7 @@
 #include "spacedyn/generalized_jacobian.hpp"
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
 
 namespace spacedyn {
 namespace detail {

@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "checks.hpp"
+#include "passes.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
-#include "spatial.hpp"
 
 namespace spacedyn {
 namespace {

@@ -2,7 +2,7 @@
 #include "spacedyn/inverse_dynamics.hpp"
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
 
 namespace spacedyn {
 namespace detail {
@@ -64,8 +64,8 @@ SPACEDYN_ALWAYS_INLINE inline void body_force(const Eigen::Matrix3d& Ic, bool di
   f[5] = Fz;
 }
 
-// kFast: Model::revolute_quarter_turns(), the prismatic and general-mount cases compiled out
-template <bool kFast>
+// Joint: the joint policy, AnyJoint or RevoluteQuarterTurn (joint_transform.hpp)
+template <class Joint>
 void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Eigen::VectorXd>& acc,
           const Eigen::Ref<const Matrix6Xd>& wrench_E) {
   const int n = model.num_links();
@@ -90,20 +90,20 @@ void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Ei
   // (R_pb' w; R_pb' (v + w x r_b)) and S_b = (e_z; 0) (revolute) or (0; e_z) (prismatic)
   for (int b = 1; b <= n; ++b) {
     const double q = s.q(b - 1), qd = s.qd(b - 1), qdd = acc(nb + b - 1);
-    const bool revolute = kFast || model.joint_type(b) == JointType::Revolute;
+    const bool revolute = Joint::revolute || model.joint_type(b) == JointType::Revolute;
     const JointFrame X = joint_frame(model, d, b);
     const double* Vp = d.V_L[model.parent(b)].data();
     const double* Ap = d.A_L[model.parent(b)].data();
     double r[3], v[3], a[3];
-    joint_offset<kFast>(model, b, q, r);
+    joint_offset<Joint>(model, b, q, r);
     shift(Vp, r, v);
     shift(Ap, r, a);
     double* V = d.V_L[b].data();
     double* A = d.A_L[b].data();
-    X.to_child<kFast>(Vp, V);
-    X.to_child<kFast>(v, V + 3);
-    X.to_child<kFast>(Ap, A);
-    X.to_child<kFast>(a, A + 3);
+    X.to_child<Joint>(Vp, V);
+    X.to_child<Joint>(v, V + 3);
+    X.to_child<Joint>(Ap, A);
+    X.to_child<Joint>(a, A + 3);
     // V x S qd with S qd = qd e_z on the angular (revolute) or linear (prismatic)
     // part: (w x e_z, v x e_z) qd resp. (0, w x e_z) qd, where u x e_z = (u_y, -u_x, 0)
     if (revolute) {
@@ -135,11 +135,11 @@ void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Ei
   // inward pass: tau_b = S_b' f_b, f_p += X_b' f_b = (R_pb n + r_b x R_pb F; R_pb F)
   for (int b = n; b >= 1; --b) {
     const double* f = d.f_L[b].data();
-    const bool revolute = kFast || model.joint_type(b) == JointType::Revolute;
+    const bool revolute = Joint::revolute || model.joint_type(b) == JointType::Revolute;
     d.tau(nb + b - 1) = revolute ? f[2] : f[5];
     double r[3], fb[6];
-    joint_offset<kFast>(model, b, s.q(b - 1), r);
-    force_to_parent<kFast>(joint_frame(model, d, b), r, f, fb);
+    joint_offset<Joint>(model, b, s.q(b - 1), r);
+    force_to_parent<Joint>(joint_frame(model, d, b), r, f, fb);
     double* fp = d.f_L[model.parent(b)].data();
     for (int i = 0; i < 6; ++i) fp[i] += fb[i];
   }
@@ -154,10 +154,10 @@ void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Ei
 void rnea_pass(const Model& model, Data& d, const State& s,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
                const Eigen::Ref<const Matrix6Xd>& wrench_E) {
-  if (model.revolute_quarter_turns())
-    rnea<true>(model, d, s, acc, wrench_E);
+  if (detail::cache(model).revolute_quarter_turns)
+    rnea<RevoluteQuarterTurn>(model, d, s, acc, wrench_E);
   else
-    rnea<false>(model, d, s, acc, wrench_E);
+    rnea<AnyJoint>(model, d, s, acc, wrench_E);
 }
 
 }  // namespace detail

@@ -2,7 +2,7 @@
 #include "spacedyn/jacobians.hpp"
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
 
 namespace spacedyn {
 namespace detail {

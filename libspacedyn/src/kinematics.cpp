@@ -4,13 +4,14 @@
 #include <cmath>
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
+#include "sin_cos.hpp"
 
 namespace spacedyn {
 namespace detail {
 
 void kinematics_pass(const Model& model, Data& d, const State& s) {
-  link_poses(model, d, s, [](int) {});
+  link_poses(model, d, s);
   endpoint_poses(model, d);
 }
 
@@ -18,12 +19,55 @@ void joint_angles_pass(const Model& model, Data& d, const State& s) {
   // (prismatic joints' values are overwritten below)
   const int n = model.num_links();
   for (int b = 1; b <= n; ++b) sin_cos(s.q(b - 1), d.sin_q[b], d.cos_q[b]);
-  if (model.all_revolute()) return;  // no prismatic joint to fix up
+  if (cache(model).all_revolute) return;  // no prismatic joint to fix up
   for (int b = 1; b <= n; ++b) {
     if (model.joint_type(b) == JointType::Prismatic) {
       d.sin_q[b] = 0.0;
       d.cos_q[b] = 1.0;
     }
+  }
+}
+
+void link_poses(const Model& model, Data& d, const State& s) {
+  joint_angles_pass(model, d, s);
+  d.R_WL[0] = s.q_WB.toRotationMatrix();
+  d.p_WL[0] = s.p_WB;
+  const int n = model.num_links();
+  for (int b = 1; b <= n; ++b) {
+    const int p = model.parent(b);
+    const Eigen::Matrix3d& R_WP = d.R_WL[p];
+    const Eigen::Vector3d& p_WP = d.p_WL[p];
+    const double qb = s.q(b - 1);
+    const bool revolute = model.joint_type(b) == JointType::Revolute;
+    // link rotation as in link_rotation, but for quarter-turn mounts with R_WP's columns
+    // read in place: next to the positions, link_rotation's register form measured slower
+    // (FK 240 -> 258 ns), alone (link_rotations) faster
+    Eigen::Matrix3d Rb;
+    {
+      const double cq = d.cos_q[b], sq = d.sin_q[b];
+      const SignedMount& ax = cache(model).mounts[b];
+      if (ax.valid) {
+        const Eigen::Vector3d a0 = R_WP.col(ax.axis[0]), a1 = R_WP.col(ax.axis[1]);
+        Rb.col(0) = (cq * ax.sign[0]) * a0 + (sq * ax.sign[1]) * a1;
+        Rb.col(1) = (cq * ax.sign[1]) * a1 - (sq * ax.sign[0]) * a0;
+        Rb.col(2) = ax.sign[2] * R_WP.col(ax.axis[2]);
+      } else {
+        link_rotation(model, d, b, R_WP.data(), Rb.data());
+      }
+    }
+    // joint point fixed on the parent p_WJ = p_WP + R_WP p_PJ, axis z = R e_z, and the
+    // centroid p_WL = p_WJ - R p_LJ [+ z q, prismatic]
+    const Eigen::Vector3d& p_PJ = model.p_PJ(b);
+    Eigen::Vector3d J;
+    for (int i = 0; i < 3; ++i)
+      J(i) = p_WP(i) + R_WP(i, 0) * p_PJ(0) + R_WP(i, 1) * p_PJ(1) + R_WP(i, 2) * p_PJ(2);
+    Eigen::Vector3d L = J;
+    L.noalias() -= Rb * model.p_LJ(b);
+    if (!revolute) L += Rb.col(2) * qb;
+    d.R_WL[b] = Rb;
+    d.p_WJ[b] = J;
+    d.z_WJ[b] = Rb.col(2);
+    d.p_WL[b] = L;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "inertia_rules.hpp"
+#include "model_cache.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/rotation.hpp"
 
@@ -171,10 +172,6 @@ SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
   }
   R.setZero();
   for (int j = 0; j < 3; ++j) R(a.axis[j], j) = a.sign[j];
-  a.permutation = a.axis[0] * 3 + a.axis[1];
-  a.sign_pair[0] = a.sign[1] * a.sign[2];
-  a.sign_pair[1] = a.sign[0] * a.sign[2];
-  a.sign_pair[2] = a.sign[0] * a.sign[1];
   a.valid = true;
   return a;
 }
@@ -336,29 +333,27 @@ Model::Model(LinkParameters p, ModelOptions options)
   // composite constants: body b about its joint point (centroid at -p_LJ, parallel axis
   // I + m ((c.c) 1 - c c')), its subtree mass, and each revolute child's subtree mass at
   // the child's joint point (children have larger indices: subtree masses first)
+  auto cache = std::make_shared<detail::ModelCache>();
+  auto& composite = cache->composite_constants;
   std::vector<double> subtree_mass(mass_);
   for (int b = n_; b >= 1; --b) subtree_mass[parent_[b]] += subtree_mass[b];
-  composite_constants_.resize(10, n_ + 1);
+  composite.resize(10, n_ + 1);
   for (int b = 0; b <= n_; ++b) {
     const Eigen::Vector3d c = b == 0 ? Eigen::Vector3d::Zero() : p_LJ_[b];
     const Eigen::Matrix3d I =
         inertia_[b] +
         mass_[b] * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-    composite_constants_.col(b) << subtree_mass[b], -mass_[b] * c, I(0, 0), I(1, 1), I(2, 2),
-        I(0, 1), I(0, 2), I(1, 2);
+    composite.col(b) = detail::pack_inertia(subtree_mass[b], -mass_[b] * c, I);
   }
   for (int b = 1; b <= n_; ++b) {
     if (joint_type_[b] != JointType::Revolute) continue;
     const Eigen::Vector3d& r = p_JJ_[b];
     const double m = subtree_mass[b];
-    const Eigen::Matrix3d I =
-        m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-    composite_constants_.col(parent_[b]) += (Eigen::Matrix<double, 10, 1>() << 0.0, m * r, I(0, 0),
-                                             I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2))
-                                                .finished();
+    composite.col(parent_[b]) += detail::pack_inertia(
+        0.0, m * r, m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
   }
   for (int b = 0; b <= n_; ++b)
-    if (!composite_constants_.col(b).allFinite())
+    if (!composite.col(b).allFinite())
       fail(b == 0 ? std::string("base") : link_label(b),
            "the composite inertia constants (its inertia about its joint point, its children's "
            "subtree masses at their joint points) are not finite (they overflow)");
@@ -371,19 +366,28 @@ Model::Model(LinkParameters p, ModelOptions options)
     for (SignedAxes& a : R_PJ_axes_) a = SignedAxes{};
     for (EndPoint& e : endpoints_) e.R_LE_axes = SignedAxes{};
   }
-  joint_pairs_.resize(12, n_ + 1);
+  // the mounts' derived permutations and sign pairs, and their pairs for inertia_matrix
+  cache->mounts.assign(n_ + 1, detail::SignedMount{});
+  cache->joint_pairs.resize(12, n_ + 1);
   for (int b = 0; b <= n_; ++b) {
+    detail::SignedMount& m = cache->mounts[b];
+    static_cast<SignedAxes&>(m) = R_PJ_axes_[b];
+    m.permutation = m.axis[0] * 3 + m.axis[1];
+    m.sign_pair[0] = m.sign[1] * m.sign[2];
+    m.sign_pair[1] = m.sign[0] * m.sign[2];
+    m.sign_pair[2] = m.sign[0] * m.sign[1];
     for (int i = 0; i < 3; ++i) {
-      joint_pairs_(2 * i, b) = joint_pairs_(2 * i + 1, b) = p_JJ_[b](i);
-      joint_pairs_(6 + 2 * i, b) = joint_pairs_(7 + 2 * i, b) = R_PJ_axes_[b].sign[i];
+      cache->joint_pairs(2 * i, b) = cache->joint_pairs(2 * i + 1, b) = p_JJ_[b](i);
+      cache->joint_pairs(6 + 2 * i, b) = cache->joint_pairs(7 + 2 * i, b) = m.sign[i];
     }
   }
-  all_revolute_ = true;
+  cache->all_revolute = true;
   for (int b = 1; b <= n_; ++b)
-    all_revolute_ = all_revolute_ && joint_type_[b] == JointType::Revolute;
-  revolute_quarter_turns_ = options_.fast_paths && all_revolute_;
+    cache->all_revolute = cache->all_revolute && joint_type_[b] == JointType::Revolute;
+  cache->revolute_quarter_turns = options_.fast_paths && cache->all_revolute;
   for (int b = 1; b <= n_; ++b)
-    revolute_quarter_turns_ = revolute_quarter_turns_ && R_PJ_axes_[b].valid;
+    cache->revolute_quarter_turns = cache->revolute_quarter_turns && R_PJ_axes_[b].valid;
+  cache_ = std::move(cache);
   // inertias given in principal axes rotate to the inertial frame in fewer flops
   inertia_diagonal_.assign(n_ + 1, 0);
   for (int b = 0; b <= n_; ++b) {

@@ -2,7 +2,7 @@
 #include "spacedyn/momentum.hpp"
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
 
 namespace spacedyn {
 

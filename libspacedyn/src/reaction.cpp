@@ -4,7 +4,7 @@
 #include <Eigen/SVD>
 
 #include "checks.hpp"
-#include "spatial.hpp"
+#include "passes.hpp"
 
 namespace spacedyn {
 void reaction_inertia(const Model& model, Data& d, const State& s) {

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,11 +65,6 @@ struct SignedAxes {
   bool valid = false;  ///< the rotation is a signed permutation
   int axis[3] = {0, 1, 2};
   double sign[3] = {1.0, 1.0, 1.0};
-  // derived, for the hot loops:
-  int permutation = 1;  ///< axis[0] * 3 + axis[1], one of 1, 2, 3, 5, 6, 7
-  /// sign[1] sign[2], sign[0] sign[2], sign[0] sign[1]: R S R' moves S's entry off the
-  /// diagonal missing index k to the one missing axis[k], with this sign
-  double sign_pair[3] = {1.0, 1.0, 1.0};
 };
 
 /// The signed axes of R if every entry is within 1e-15 of 0 or +-1 (then R is
@@ -86,12 +82,18 @@ struct EndPoint {
   std::vector<int> chain;  ///< links from the base to `link`, 1-based (j_num)
 };
 
+class Model;
+namespace detail {
+struct ModelCache;  // libspacedyn/src/model_cache.hpp: the fast paths' constants (private)
+inline const ModelCache& cache(const Model& model);
+}  // namespace detail
+
 /// Options of Model's constructor.
 struct ModelOptions {
   /// true (default): the algorithms take the model's structure fast paths where its constants
-  /// allow (revolute_quarter_turns(), quarter-turn mounts and end-point frames as valid
-  /// SignedAxes, diagonal inertias). false: none is flagged (revolute_quarter_turns() false,
-  /// R_PJ_axes and R_LE_axes invalid, inertia_diagonal false), so every algorithm runs its
+  /// allow (all joints revolute on quarter-turn mounts, quarter-turn mounts and end-point frames
+  /// as valid SignedAxes, diagonal inertias). false: none is flagged (R_PJ_axes and R_LE_axes
+  /// invalid, inertia_diagonal false), so every algorithm runs its
   /// general code on the same constants (R_PJ and R_LE are rounded as with true): the results
   /// agree with the default model's to rounding. For testing the general code on any model
   /// (docs/algorithms.md, "Which fast path runs"); slower.
@@ -134,16 +136,6 @@ class Model {
   const Eigen::Matrix3d& inertia(int b) const {
     return inertia_[b];
   }  ///< about centroid, body frame [kg m^2]
-  /// The q-independent part of inertia_matrix's composite inertias, one body per column,
-  /// in its body frame (origin at joint point b, the centroid for the base; body axes),
-  /// packed as Data::Ic_L: (m, h, Ibar_xx, _yy, _zz, _xy, _xz, _yz) [kg, kg m, kg m^2].
-  /// m is subtree b's mass; h and Ibar are body b's own (h = -m_b p_LJ, Ibar = inertia(b)
-  /// - m_b S(p_LJ)^2, about joint point b) plus, for each revolute child c, its subtree
-  /// mass m_c placed at c's joint point r_c = p_JJ(c): h += m_c r_c, Ibar += m_c ((r_c.r_c) 1
-  /// - r_c r_c'). The composites start as this and add only the terms that depend on q.
-  const Eigen::Matrix<double, 10, Eigen::Dynamic>& composite_constants() const {
-    return composite_constants_;
-  }
   /// inertia(b) is diagonal (the body frame is a principal frame).
   bool inertia_diagonal(int b) const { return inertia_diagonal_[b]; }
   const Eigen::Vector3d& p_PJ(int b) const {
@@ -160,17 +152,6 @@ class Model {
   /// to exactly 0 and +-1, a change of at most 1e-15) and R_PJ_axes says which.
   const Eigen::Matrix3d& R_PJ(int b) const { return R_PJ_[b]; }
   const SignedAxes& R_PJ_axes(int b) const { return R_PJ_axes_[b]; }
-  /// p_JJ(b) and R_PJ_axes(b).sign, each entry twice, 16-byte aligned: (r_x, r_x, r_y, r_y,
-  /// r_z, r_z, s_0, s_0, s_1, s_1, s_2, s_2), the two-lane (SSE2) form that inertia_matrix's
-  /// pairs of columns load instead of broadcasting each value.
-  const double* joint_pairs(int b) const { return joint_pairs_.col(b).data(); }
-  /// Every joint is revolute and every mount is a signed permutation (R_PJ_axes valid), as on
-  /// rrc7 and most URDF arms: inertia_matrix and inverse_dynamics then run copies compiled
-  /// without the other cases.
-  bool revolute_quarter_turns() const { return revolute_quarter_turns_; }
-  /// Every joint is revolute (whatever its mount): the joint-angle pass then skips its
-  /// prismatic fix-up (sin q = 0, cos q = 1).
-  bool all_revolute() const { return all_revolute_; }
   const std::string& body_name(int b) const { return names_[b]; }
   /// The body named `name` (body_name(b) == name: 0 for the base, i for link i), or -1 if no
   /// body has that name. O(n) string comparisons: look a name up once and keep the index.
@@ -185,6 +166,7 @@ class Model {
   const ModelOptions& options() const { return options_; }
 
  private:
+  friend inline const detail::ModelCache& detail::cache(const Model& model);
   LinkParameters params_;
   ModelOptions options_;
   std::uint64_t id_ = 0;
@@ -197,17 +179,14 @@ class Model {
   std::vector<JointType> joint_type_;
   std::vector<double> mass_;
   std::vector<Eigen::Matrix3d> inertia_;
-  Eigen::Matrix<double, 10, Eigen::Dynamic> composite_constants_;
   std::vector<unsigned char> inertia_diagonal_;  // not vector<bool>: read per body in the hot loops
   std::vector<Eigen::Vector3d> p_PJ_, p_LJ_, p_JJ_;
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
-  Eigen::Matrix<double, 12, Eigen::Dynamic> joint_pairs_;
-  bool revolute_quarter_turns_ = false;
-  bool all_revolute_ = false;
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
+  std::shared_ptr<const detail::ModelCache> cache_;  // shared by copies (immutable)
 };
 
 }  // namespace spacedyn

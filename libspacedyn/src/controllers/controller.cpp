@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "../checks.hpp"
-#include "../spatial.hpp"
+#include "../passes.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 

@@ -8,7 +8,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "../spatial.hpp"
+#include "../passes.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/integrator.hpp"
