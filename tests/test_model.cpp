@@ -343,7 +343,7 @@ TEST(Model, SizesAndPerBodyConstants) {
 }
 
 // SpaceDyn j_num: end points numbered by link, each with its chain from the base
-TEST(Model, BodiesAreFoundByName) {
+TEST(Model, BodiesAndEndPointsAreFoundByName) {
   // rrc7's names and defaults ("base", "link1", ...) and given names on a tree
   const Model rrc7(rrc7_parameters());
   for (int b = 0; b <= rrc7.num_links(); ++b) EXPECT_EQ(rrc7.body_index(rrc7.body_name(b)), b);
@@ -356,6 +356,15 @@ TEST(Model, BodiesAreFoundByName) {
   EXPECT_EQ(tree.endpoint_of_link(tree.body_index("b2")), 1);
   for (const char* absent : {"base", "link1", "", "B2", "b2 "})
     EXPECT_EQ(tree.body_index(absent), -1) << absent;
+  // end points by their link's name: the arms end at a3, b2, c1 (end points 0, 1, 2)
+  EXPECT_EQ(tree.endpoint_index("a3"), 0);
+  EXPECT_EQ(tree.endpoint_index("b2"), 1);
+  EXPECT_EQ(tree.endpoint_index("c1"), 2);
+  for (const char* none : {"bus", "a1", "a2", "b1", "", "link3", "C1"})
+    EXPECT_EQ(tree.endpoint_index(none), -1) << none;
+  ASSERT_EQ(rrc7.num_endpoints(), 1);
+  EXPECT_EQ(rrc7.endpoint_index("link7"), 0);
+  EXPECT_EQ(rrc7.endpoint_index("link6"), -1);
 }
 
 TEST(Model, EndPointChainsOnATree) {

@@ -398,4 +398,9 @@ int Model::body_index(const std::string& name) const {
   return -1;
 }
 
+int Model::endpoint_index(const std::string& link_name) const {
+  const int b = body_index(link_name);
+  return b < 1 ? -1 : endpoint_of_link_[b];
+}
+
 }  // namespace spacedyn

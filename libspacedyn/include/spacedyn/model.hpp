@@ -175,6 +175,9 @@ class Model {
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
   int endpoint_of_link(int b) const { return endpoint_of_link_[b]; }
+  /// The end point k carried by the link named `link_name`, or -1 if no link has that name
+  /// (the base included) or it carries none. O(n) string comparisons, as body_index.
+  int endpoint_index(const std::string& link_name) const;
 
   /// The parameters the model was built from (for writing it back out).
   const LinkParameters& parameters() const { return params_; }
