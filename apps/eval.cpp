@@ -191,8 +191,7 @@ OrderedJson evaluate_case(const Model& model, Data& data, const CaseInput& c) {
   for (int k = 0; k < model.num_endpoints(); ++k) {
     const EndPoint& e = model.endpoints()[static_cast<std::size_t>(k)];
     forward_kinematics(model, data, c.state);
-    Matrix6Xd Je(6, model.num_q());
-    endpoint_jacobian(model, data, c.state, k, Je);
+    const Matrix6Xd Je = endpoint_jacobian(model, data, c.state, k);
     const Matrix6Xd GJ = generalized_jacobian(model, data, c.state, k);
     OrderedJson ep = OrderedJson::object();
     ep["link"] = e.link;

@@ -97,10 +97,8 @@ BENCHMARK(ForwardAccelerations);
 
 void EndpointJacobian(benchmark::State& st) {
   Fixture& f = fixture();
-  Matrix6Xd J(6, f.model.num_q());
   for (auto _ : st) {
-    endpoint_jacobian(f.model, f.data, f.next().state, 0, J);
-    benchmark::DoNotOptimize(J.data());
+    benchmark::DoNotOptimize(endpoint_jacobian(f.model, f.data, f.next().state, 0).data());
     benchmark::ClobberMemory();
   }
 }
@@ -108,11 +106,9 @@ BENCHMARK(EndpointJacobian);
 
 void LinkJacobian(benchmark::State& st) {
   Fixture& f = fixture();
-  Matrix3Xd J_T(3, f.model.num_q()), J_R(3, f.model.num_q());
   for (auto _ : st) {
-    link_jacobian(f.model, f.data, f.next().state, f.model.num_links(), J_T, J_R);
-    benchmark::DoNotOptimize(J_T.data());
-    benchmark::DoNotOptimize(J_R.data());
+    benchmark::DoNotOptimize(
+        link_jacobian(f.model, f.data, f.next().state, f.model.num_links()).data());
     benchmark::ClobberMemory();
   }
 }
@@ -194,8 +190,7 @@ void GeneralizedJacobianDrift(benchmark::State& st) {
   Fixture& f = fixture();
   for (auto _ : st) {
     const bench::Sample& s = f.next();
-    Vector6d x = generalized_jacobian_drift(f.model, f.data, s.state, 0, s.PL);
-    benchmark::DoNotOptimize(x.data());
+    benchmark::DoNotOptimize(generalized_jacobian_drift(f.model, f.data, s.state, 0, s.PL).data());
     benchmark::ClobberMemory();
   }
 }
@@ -204,8 +199,7 @@ BENCHMARK(GeneralizedJacobianDrift);
 void MomentumBench(benchmark::State& st) {
   Fixture& f = fixture();
   for (auto _ : st) {
-    Momentum m = momentum(f.model, f.data, f.next().state);
-    benchmark::DoNotOptimize(m.L_WG.data());
+    benchmark::DoNotOptimize(momentum(f.model, f.data, f.next().state).L_WG.data());
     benchmark::ClobberMemory();
   }
 }
@@ -241,10 +235,8 @@ BENCHMARK(ReactionInertia);
 
 void ReactionNullSpace(benchmark::State& st) {  // allocates (SVD); not a hot-path function
   Fixture& f = fixture();
-  Eigen::MatrixXd basis(f.model.num_q(), f.model.num_q() - 3);
   for (auto _ : st) {
-    benchmark::DoNotOptimize(reaction_null_space(f.model, f.data, f.next().state, basis));
-    benchmark::DoNotOptimize(basis.data());
+    benchmark::DoNotOptimize(reaction_null_space(f.model, f.data, f.next().state).data());
     benchmark::ClobberMemory();
   }
 }

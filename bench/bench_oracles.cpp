@@ -91,13 +91,11 @@ struct Ours {
   Data data;
   std::vector<bench::Sample> pool;  // loads without end-point wrenches
   std::size_t i = 0;
-  Matrix6Xd J;
   explicit Ours(const UrdfOptions& o)
       : import(import_urdf_file(kUrdf, o)),
         model(import.parameters),
         data(model),
-        pool(bench::sample_pool(model)),
-        J(Matrix6Xd::Zero(6, model.num_q())) {
+        pool(bench::sample_pool(model)) {
     for (bench::Sample& s : pool) s.loads.wrench_E.setZero();
     if (!model.free_base())
       for (bench::Sample& s : pool) {  // KDL's chain starts at the base frame: W = B
@@ -152,8 +150,7 @@ std::map<std::string, std::function<void(benchmark::State&)> > our_operations(Ou
   };
   ops["endpoint_jacobian"] = [&o](benchmark::State& st) {
     for (auto _ : st) {
-      endpoint_jacobian(o.model, o.data, o.next().state, 0, o.J);
-      benchmark::DoNotOptimize(o.J.data());
+      benchmark::DoNotOptimize(endpoint_jacobian(o.model, o.data, o.next().state, 0).data());
       benchmark::ClobberMemory();
     }
   };
@@ -412,7 +409,7 @@ void check_mujoco(Mujoco& mj, Ours& o) {
     agree("MuJoCo: link frame rotations", R_ours, R_mj);
 
     // end-point Jacobian, joint columns
-    endpoint_jacobian(o.model, o.data, x.state, 0, o.J);
+    const Matrix6Xd& J_m = endpoint_jacobian(o.model, o.data, x.state, 0);
     Matrix6Xd J_mj(6, n);
     for (int j = 0; j < n; ++j)
       for (int r = 0; r < 3; ++r) {
@@ -420,7 +417,7 @@ void check_mujoco(Mujoco& mj, Ours& o) {
         J_mj(3 + r, j) =
             mj.jacr[static_cast<std::size_t>(r * nv + dof[static_cast<std::size_t>(j)])];
       }
-    agree("MuJoCo: end-point Jacobian J_m", o.J, J_mj);
+    agree("MuJoCo: end-point Jacobian J_m", J_m, J_mj);
 
     // mass matrix
     mj_do_crb_dense(mj, static_cast<std::size_t>(s));
@@ -511,8 +508,7 @@ void check_kdl(Kdl& k, Ours& o, const KDL::Vector& g) {
     agree("KDL: end point position [m]", o.data.p_WE[0],
           Eigen::Vector3d(F.p.x(), F.p.y(), F.p.z()));
     agree("KDL: end point rotation", o.data.R_WE[0], R_kdl);
-    endpoint_jacobian(o.model, o.data, x.state, 0, o.J);
-    agree("KDL: end-point Jacobian J_m", o.J, J.data);
+    agree("KDL: end-point Jacobian J_m", endpoint_jacobian(o.model, o.data, x.state, 0), J.data);
     if (rne.CartToJnt(k.q[s], k.qd[s], k.qdd[s], k.no_wrench, out) < 0)
       throw std::runtime_error("KDL: RNE failed");
     agree("KDL: inverse dynamics tau", inverse_dynamics(o.model, o.data, x.state, x.acc), out.data);

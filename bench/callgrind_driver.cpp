@@ -22,13 +22,11 @@ using namespace spacedyn;
     asm volatile("" : : "r"(&data) : "memory");                                        \
   }
 
-static Matrix6Xd J6;
-static Matrix3Xd J_T, J_R;
 RUNNER(forward_kinematics, forward_kinematics(model, data, s.state))
 RUNNER(forward_velocities, forward_velocities(model, data, s.state))
 RUNNER(forward_accelerations, forward_accelerations(model, data, s.state, s.acc))
-RUNNER(endpoint_jacobian, endpoint_jacobian(model, data, s.state, 0, J6))
-RUNNER(link_jacobian, link_jacobian(model, data, s.state, model.num_links(), J_T, J_R))
+RUNNER(endpoint_jacobian, endpoint_jacobian(model, data, s.state, 0))
+RUNNER(link_jacobian, link_jacobian(model, data, s.state, model.num_links()))
 RUNNER(inertia_matrix, inertia_matrix(model, data, s.state))
 RUNNER(inverse_dynamics, inverse_dynamics(model, data, s.state, s.acc))
 RUNNER(forward_dynamics, forward_dynamics(model, data, s.state, s.loads))
@@ -59,9 +57,6 @@ int main(int argc, char** argv) {
                {"reaction_inertia", run_reaction_inertia}};
   const Model model(rrc7_parameters());
   Data data(model);
-  J6.setZero(6, model.num_q());
-  J_T.setZero(3, model.num_q());
-  J_R.setZero(3, model.num_q());
   const auto pool = bench::sample_pool(model);
   const long calls = std::atol(argv[2]);
   for (const auto& t : table) {

@@ -55,9 +55,6 @@ struct World {
   State state = test::random_state(model, 7);
   Loads loads{model};
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(model.num_v());
-  Matrix6Xd J6 = Matrix6Xd::Zero(6, model.num_q());
-  Matrix3Xd J3 = Matrix3Xd::Zero(3, model.num_q());
-  Eigen::MatrixXd basis;
   ControllerData cdata{model};
   ControllerData foreign_cdata{other};
   Eigen::VectorXd rates = Eigen::VectorXd::Ones(model.num_q());
@@ -84,9 +81,8 @@ std::vector<Algorithm> algorithms() {
       {"forward_accelerations",
        [&w](const Model& m, Data& d, State& s) { forward_accelerations(m, d, s, w.acc); }},
       {"endpoint_jacobian",
-       [&w](const Model& m, Data& d, State& s) { endpoint_jacobian(m, d, s, 0, w.J6); }},
-      {"link_jacobian",
-       [&w](const Model& m, Data& d, State& s) { link_jacobian(m, d, s, 7, w.J3, w.J3); }},
+       [](const Model& m, Data& d, State& s) { endpoint_jacobian(m, d, s, 0); }},
+      {"link_jacobian", [](const Model& m, Data& d, State& s) { link_jacobian(m, d, s, 7); }},
       {"inertia_matrix", [](const Model& m, Data& d, State& s) { inertia_matrix(m, d, s); }},
       {"inverse_dynamics",
        [&w](const Model& m, Data& d, State& s) { inverse_dynamics(m, d, s, w.acc); }},
@@ -105,7 +101,7 @@ std::vector<Algorithm> algorithms() {
       {"momentum", [](const Model& m, Data& d, State& s) { momentum(m, d, s); }},
       {"reaction_inertia", [](const Model& m, Data& d, State& s) { reaction_inertia(m, d, s); }},
       {"reaction_null_space",
-       [&w](const Model& m, Data& d, State& s) { reaction_null_space(m, d, s, w.basis); }},
+       [](const Model& m, Data& d, State& s) { reaction_null_space(m, d, s); }},
       {"rk4_step", [&w](const Model& m, Data& d, State& s) { rk4_step(m, d, s, w.loads, 1e-3); }},
   };
 }
@@ -296,15 +292,15 @@ TEST(AdversarialApi, SizesIndicesAndOutArgumentsAreChecked) {
        Throws::Input,
        {"end point 2147483647"}},
       {"endpoint_jacobian end point -1",
-       [&] { endpoint_jacobian(w.model, w.data, w.state, -1, w.J6); },
+       [&] { endpoint_jacobian(w.model, w.data, w.state, -1); },
        Throws::Input,
        {"endpoint_jacobian: end point -1 out of range (model has 1 end point)"}},
       {"endpoint_jacobian end point n_e",
-       [&] { endpoint_jacobian(w.model, w.data, w.state, 1, w.J6); },
+       [&] { endpoint_jacobian(w.model, w.data, w.state, 1); },
        Throws::Input,
        {"end point 1 out of range"}},
       {"endpoint_jacobian end point INT_MAX",
-       [&] { endpoint_jacobian(w.model, w.data, w.state, big, w.J6); },
+       [&] { endpoint_jacobian(w.model, w.data, w.state, big); },
        Throws::Input,
        {"end point 2147483647 out of range"}},
       {"generalized_jacobian on a model without end points",
@@ -312,50 +308,29 @@ TEST(AdversarialApi, SizesIndicesAndOutArgumentsAreChecked) {
        Throws::Input,
        {"generalized_jacobian: end point 0 out of range (model has no end points)"}},
       {"endpoint_jacobian on a model without end points",
-       [&] { endpoint_jacobian(w.bare, w.bare_data, State(w.bare), 0, w.J6); },
+       [&] { endpoint_jacobian(w.bare, w.bare_data, State(w.bare), 0); },
        Throws::Input,
        {"model has no end points"}},
       {"inverse_dynamics wrench_E on a model without end points",
        [&] { inverse_dynamics(w.bare, w.bare_data, State(w.bare), w.acc, Matrix6Xd::Zero(6, 1)); },
        Throws::Input,
        {"wrench_E has 1 column, model has no end points"}},
-      {"endpoint_jacobian J_m 6 x 6",
-       [&] {
-         Matrix6Xd J = Matrix6Xd::Zero(6, 6);
-         endpoint_jacobian(w.model, w.data, w.state, 0, J);
-       },
-       Throws::Input,
-       {"endpoint_jacobian: J_m has 6 columns, model has 7 joints"}},
       {"link_jacobian link 0",
-       [&] { link_jacobian(w.model, w.data, w.state, 0, w.J3, w.J3); },
+       [&] { link_jacobian(w.model, w.data, w.state, 0); },
        Throws::Input,
        {"link_jacobian: link 0 out of range (model has links 1..7)"}},
       {"link_jacobian link 8",
-       [&] { link_jacobian(w.model, w.data, w.state, 8, w.J3, w.J3); },
+       [&] { link_jacobian(w.model, w.data, w.state, 8); },
        Throws::Input,
        {"link 8 out of range"}},
       {"link_jacobian link -1",
-       [&] { link_jacobian(w.model, w.data, w.state, -1, w.J3, w.J3); },
+       [&] { link_jacobian(w.model, w.data, w.state, -1); },
        Throws::Input,
        {"link -1 out of range"}},
       {"link_jacobian link INT_MAX",
-       [&] { link_jacobian(w.model, w.data, w.state, big, w.J3, w.J3); },
+       [&] { link_jacobian(w.model, w.data, w.state, big); },
        Throws::Input,
        {"link 2147483647 out of range"}},
-      {"link_jacobian J_T 3 x 6",
-       [&] {
-         Matrix3Xd J = Matrix3Xd::Zero(3, 6);
-         link_jacobian(w.model, w.data, w.state, 3, J, w.J3);
-       },
-       Throws::Input,
-       {"link_jacobian: J_T has 6 columns, model has 7 joints"}},
-      {"link_jacobian J_R 3 x 8",
-       [&] {
-         Matrix3Xd J = Matrix3Xd::Zero(3, 8);
-         link_jacobian(w.model, w.data, w.state, 3, w.J3, J);
-       },
-       Throws::Input,
-       {"link_jacobian: J_R has 8 columns, model has 7 joints"}},
       {"generalized_velocity u of 7",
        [&] {
          Eigen::VectorXd u(7);

@@ -96,11 +96,10 @@ TEST(GeneralizedJacobian, ZeroMomentumEndPointTwist) {
     const Momentum mom = momentum(model, d, s);
     EXPECT_TRUE(near(mom.P_W, Eigen::Vector3d::Zero(), kGjTol));
     EXPECT_TRUE(near(mom.L_WB, Eigen::Vector3d::Zero(), kGjTol));
-    Matrix6Xd J_m(6, model.num_q());
     for (int k = 0; k < model.num_endpoints(); ++k) {
       SCOPED_TRACE("seed " + std::to_string(seed) + " end point " + std::to_string(k));
       const Matrix6Xd J = generalized_jacobian(model, d, s0, k);
-      endpoint_jacobian(model, d, s0, k, J_m);
+      const Matrix6Xd& J_m = endpoint_jacobian(model, d, s0, k);
       const Vector6d expected =
           base_jacobian(s.p_WB, d.p_WE[static_cast<std::size_t>(k)]) * V0 + J_m * s.qd;
       EXPECT_TRUE(near(J * s.qd, expected, kGjTol));
@@ -188,9 +187,8 @@ TEST(GeneralizedJacobian, FixedBaseIsEndpointJacobian) {
   const Model model(test::two_arm_parameters(10, BaseType::Fixed));
   const State s = test::random_state(model, 50);
   Data d(model);
-  Matrix6Xd J_m(6, model.num_q());
   for (int k = 0; k < model.num_endpoints(); ++k) {
-    endpoint_jacobian(model, d, s, k, J_m);
+    const Matrix6Xd& J_m = endpoint_jacobian(model, d, s, k);
     EXPECT_TRUE(near(generalized_jacobian(model, d, s, k), J_m, 0.0)) << "end point " << k;
     EXPECT_TRUE(generalized_jacobian_drift(model, d, s, k, Vector6d::Ones()).isZero(0.0));
   }

@@ -131,9 +131,8 @@ TEST_P(InverseDynamicsTree, EndPointWrenchEntersAsMinusJacobianTranspose) {
     const Eigen::VectorXd with = inverse_dynamics(model, d, s, acc, W);
     const int nb = model.base_dofs(), n = model.num_q();
     Eigen::VectorXd expected = without;
-    Matrix6Xd J_m(6, n);
     for (int k = 0; k < model.num_endpoints(); ++k) {
-      endpoint_jacobian(model, d, s, k, J_m);
+      const Matrix6Xd& J_m = endpoint_jacobian(model, d, s, k);
       Eigen::MatrixXd J_full(6, nb + n);
       if (nb == 6)
         J_full << base_jacobian(s.p_WB, d.p_WE[static_cast<std::size_t>(k)]), J_m;
@@ -183,9 +182,8 @@ TEST(InverseDynamics, RobotAtRestUnderGravity) {
     const double M = model.total_mass();
     const Eigen::Vector3d r_g = momentum(model, d, s).p_WG;
     Eigen::VectorXd static_tau = Eigen::VectorXd::Zero(model.num_q());
-    Matrix3Xd J_T(3, model.num_q()), J_R(3, model.num_q());
     for (int b = 1; b <= model.num_links(); ++b) {
-      link_jacobian(model, d, s, b, J_T, J_R);
+      const auto J_T = link_jacobian(model, d, s, b).topRows<3>();
       static_tau -= model.mass(b) * J_T.transpose() * g;
     }
     inverse_dynamics(model, d, s, Eigen::VectorXd::Zero(model.num_v()));

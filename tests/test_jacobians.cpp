@@ -38,10 +38,9 @@ TEST(EndpointJacobian, MatchesFiniteDifferencesOfEndPointPose) {
       const Model model(test::random_parameters(seed, o));
       const State s = test::random_state(model, 10 + seed);
       Data d(model);
-      Matrix6Xd J(6, model.num_q());
       ASSERT_GE(model.num_endpoints(), 2);
       for (int k = 0; k < model.num_endpoints(); ++k) {
-        endpoint_jacobian(model, d, s, k, J);
+        const Matrix6Xd& J = endpoint_jacobian(model, d, s, k);
         for (int j = 0; j < model.num_q(); ++j) {
           SCOPED_TRACE("seed " + std::to_string(seed) + " end point " + std::to_string(k) +
                        " joint " + std::to_string(j + 1));
@@ -58,11 +57,10 @@ TEST(EndpointJacobian, ColumnsOffTheChainAreExactlyZero) {
   const std::vector<std::vector<int>> chains = {{1, 2, 3}, {4, 5}, {1, 6}};
   ASSERT_EQ(model.num_endpoints(), 3);
   Data d(model);
-  Matrix6Xd J(6, model.num_q());
   for (int k = 0; k < 3; ++k) {
     const auto& chain = chains[static_cast<std::size_t>(k)];
     EXPECT_EQ(model.endpoints()[static_cast<std::size_t>(k)].chain, chain);
-    endpoint_jacobian(model, d, s, k, J);
+    const Matrix6Xd& J = endpoint_jacobian(model, d, s, k);
     for (int j = 1; j <= model.num_q(); ++j) {
       const bool on_chain = std::find(chain.begin(), chain.end(), j) != chain.end();
       SCOPED_TRACE("end point " + std::to_string(k) + " joint " + std::to_string(j));
@@ -74,14 +72,14 @@ TEST(EndpointJacobian, ColumnsOffTheChainAreExactlyZero) {
   }
 }
 
+// rows (J_T; J_R): the centroid's linear and the link's angular rate per unit qd_j
 TEST(LinkJacobian, MatchesFiniteDifferencesOfCentroidPose) {
   for (unsigned seed : {5u, 6u, 7u}) {
     const Model model(test::random_parameters(seed));
     const State s = test::random_state(model, 20 + seed);
     Data d(model), dp(model), dm(model);
-    Matrix3Xd J_T(3, model.num_q()), J_R(3, model.num_q());
     for (int b = 1; b <= model.num_links(); ++b) {
-      link_jacobian(model, d, s, b, J_T, J_R);
+      const Matrix6Xd& J = link_jacobian(model, d, s, b);
       for (int j = 0; j < model.num_q(); ++j) {
         State sp = s, sm = s;
         sp.q(j) += kFdStep;
@@ -90,8 +88,10 @@ TEST(LinkJacobian, MatchesFiniteDifferencesOfCentroidPose) {
         forward_kinematics(model, dm, sm);
         SCOPED_TRACE("seed " + std::to_string(seed) + " link " + std::to_string(b) + " joint " +
                      std::to_string(j + 1));
-        EXPECT_TRUE(near(J_T.col(j), (dp.p_WL[b] - dm.p_WL[b]) / (2.0 * kFdStep), kFdTol));
-        EXPECT_TRUE(near(J_R.col(j), test::angular_rate(dp.R_WL[b], dm.R_WL[b], kFdStep), kFdTol));
+        Vector6d fd;
+        fd << (dp.p_WL[b] - dm.p_WL[b]) / (2.0 * kFdStep),
+            test::angular_rate(dp.R_WL[b], dm.R_WL[b], kFdStep);
+        EXPECT_TRUE(near(J.col(j), fd, kFdTol));
       }
     }
   }
@@ -103,15 +103,14 @@ TEST(LinkJacobian, WithBaseJacobianGivesCentroidVelocities) {
   const State s = test::random_state(model, 28);
   Data d(model), dv(model);
   forward_velocities(model, dv, s);
-  Matrix3Xd J_T(3, model.num_q()), J_R(3, model.num_q());
   Vector6d V0;
   V0 << s.v_WB, s.w_WB;
   for (int b = 1; b <= model.num_links(); ++b) {
-    link_jacobian(model, d, s, b, J_T, J_R);
-    const Vector6d from_base = base_jacobian(s.p_WB, dv.p_WL[b]) * V0;
+    const Matrix6Xd& J = link_jacobian(model, d, s, b);
+    const Vector6d twist = base_jacobian(s.p_WB, dv.p_WL[b]) * V0 + J * s.qd;
     SCOPED_TRACE("link " + std::to_string(b));
-    EXPECT_TRUE(near(from_base.head<3>() + J_T * s.qd, dv.v_WL[b], 1e-13));
-    EXPECT_TRUE(near(from_base.tail<3>() + J_R * s.qd, dv.w_WL[b], 1e-13));
+    EXPECT_TRUE(near(twist.head<3>(), dv.v_WL[b], 1e-13));
+    EXPECT_TRUE(near(twist.tail<3>(), dv.w_WL[b], 1e-13));
   }
 }
 
@@ -164,10 +163,9 @@ TEST(EndpointJacobian, WithBaseJacobianGivesEndPointTwist) {
     Data d(model), dp(model), dm(model);
     forward_kinematics(model, dp, test::advance(s, kFdStep));
     forward_kinematics(model, dm, test::advance(s, -kFdStep));
-    Matrix6Xd J(6, model.num_q());
     for (int k = 0; k < model.num_endpoints(); ++k) {
       const auto uk = static_cast<std::size_t>(k);
-      endpoint_jacobian(model, d, s, k, J);
+      const Matrix6Xd& J = endpoint_jacobian(model, d, s, k);
       Vector6d fd;
       fd << (dp.p_WE[uk] - dm.p_WE[uk]) / (2.0 * kFdStep),
           test::angular_rate(dp.R_WE[uk], dm.R_WE[uk], kFdStep);

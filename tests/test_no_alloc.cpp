@@ -239,8 +239,6 @@ void check_algorithms(const Model& model, unsigned seed) {
   const State s = test::random_state(model, seed);
   const Loads loads = test::random_loads(model, seed + 1);
   const Eigen::VectorXd acc = test::random_vector(model.num_v(), seed + 2);
-  Matrix6Xd J_m(6, model.num_q());
-  Matrix3Xd J_T(3, model.num_q()), J_R(3, model.num_q());
   Eigen::VectorXd u(model.num_v());
   Vector6d PL = test::random_vector(6, seed + 3);
   State x = s;
@@ -251,11 +249,11 @@ void check_algorithms(const Model& model, unsigned seed) {
   EXPECT_NO_ALLOCATION(forward_accelerations(model, data, s, acc));
   EXPECT_NO_ALLOCATION(s.generalized_velocity(model, u));
   for (int k = 0; k < model.num_endpoints(); ++k) {
-    EXPECT_NO_ALLOCATION(endpoint_jacobian(model, data, s, k, J_m));
+    EXPECT_NO_ALLOCATION(endpoint_jacobian(model, data, s, k));
     EXPECT_NO_ALLOCATION(generalized_jacobian(model, data, s, k));
     EXPECT_NO_ALLOCATION(generalized_jacobian_drift(model, data, s, k, PL));
   }
-  EXPECT_NO_ALLOCATION(link_jacobian(model, data, s, b, J_T, J_R));
+  for (int l = 1; l <= b; ++l) EXPECT_NO_ALLOCATION(link_jacobian(model, data, s, l));
   EXPECT_NO_ALLOCATION(base_jacobian(s.p_WB, data.p_WL[static_cast<std::size_t>(b)]));
   EXPECT_NO_ALLOCATION(inertia_matrix(model, data, s));
   EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc));

@@ -44,11 +44,11 @@ Matrix3Xd ht_wphi_by_links(const Model& model, const State& s) {
   Eigen::Vector3d r_g = Eigen::Vector3d::Zero();
   for (int b = 0; b <= n; ++b) r_g += model.mass(b) * d.p_WL[b];
   r_g /= model.total_mass();
-  Matrix3Xd H = Matrix3Xd::Zero(3, n), J_T(3, n), J_R(3, n);
+  Matrix3Xd H = Matrix3Xd::Zero(3, n);
   for (int b = 1; b <= n; ++b) {
-    link_jacobian(model, d, s, b, J_T, J_R);
+    const Matrix6Xd& J = link_jacobian(model, d, s, b);  // rows (J_T; J_R)
     const Eigen::Matrix3d I_W = d.R_WL[b] * model.inertia(b) * d.R_WL[b].transpose();
-    H += I_W * J_R + model.mass(b) * skew(d.p_WL[b] - r_g) * J_T;
+    H += I_W * J.bottomRows<3>() + model.mass(b) * skew(d.p_WL[b] - r_g) * J.topRows<3>();
   }
   return H;
 }
@@ -139,9 +139,8 @@ TEST(Reaction, NullSpaceBasis) {
     const int n = model.num_q();
     State s = test::random_state(model, ++seed);
     Data d(model);
-    Eigen::MatrixXd basis;
-    const int rank = reaction_null_space(model, d, s, basis);
-    EXPECT_EQ(rank, 3);
+    const Eigen::MatrixXd basis = reaction_null_space(model, d, s);
+    EXPECT_EQ(n - basis.cols(), 3);  // the rank
     ASSERT_EQ(basis.rows(), n);
     ASSERT_EQ(basis.cols(), n - 3);
     EXPECT_TRUE(near(basis.transpose() * basis, Eigen::MatrixXd::Identity(n - 3, n - 3), 1e-13));
@@ -171,8 +170,8 @@ TEST(Reaction, FixedBaseLeavesTermsZero) {
   EXPECT_EQ(d.Ht_w.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(d.Ht_wphi.cwiseAbs().maxCoeff(), 0.0);
   // every joint rate leaves a (fixed) base undisturbed: rank 0, full orthonormal basis
-  Eigen::MatrixXd basis;
-  EXPECT_EQ(reaction_null_space(model, d, s, basis), 0);
+  const Eigen::MatrixXd& basis = reaction_null_space(model, d, s);
+  ASSERT_EQ(basis.rows(), model.num_q());
   ASSERT_EQ(basis.cols(), model.num_q());
   EXPECT_TRUE(near(basis.transpose() * basis,
                    Eigen::MatrixXd::Identity(model.num_q(), model.num_q()), 1e-13));

@@ -188,10 +188,9 @@ TEST(Reference, EndpointJacobian) {
   RefWorst w{"endpoint_jacobian"};
   ref_for_each([&](const Model& m, const State& s, const std::string& where, unsigned) {
     Data d(m);
-    Matrix6Xd J(6, m.num_q());
     for (int k = 0; k < m.num_endpoints(); ++k) {
-      endpoint_jacobian(m, d, s, k, J);
-      w.check(J, reference::endpoint_jacobian(m, s, k), where + ", end point " + std::to_string(k));
+      w.check(endpoint_jacobian(m, d, s, k), reference::endpoint_jacobian(m, s, k),
+              where + ", end point " + std::to_string(k));
     }
   });
 }

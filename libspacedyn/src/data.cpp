@@ -21,7 +21,6 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model) {
   S.assign(nb, Vector6d::Zero());
   V.assign(nb, Vector6d::Zero());
   A.assign(nb, Vector6d::Zero());
-  f.assign(nb, Vector6d::Zero());
   c.assign(nb, Vector6d::Zero());
   I.assign(nb, RigidInertia{});
   Ic.assign(nb, RigidInertia{});
@@ -43,11 +42,13 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model) {
   tau = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);
   rhs = Eigen::VectorXd::Zero(nv);
-  J_E = Matrix6Xd::Zero(6, n);
+  J_m = Matrix6Xd::Zero(6, n);
+  J_L = Matrix6Xd::Zero(6, n);
   J_GJ = Matrix6Xd::Zero(6, n);
   H_bm = Matrix6Xd::Zero(6, n);
   X_bm = Matrix6Xd::Zero(6, n);
   Ht_wphi = Matrix3Xd::Zero(3, n);
+  reaction_null_basis = Eigen::MatrixXd::Zero(n, 0);
   for (auto& k : rk_k) k = Eigen::VectorXd::Zero(13 + 2 * n);
 }
 

@@ -1,6 +1,7 @@
 // Forward dynamics: articulated-body algorithm, and HH + Cholesky (f_dyn).
 #include "spacedyn/forward_dynamics.hpp"
 
+#include "base_inertia.hpp"
 #include "checks.hpp"
 #include "cholesky.hpp"
 #include "spacedyn/inertia_matrix.hpp"
@@ -100,10 +101,10 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   const double* HH = d.HH.data();
   d.acc.tail(n) = d.rhs.tail(n);
   if (nb == 6) {
-    d.H_b_solver.compute(d.Ic[0]);
+    detail::base_inertia_compute(d.Ic[0], d);
     const Vector6d r_b = d.rhs.head<6>();
     for (int j = 0; j < n; ++j) {
-      d.X_bm.col(j) = d.H_b_solver.solve(Eigen::Map<const Vector6d>(HH + (6 + j) * nv));
+      d.X_bm.col(j) = detail::base_inertia_solve(d, Eigen::Map<const Vector6d>(HH + (6 + j) * nv));
       d.acc(6 + j) -= d.X_bm.col(j).dot(r_b);
     }
   }
@@ -120,7 +121,7 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   if (nb == 6) {
     Vector6d r = d.rhs.head<6>();
     for (int j = 0; j < n; ++j) r -= Eigen::Map<const Vector6d>(HH + (6 + j) * nv) * d.acc(6 + j);
-    d.acc.head<6>() = d.H_b_solver.solve(r);
+    d.acc.head<6>() = detail::base_inertia_solve(d, r);
   }
   return d.acc;
 }

@@ -1,6 +1,7 @@
 // Generalized Jacobian J_GJ = J_m - J_b H_b^-1 H_bm and its momentum drift.
 #include "spacedyn/generalized_jacobian.hpp"
 
+#include "base_inertia.hpp"
 #include "checks.hpp"
 #include "spatial.hpp"
 
@@ -9,11 +10,10 @@ namespace detail {
 
 void base_coupling_pass(const Model& model, Data& d) {
   composite_pass(model, d);
-  // H_b (v0, w0 ordering) from the total composite inertia about R0, and its solver
+  // H_b (v0, w0 ordering) from the total composite inertia about R0, and H_b^-1 through G
   base_block(d.Ic[0], d.H_b);
-  d.H_b_solver.compute(d.Ic[0]);
-  const Eigen::Vector3d& c = d.H_b_solver.c;
-  d.Ht_w = d.H_b_solver.I_G;
+  base_inertia_compute(d.Ic[0], d);
+  const Eigen::Vector3d& c = d.p_BG_W;
   for (int b = 1; b <= model.num_links(); ++b) {
     // column j of H_bm = swap(Ic_j S_j): the subtree's (linear; angular about R0)
     // momentum per unit rate of joint j; about G the angular part is Ht_wphi (Eq. 2)
@@ -39,30 +39,31 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
   // (v; w) that cancels joint j's momentum: w = Ht_w^-1 Ht_wphi_j,
   // v = P_j / m + c x w; and J_b (v; w) = (v - r_E x w; w), so with r_GE = r_E - c
   // the column is (P_j / m - r_GE x w; w).
-  const BaseInertiaSolver& B = d.H_b_solver;
-  const Eigen::Vector3d r_GE = d.p_WE[k] - s.p_WB - B.c;
+  const Eigen::Vector3d r_GE = d.p_WE[k] - s.p_WB - d.p_BG_W;
   for (int j = 0; j < model.num_q(); ++j) {
-    const Eigen::Vector3d w = B.I_G_inv * d.Ht_wphi.col(j);
-    d.J_GJ.col(j).head<3>() -= B.inv_m * d.H_bm.col(j).head<3>() - r_GE.cross(w);
+    const Eigen::Vector3d w = d.Ht_w_inv * d.Ht_wphi.col(j);
+    d.J_GJ.col(j).head<3>() -= d.inv_mass * d.H_bm.col(j).head<3>() - r_GE.cross(w);
     d.J_GJ.col(j).tail<3>() -= w;
   }
   return d.J_GJ;
 }
 
-Vector6d generalized_jacobian_drift(const Model& model, Data& d, const State& s, int k,
-                                    const Vector6d& PL) {
+const Vector6d& generalized_jacobian_drift(const Model& model, Data& d, const State& s, int k,
+                                           const Vector6d& PL) {
   detail::check_call("generalized_jacobian_drift", model, d, s);
   detail::check_endpoint("generalized_jacobian_drift", model, k);
-  if (!model.free_base()) return Vector6d::Zero();
+  if (!model.free_base()) {
+    d.drift_E.setZero();
+    return d.drift_E;
+  }
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
   detail::inertia_pass(model, d, s);
   detail::base_coupling_pass(model, d);
   // J_b H_b^-1 (P; L)
-  const Vector6d x = d.H_b_solver.solve(PL);
-  Vector6d drift;
-  drift << x.head<3>() - (d.p_WE[k] - s.p_WB).cross(x.tail<3>()), x.tail<3>();
-  return drift;
+  const Vector6d x = detail::base_inertia_solve(d, PL);
+  d.drift_E << x.head<3>() - (d.p_WE[k] - s.p_WB).cross(x.tail<3>()), x.tail<3>();
+  return d.drift_E;
 }
 
 }  // namespace spacedyn

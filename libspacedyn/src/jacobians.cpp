@@ -25,35 +25,32 @@ void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref
 
 }  // namespace detail
 
-void endpoint_jacobian(const Model& model, Data& data, const State& state, int k,
-                       Eigen::Ref<Matrix6Xd> J_m) {
+const Matrix6Xd& endpoint_jacobian(const Model& model, Data& data, const State& state, int k) {
   detail::check_call("endpoint_jacobian", model, data, state);
   detail::check_endpoint("endpoint_jacobian", model, k);
-  detail::check_out_columns("endpoint_jacobian", "J_m", J_m.cols(), model.num_q());
   detail::kinematics_pass(model, data, state);
-  detail::endpoint_jacobian_pass(model, data, k, J_m);
+  detail::endpoint_jacobian_pass(model, data, k, data.J_m);
+  return data.J_m;
 }
 
-void link_jacobian(const Model& model, Data& d, const State& s, int b, Eigen::Ref<Matrix3Xd> J_T,
-                   Eigen::Ref<Matrix3Xd> J_R) {
+const Matrix6Xd& link_jacobian(const Model& model, Data& d, const State& s, int b) {
   detail::check_call("link_jacobian", model, d, s);
   detail::check_link("link_jacobian", model, b);
-  detail::check_out_columns("link_jacobian", "J_T", J_T.cols(), model.num_q());
-  detail::check_out_columns("link_jacobian", "J_R", J_R.cols(), model.num_q());
   detail::kinematics_pass(model, d, s);
-  J_T.setZero();
-  J_R.setZero();
+  Matrix6Xd& J = d.J_L;
+  J.setZero();
   const Eigen::Vector3d& r = d.p_WL[b];
   // walk from link b to the base over its ancestors
   for (int a = b; a != 0; a = model.parent(a)) {
     const Eigen::Vector3d& z = d.z_WJ[a];
     if (model.joint_type(a) == JointType::Revolute) {
-      J_T.col(a - 1) = z.cross(r - d.p_WJ[a]);
-      J_R.col(a - 1) = z;
+      J.col(a - 1).head<3>() = z.cross(r - d.p_WJ[a]);
+      J.col(a - 1).tail<3>() = z;
     } else {
-      J_T.col(a - 1) = z;
+      J.col(a - 1).head<3>() = z;
     }
   }
+  return J;
 }
 
 Matrix6d base_jacobian(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& p_W) {

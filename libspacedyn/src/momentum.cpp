@@ -6,7 +6,7 @@
 
 namespace spacedyn {
 
-Momentum momentum(const Model& model, Data& d, const State& s) {
+const Momentum& momentum(const Model& model, Data& d, const State& s) {
   detail::check_call("momentum", model, d, s);
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
@@ -22,7 +22,7 @@ Momentum momentum(const Model& model, Data& d, const State& s) {
     twice_T += d.V[b].dot(hb);
     mr += model.mass(b) * d.p_WL[b];
   }
-  Momentum m;
+  Momentum& m = d.momentum;
   m.L_WB = detail::ang(h);
   m.P_W = detail::lin(h);
   m.p_WG = mr / model.total_mass();

@@ -18,7 +18,7 @@ void reaction_inertia(const Model& model, Data& d, const State& s) {
   detail::base_coupling_pass(model, d);
 }
 
-int reaction_null_space(const Model& model, Data& d, const State& s, Eigen::MatrixXd& basis) {
+const Eigen::MatrixXd& reaction_null_space(const Model& model, Data& d, const State& s) {
   detail::check_call("reaction_null_space", model, d, s);
   reaction_inertia(model, d, s);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(d.Ht_wphi, Eigen::ComputeFullV);
@@ -27,8 +27,8 @@ int reaction_null_space(const Model& model, Data& d, const State& s, Eigen::Matr
   for (Eigen::Index i = 0; i < sv.size(); ++i)
     if (sv(i) > 1e-12 * sv(0)) ++rank;
   const int n = model.num_q();
-  basis = svd.matrixV().rightCols(n - rank);
-  return rank;
+  d.reaction_null_basis = svd.matrixV().rightCols(n - rank);
+  return d.reaction_null_basis;
 }
 
 }  // namespace spacedyn

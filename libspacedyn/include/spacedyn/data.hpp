@@ -1,6 +1,6 @@
 #pragma once
 // Data: the per-model workspace every algorithm reads and fills. Sized once,
-// reused every call, one per thread. Nothing in the algorithms allocates.
+// reused every call, one per thread. Nothing on the hot path allocates.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
@@ -25,37 +25,23 @@ struct RigidInertia {
   Eigen::Matrix3d Ibar = Eigen::Matrix3d::Zero();
 };
 
-/// Solver of H_b x = y for the base block of HH, H_b = [[m 1, -S(h)], [S(h), Ibar]]
-/// in (v0, w0) ordering, i.e. the whole system as one rigid body (mass m, first
-/// moment h = m c, rotational inertia Ibar, all about R0). Through the system
-/// centroid G (c = r_G - R0): I_G w = y_w - c x y_v, v = y_v / m + c x w, with
-/// I_G = Ibar - m (c.c 1 - c c') the centroidal inertia (Eq. 2's Ht_w).
-struct BaseInertiaSolver {
-  double inv_m = 0.0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();    ///< r_G - R0, inertial [m]
-  Eigen::Matrix3d I_G = Eigen::Matrix3d::Zero();  ///< inertia about G, inertial [kg m^2]
-  Eigen::Matrix3d I_G_inv = Eigen::Matrix3d::Zero();
-
-  void compute(const RigidInertia& I) {
-    inv_m = 1.0 / I.m;
-    c = I.h * inv_m;
-    I_G = I.Ibar;
-    I_G.noalias() += I.h * c.transpose();
-    I_G.diagonal().array() -= I.h.dot(c);
-    I_G_inv = I_G.inverse();
-  }
-  /// x = H_b^-1 y, y and x in (linear; angular) order.
-  Vector6d solve(const Vector6d& y) const {
-    Vector6d x;
-    x.tail<3>().noalias() = I_G_inv * (y.tail<3>() - c.cross(y.head<3>()));
-    x.head<3>() = inv_m * y.head<3>() + c.cross(x.tail<3>());
-    return x;
-  }
+/// Momentum, system centroid and kinetic energy (the result of momentum(), momentum.hpp).
+struct Momentum {
+  Eigen::Vector3d P_W = Eigen::Vector3d::Zero();  ///< system linear momentum [kg m/s], inertial
+  Eigen::Vector3d L_WB =
+      Eigen::Vector3d::Zero();  ///< system angular momentum about the base centroid R0 [kg m^2/s]
+  Eigen::Vector3d L_WG = Eigen::Vector3d::Zero();  ///< system angular momentum about the system
+                                                   ///< centroid [kg m^2/s], inertial
+  Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();  ///< system centroid [m], inertial
+  double kinetic_energy = 0.0;                     ///< [J]
 };
 
-/// Workspace for one model. Per-body arrays are indexed 0..n (0 = base).
-/// Spatial vectors are (angular; linear), expressed in the inertial frame about
-/// the point O that coincides with the base centroid R0 at the current instant.
+/// Workspace for one model: every algorithm's results and scratch, named as
+/// docs/conventions.md defines ("Frames and names"; "The API rule" lists which algorithm
+/// fills which field). Per-body arrays are indexed 0..n (0 = base), per-end-point arrays
+/// 0..num_endpoints-1. Units SI; "inertial" = expressed in W. The spatial fields are
+/// (angular; linear), expressed in W about the point O that coincides with the base centroid R0
+/// at the current instant.
 struct Data {
   explicit Data(const Model& model);
 
@@ -64,38 +50,38 @@ struct Data {
   std::uint64_t model_id = 0;
 
   // --- kinematics (forward_kinematics) -----------------------------------
-  std::vector<Eigen::Matrix3d> R_WL;  ///< AA: body frame -> inertial
-  std::vector<Eigen::Vector3d> p_WL;  ///< RR: body centroid position, inertial [m]
+  std::vector<Eigen::Matrix3d> R_WL;  ///< AA: body b frame -> inertial ([0] = A0)
+  std::vector<Eigen::Vector3d> p_WL;  ///< RR: body b centroid, inertial [m] ([0] = R0)
   std::vector<Eigen::Vector3d>
-      p_WJ;  ///< joint b position (zero-displacement point for P), inertial [m]
-  std::vector<Eigen::Vector3d> z_WJ;  ///< joint b axis (unit), inertial
+      p_WJ;  ///< joint b point (zero-displacement point for P), inertial [m] ([0] unused)
+  std::vector<Eigen::Vector3d> z_WJ;  ///< joint b unit axis, inertial ([0] unused)
   std::vector<Eigen::Vector3d> p_WE;  ///< POS_e: end point k position, inertial [m]
   std::vector<Eigen::Matrix3d> R_WE;  ///< ORI_e: end point k frame -> inertial
 
-  // --- velocities / accelerations ----------------------------------------
-  std::vector<Eigen::Vector3d> v_WL;   ///< vv: centroid velocity [m/s]
-  std::vector<Eigen::Vector3d> w_WL;   ///< ww: angular velocity [rad/s]
-  std::vector<Eigen::Vector3d> vd_WL;  ///< vd: centroid acceleration [m/s^2]
-  std::vector<Eigen::Vector3d> wd_WL;  ///< wd: angular acceleration [rad/s^2]
+  // --- velocities / accelerations (forward_velocities, forward_accelerations) --
+  std::vector<Eigen::Vector3d> v_WL;   ///< vv: body b centroid velocity, inertial [m/s]
+  std::vector<Eigen::Vector3d> w_WL;   ///< ww: body b angular velocity, inertial [rad/s]
+  std::vector<Eigen::Vector3d> vd_WL;  ///< vd: body b centroid acceleration, inertial [m/s^2]
+  std::vector<Eigen::Vector3d> wd_WL;  ///< wd: body b angular acceleration, inertial [rad/s^2]
 
   // --- spatial quantities about O (internal to the algorithms) ----------
-  std::vector<Vector6d> S;  ///< joint motion axis
-  std::vector<Vector6d> V;  ///< body spatial velocity
-  std::vector<Vector6d>
-      A;  ///< body spatial acceleration (gravity as a fictitious base acceleration)
-  std::vector<Vector6d> f;      ///< body / subtree spatial force
-  std::vector<Vector6d> c;      ///< velocity-product acceleration V x S qd
-  std::vector<RigidInertia> I;  ///< body spatial inertia about O (not filled by CRBA or RNEA)
-  std::vector<RigidInertia>
-      Ic;  ///< composite (subtree) inertia about O (inertia_matrix: Ic[0] only)
+  std::vector<Vector6d> S;  ///< joint b motion axis about O, per unit qd_b ([0] unused)
+  std::vector<Vector6d> V;  ///< body b spatial velocity about O [rad/s; m/s]
+  /// body b spatial acceleration about O [rad/s^2; m/s^2] (gravity as a fictitious base
+  /// acceleration -g)
+  std::vector<Vector6d> A;
+  std::vector<Vector6d> c;      ///< forward_dynamics: velocity product V_b x S_b qd_b about O
+  std::vector<RigidInertia> I;  ///< body b rigid inertia about O, inertial axes (not CRBA, RNEA)
+  /// composite (subtree of b) inertia about O, inertial axes (inertia_matrix: Ic[0] only)
+  std::vector<RigidInertia> Ic;
   /// inertia_matrix: composite inertia of subtree b in body b's frame (axes R_WL[b], origin at
   /// joint point b, see V_L), column b = (m, h, Ibar_xx, _yy, _zz, _xy, _xz, _yz)
   Eigen::Matrix<double, 10, Eigen::Dynamic> Ic_L;
-  std::vector<Matrix6d> IA;  ///< articulated inertia about O
-  std::vector<Vector6d> pA;  ///< articulated bias force
-  std::vector<Vector6d> U;   ///< IA S
-  std::vector<double> D;     ///< S' IA S
-  std::vector<double> u;     ///< tau - S' pA
+  std::vector<Matrix6d> IA;  ///< forward_dynamics: articulated inertia of body b about O
+  std::vector<Vector6d> pA;  ///< forward_dynamics: articulated bias force about O [N m; N]
+  std::vector<Vector6d> U;   ///< forward_dynamics: IA_b S_b
+  std::vector<double> D;     ///< forward_dynamics: S_b' IA_b S_b
+  std::vector<double> u;     ///< forward_dynamics: tau_b - S_b' pA_b [N m or N]
 
   // --- inverse dynamics in body coordinates (internal) --------------------
   // Body b's axes R_WL[b], origin at joint point b (the centroid for the base).
@@ -106,8 +92,8 @@ struct Data {
   /// inverse_dynamics
   std::vector<double> cos_q, sin_q;
 
-  // --- generalized quantities (size num_v) -------------------------------
-  Eigen::MatrixXd HH;  ///< system inertia matrix, num_v x num_v
+  // --- generalized quantities (size num_v, ordered (v0, w0, qd) or qd) ----------
+  Eigen::MatrixXd HH;  ///< inertia_matrix: system inertia, num_v x num_v, inertial
   /// forward_dynamics_crba: the joint-space inertia with the base eliminated,
   /// H* = H_m - H_bm' H_b^-1 H_bm (n x n; H_m for a fixed base) ...
   Eigen::MatrixXd H_star;
@@ -115,27 +101,39 @@ struct Data {
   /// upper triangle is scratch) and 1 / D
   Eigen::MatrixXd H_star_LD;
   Eigen::VectorXd H_star_inv_d;
-  Eigen::VectorXd tau;  ///< inverse_dynamics result (F0, T0, tau) or tau
-  Eigen::VectorXd acc;  ///< forward_dynamics result (vd0, wd0, qdd) or qdd
-  Eigen::VectorXd rhs;  ///< scratch, num_v
-  Vector6d f_base =
-      Vector6d::Zero();  ///< inverse_dynamics: (F0; T0) the base needs (also for a fixed base)
+  Eigen::VectorXd tau;  ///< inverse_dynamics: (F0 [N], T0 [N m], tau) or tau, inertial
+  Eigen::VectorXd acc;  ///< forward_dynamics(_crba): (vd0, wd0, qdd) or qdd, inertial
+  Eigen::VectorXd rhs;  ///< forward_dynamics_crba scratch, num_v
+  /// inverse_dynamics: (F0 [N]; T0 [N m]) the base needs at R0, inertial (also for a fixed base)
+  Vector6d f_base = Vector6d::Zero();
 
-  // --- Jacobians --------------------------------------------------------
-  Matrix6Xd J_E;                    ///< end-point Jacobian J_m (6 x n)
-  Matrix6Xd J_GJ;                   ///< generalized Jacobian (6 x n)
-  Matrix6Xd H_bm;                   ///< inertia coupling HH[0:6, 6:] (6 x n)
-  Matrix6d H_b = Matrix6d::Zero();  ///< base inertia HH[0:6, 0:6]
-  BaseInertiaSolver H_b_solver;     ///< H_b^-1 through the system centroid
-  Matrix6Xd X_bm;                   ///< scratch H_b^-1 H_bm (6 x n)
+  // --- Jacobians (rows (v; w) [m/s; rad/s] per unit qd, inertial; 6 x n) --------
+  Matrix6Xd J_m;   ///< endpoint_jacobian: end-point Jacobian J_m (base held still)
+  Matrix6Xd J_L;   ///< link_jacobian: link centroid Jacobian, rows (J_T; J_R)
+  Matrix6Xd J_GJ;  ///< generalized_jacobian: generalized Jacobian J_GJ
+  /// generalized_jacobian_drift: end-point twist J_b H_b^-1 PL from the momentum, inertial
+  /// [m/s; rad/s]
+  Vector6d drift_E = Vector6d::Zero();
+  Matrix6Xd H_bm;                   ///< inertia coupling HH[0:6, 6:] (6 x n), inertial
+  Matrix6d H_b = Matrix6d::Zero();  ///< base inertia HH[0:6, 0:6], inertial
+  Matrix6Xd X_bm;                   ///< forward_dynamics_crba scratch H_b^-1 H_bm (6 x n)
 
-  // --- reaction (Eq. 2) ----------------------------------------------------
-  Eigen::Matrix3d Ht_w =
-      Eigen::Matrix3d::Zero();  ///< base angular inertia about the system centroid
-  Matrix3Xd Ht_wphi;            ///< coupling angular inertia (3 x n)
+  // --- the base block through the system centroid G (H_b^-1), and Eq. (2) -------
+  double inv_mass = 0.0;                             ///< 1 / total mass [1/kg]
+  Eigen::Vector3d p_BG_W = Eigen::Vector3d::Zero();  ///< G - R0, inertial [m]
+  /// centroidal inertia (base angular inertia about G, Eq. 2's Ht_w), inertial [kg m^2]
+  Eigen::Matrix3d Ht_w = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d Ht_w_inv = Eigen::Matrix3d::Zero();  ///< Ht_w^-1 [1/(kg m^2)]
+  /// coupling angular inertia about G (3 x n), inertial [kg m^2, or kg m for prismatic]
+  Matrix3Xd Ht_wphi;
+  /// reaction_null_space: orthonormal basis of ker(Ht_wphi), n x (n - rank) (resized per call)
+  Eigen::MatrixXd reaction_null_basis;
 
-  // --- integrator scratch --------------------------------------------------
-  State rk_state;
+  // --- momentum -----------------------------------------------------------
+  Momentum momentum;  ///< momentum(): P, L about R0 and G, the centroid, kinetic energy
+
+  // --- integrator scratch (rk4_step) -------------------------------------
+  State rk_state;           ///< the stage state
   Eigen::VectorXd rk_k[4];  ///< stage derivatives of (R0, quat, v0, w0, q, qd): size 13 + 2n
 };
 

@@ -17,12 +17,13 @@ namespace spacedyn {
 void reaction_inertia(const Model& model, Data& data, const State& state);
 
 /// An orthonormal basis of the reaction null space ker(Ht_wphi): joint rates
-/// that leave the base attitude undisturbed (with zero momentum). `basis` is
-/// resized to n x (n - rank); with full row rank 3 that is n x (n - 3). Returns the
-/// rank of Ht_wphi found (singular values above 1e-12 of the largest).
+/// that leave the base attitude undisturbed (with zero momentum). Fills reaction_inertia's
+/// fields and data.reaction_null_basis, resized to n x (n - rank), and returns it: the rank of
+/// Ht_wphi (singular values above 1e-12 of the largest) is n - cols(); with full row rank 3
+/// the basis is n x (n - 3), for a fixed base n x n.
 /// Units: Ht_w [kg m^2]; a column of Ht_wphi [kg m^2] (revolute joint) or [kg m] (prismatic).
-/// Allocates (SVD); not for the hot path.
+/// Allocates (SVD, and the basis); not for the hot path.
 /// Throws InputError as reaction_inertia.
-int reaction_null_space(const Model& model, Data& data, const State& state, Eigen::MatrixXd& basis);
+const Eigen::MatrixXd& reaction_null_space(const Model& model, Data& data, const State& state);
 
 }  // namespace spacedyn

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "../base_inertia.hpp"
 #include "../spatial.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
@@ -139,7 +140,7 @@ void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, 
   // base twist from (P; L about R0) = H_b (v0; w0) + H_bm qd, with L_R0 = L_origin - R0 x P
   Vector6d PL = opt_.momentum;
   PL.tail<3>() -= x.p_WB.cross(PL.head<3>());
-  const Vector6d twist = data_.H_b_solver.solve(PL - data_.H_bm * qd);
+  const Vector6d twist = detail::base_inertia_solve(data_, PL - data_.H_bm * qd);
   v0 = twist.head<3>();
   w0 = twist.tail<3>();
 }
