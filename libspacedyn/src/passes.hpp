@@ -76,8 +76,8 @@ void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::
 /// After inertia_pass: composite inertias Ic_b (subtree of b) about O.
 void composite_pass(const Model& model, Data& data);
 
-/// After axes_pass and inertia_pass: data.H_b and its solver, data.H_bm (the
-/// base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
+/// After axes_pass and inertia_pass: data.H_b, its inverse through the centroid (base_inertia.hpp),
+/// data.H_bm (the base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
 /// After joint_angles_pass (with wrench_E columns, also link_rotations or link_poses):
