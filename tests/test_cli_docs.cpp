@@ -3,11 +3,9 @@
 // heading "### `spacedyn COMMAND --help`", and no heading may name a command that is gone.
 // scripts/update-cli-doc.sh regenerates those blocks from the built binary.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -15,6 +13,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "process_runner.hpp"
 #include "spacedyn/version.hpp"
 
 namespace {
@@ -34,16 +33,14 @@ Outcome run_cli(const std::vector<std::string>& args) {
   return r;
 }
 
-// Standard output and exit status of the built binary run with one argument.
+// Standard output, error and exit status of the built binary run with one argument
+// (tests/process_runner.hpp: an argv, no shell).
 Outcome run_binary(const std::string& arg) {
+  const spacedyn::test::ProcessResult p = spacedyn::test::run_process({SPACEDYN_CLI_PATH, arg});
   Outcome r;
-  FILE* pipe = popen((std::string("'") + SPACEDYN_CLI_PATH + "' " + arg).c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[256];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
-  const int wait_status = pclose(pipe);
-  r.status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+  r.status = p.status;
+  r.out = p.out;
+  r.err = p.err;
   return r;
 }
 

@@ -4,17 +4,13 @@
 // state, exit status), scripted profiles, option errors, and the ring buffer
 // and latency histogram against direct computations.
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -43,61 +39,23 @@ using spacedyn::test::read_text;
 
 using spacedyn::test::temp_dir;
 
-// runs `spacedyn rt ARGS` (fork and exec with an argv: no shell) with `lines` written to its
-// stdin, waiting `pause_ms` after each; returns the exit status (-1: not started or killed),
+// runs `spacedyn rt ARGS` (tests/process_runner.hpp: an argv, no shell) with `lines` written to
+// its stdin, waiting `pause_ms` after each; returns the exit status (-1: not started or killed),
 // stdout and stderr in the files out.txt and err.txt of dir
 int run_rt(const fs::path& dir, const std::vector<std::string>& args,
            const std::vector<std::string>& lines, int pause_ms) {
-  std::vector<std::string> words = {SPACEDYN_CLI_PATH, "rt"};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
-  std::signal(SIGPIPE, SIG_IGN);  // a child that exits early: EPIPE here, not a signal
-  int in[2];
-  if (pipe2(in, O_CLOEXEC) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid == 0) {  // only async-signal-safe calls until exec
-    std::signal(SIGPIPE, SIG_DFL);
-    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (o < 0 || e < 0 || dup2(in[0], 0) < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0) _exit(127);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  close(in[0]);
-  if (pid < 0) {
-    close(in[1]);
-    return -1;
-  }
-  if (!lines.empty()) {
-    // the first line only once the loop runs (its reader and drain threads started, and 0.1 s
-    // of ticks): a slow start (a sanitizer build) must not apply it before the first tick
-    const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
-    for (int i = 0; i < 10000; ++i) {
-      std::error_code ec;
-      const auto n = std::distance(fs::directory_iterator(tasks, ec), fs::directory_iterator());
-      if (ec || n >= 3) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (const std::string& l : lines) {
-    const std::string text = l + "\n";
-    for (std::size_t done = 0; done < text.size();) {
-      const ssize_t w = write(in[1], text.data() + done, text.size() - done);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) break;
-      done += static_cast<std::size_t>(w);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
-  }
-  close(in[1]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::vector<std::string> argv = {SPACEDYN_CLI_PATH, "rt"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  test::ProcessOptions options;
+  options.out_path = (dir / "out.txt").string();
+  options.err_path = (dir / "err.txt").string();
+  options.input_lines = lines;
+  options.line_pause_ms = pause_ms;
+  // the first line only once the loop runs (its reader and drain threads started, and 0.1 s
+  // of ticks): a slow start (a sanitizer build) must not apply it before the first tick
+  options.wait_threads = 3;
+  options.timeout_s = 600.0;  // a hang fails the test instead of blocking it
+  return test::run_process(argv, options).status;
 }
 
 // (P; L about the inertial origin) of a telemetry row's state, from HH (not momentum())
