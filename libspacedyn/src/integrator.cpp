@@ -6,6 +6,7 @@
 
 #include "checks.hpp"
 #include "passes.hpp"
+#include "rk4.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 
@@ -22,12 +23,8 @@ void derivative(const Model& model, Data& d, const State& x, const Loads& loads,
   const Eigen::VectorXd& acc = detail::articulated_body(model, d, x, loads);
   k.setZero();
   if (model.free_base()) {
-    // dq/dt = 1/2 (0, w0) * q: scalar -1/2 w.v, vector 1/2 (w q_w + w x v)
-    const Eigen::Vector3d& w = x.w_WB;
-    const Eigen::Vector3d v = x.q_WB.vec();
     k.segment<3>(kR0) = dt * x.v_WB;
-    k.segment<3>(kQuat) = dt * 0.5 * (x.q_WB.w() * w + w.cross(v));
-    k(kQuat + 3) = dt * -0.5 * w.dot(v);
+    detail::quaternion_increment(x.q_WB, x.w_WB, dt, k.segment<4>(kQuat));
     k.segment<3>(kV0) = dt * acc.head<3>();
     k.segment<3>(kW0) = dt * acc.segment<3>(3);
   }
@@ -58,18 +55,11 @@ namespace detail {
 
 bool rk4_step_unchecked(const Model& model, Data& d, State& state, const Loads& loads, double dt) {
   State& x = d.rk_state;
-  Eigen::VectorXd(&k)[4] = d.rk_k;
   // the four stages of f_dyn_rk2
-  derivative(model, d, state, loads, dt, k[0]);
-  stage(model, state, k[0], 0.5, x);
-  derivative(model, d, x, loads, dt, k[1]);
-  stage(model, state, k[1], 0.5, x);
-  derivative(model, d, x, loads, dt, k[2]);
-  stage(model, state, k[2], 1.0, x);
-  derivative(model, d, x, loads, dt, k[3]);
-  // weighted sum into k[0], then the new state
-  k[0] += 2.0 * k[1] + 2.0 * k[2] + k[3];
-  stage(model, state, k[0], 1.0 / 6.0, x);
+  detail::rk4(
+      state, x, d.rk_k,
+      [&](const State& xi, Eigen::VectorXd& k) { derivative(model, d, xi, loads, dt, k); },
+      [&](const Eigen::VectorXd& k, double a, State& xi) { stage(model, state, k, a, xi); });
   if (!finite(x)) return false;  // state left as it was
   state.p_WB = x.p_WB;
   state.q_WB = x.q_WB;

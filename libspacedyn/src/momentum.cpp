@@ -5,6 +5,20 @@
 #include "passes.hpp"
 
 namespace spacedyn {
+namespace detail {
+
+Vector6d momentum_about_base(const Model& model, const Data& d, double* twice_T) {
+  Vector6d h = Vector6d::Zero();
+  if (twice_T != nullptr) *twice_T = 0.0;
+  for (int b = 0; b <= model.num_links(); ++b) {
+    const Vector6d hb = apply(d.I[b], d.V[b]);
+    h += hb;
+    if (twice_T != nullptr) *twice_T += d.V[b].dot(hb);
+  }
+  return h;
+}
+
+}  // namespace detail
 
 const Momentum& momentum(const Model& model, Data& d, const State& s) {
   detail::check_call("momentum", model, d, s);
@@ -12,16 +26,12 @@ const Momentum& momentum(const Model& model, Data& d, const State& s) {
   detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);
   detail::inertia_pass(model, d, s);
-  // spatial momentum about O = R0: (L_B; P), and the mass-weighted centroid
-  Vector6d h = Vector6d::Zero();
-  Eigen::Vector3d mr = Eigen::Vector3d::Zero();
+  // spatial momentum about O = R0: (L_B; P), twice the kinetic energy, the mass-weighted
+  // centroid
   double twice_T = 0.0;
-  for (int b = 0; b <= model.num_links(); ++b) {
-    const Vector6d hb = detail::apply(d.I[b], d.V[b]);
-    h += hb;
-    twice_T += d.V[b].dot(hb);
-    mr += model.mass(b) * d.p_WL[b];
-  }
+  const Vector6d h = detail::momentum_about_base(model, d, &twice_T);
+  Eigen::Vector3d mr = Eigen::Vector3d::Zero();
+  for (int b = 0; b <= model.num_links(); ++b) mr += model.mass(b) * d.p_WL[b];
   Momentum& m = d.momentum;
   m.L_WB = detail::ang(h);
   m.P_W = detail::lin(h);

@@ -10,12 +10,13 @@
 
 #include "../base_inertia.hpp"
 #include "../passes.hpp"
+#include "../rk4.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
+#include "spacedyn/generalized_jacobian.hpp"
 #include "spacedyn/integrator.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "spacedyn/momentum.hpp"
-#include "spacedyn/reaction.hpp"
 #include "spacedyn/state.hpp"
 
 namespace spacedyn {
@@ -131,12 +132,12 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
 
 void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
                                 Eigen::Vector3d& w0, ControlStatus& status) {
-  status = joint_rates(model_, data_, cdata_, x, opt_.command, opt_.controller, qd);
+  // J_GJ and, for a free base, the base coupling H_bm and H_b^-1 of x, then the law
+  generalized_jacobian(model_, data_, x, opt_.controller.endpoint);
+  status = joint_rates_from_jacobian(model_, data_, cdata_, opt_.command, opt_.controller, qd);
   v0.setZero();
   w0.setZero();
   if (!model_.free_base()) return;
-  // a controller that stopped early left the base coupling stale: refresh it
-  if (!status.ok()) reaction_inertia(model_, data_, x);
   // base twist from (P; L about R0) = H_b (v0; w0) + H_bm qd, with L_R0 = L_origin - R0 x P
   Vector6d PL = opt_.momentum;
   PL.tail<3>() -= x.p_WB.cross(PL.head<3>());
@@ -171,8 +172,7 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.momentum_error = 0.0;
   if (model_.free_base()) {
     detail::velocity_pass(model_, data_, state_);
-    Vector6d h = Vector6d::Zero();
-    for (int b = 0; b <= model_.num_links(); ++b) h += detail::apply(data_.I[b], data_.V[b]);
+    const Vector6d h = detail::momentum_about_base(model_, data_);
     Vector6d PL;
     PL << detail::lin(h), detail::ang(h) + state_.p_WB.cross(detail::lin(h));
     s.momentum_error = (PL - opt_.momentum).norm();
@@ -207,30 +207,21 @@ void TeleopSimulation::refresh_rates() {
 StopReason TeleopSimulation::kinematic_step(double h) {
   const int n = model_.num_q();
   ControlStatus status;
-  // stage derivative k = h f(x) from the rates held in x
-  auto derivative = [&](const State& x, Eigen::VectorXd& k) {
+  // stage increment k = h f(x) from the rates held in x
+  const auto increment = [&](const State& x, Eigen::VectorXd& k) {
     k.segment<3>(kR0) = h * x.v_WB;
-    k.segment<3>(kQuat) = h * 0.5 * (x.q_WB.w() * x.w_WB + x.w_WB.cross(x.q_WB.vec()));
-    k(kQuat + 3) = h * -0.5 * x.w_WB.dot(x.q_WB.vec());
+    detail::quaternion_increment(x.q_WB, x.w_WB, h, k.segment<4>(kQuat));
     k.segment(kQ, n) = h * x.qd;
   };
   // stage state base + a k, quaternion normalised, rates evaluated there
-  auto stage = [&](const Eigen::VectorXd& k, double a, State& x) {
+  const auto stage = [&](const Eigen::VectorXd& k, double a, State& x) {
     x.p_WB = state_.p_WB + a * k.segment<3>(kR0);
     x.q_WB.coeffs() = state_.q_WB.coeffs() + a * k.segment<4>(kQuat);
     x.q_WB.normalize();
     x.q = state_.q + a * k.segment(kQ, n);
     evaluate(x, x.qd, x.v_WB, x.w_WB, status);
   };
-  derivative(state_, k_[0]);
-  stage(k_[0], 0.5, stage_);
-  derivative(stage_, k_[1]);
-  stage(k_[1], 0.5, stage_);
-  derivative(stage_, k_[2]);
-  stage(k_[2], 1.0, stage_);
-  derivative(stage_, k_[3]);
-  k_[0] += 2.0 * k_[1] + 2.0 * k_[2] + k_[3];
-  stage(k_[0], 1.0 / 6.0, stage_);
+  detail::rk4(state_, stage_, k_, increment, stage);
   std::swap(state_, stage_);
   update_sample(status);
   return status.ok() ? StopReason::None : StopReason::ControllerError;
