@@ -1,9 +1,9 @@
 // Instruction counts per call under valgrind (repeatable on a noisy machine,
-// unlike timings). Not built by CMake; docs/benchmarks.md has the commands:
-//   g++ -O3 -DNDEBUG -std=c++17 -Ilibspacedyn/include -Ibuild/libspacedyn/include \
-//     -I/usr/include/eigen3 bench/callgrind_driver.cpp build/libspacedyn/libspacedyn.a \
+// unlike timings). Not built by CMake; docs/benchmarks.md has the commands (each one line):
+//   g++ -O3 -DNDEBUG -std=c++17 -Ilibspacedyn/include -Ibuild/libspacedyn/include
+//     -I/usr/include/eigen3 bench/callgrind_driver.cpp build/libspacedyn/libspacedyn.a
 //     -o build/callgrind_driver
-//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='run_*' \
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='run_*'
 //     build/callgrind_driver inertia_matrix 1000      # Ir / 1000 = instructions per call
 #include <cstdio>
 #include <cstdlib>
@@ -14,13 +14,10 @@
 
 using namespace spacedyn;
 
-// one noinline runner per algorithm, so callgrind can toggle on its symbol
-#define RUNNER(name, expr)                                                             \
-  extern "C" __attribute__((noinline)) void run_##name(const Model& model, Data& data, \
-                                                       const bench::Sample& s) {       \
-    expr;                                                                              \
-    asm volatile("" : : "r"(&data) : "memory");                                        \
-  }
+// one runner per algorithm, so callgrind can toggle on its symbol; main calls them only
+// through a volatile function pointer, so no compiler can inline them (plain C++)
+#define RUNNER(name, expr) \
+  extern "C" void run_##name(const Model& model, Data& data, const bench::Sample& s) { expr; }
 
 RUNNER(forward_kinematics, forward_kinematics(model, data, s.state))
 RUNNER(forward_velocities, forward_velocities(model, data, s.state))
@@ -61,8 +58,9 @@ int main(int argc, char** argv) {
   const long calls = std::atol(argv[2]);
   for (const auto& t : table) {
     if (std::strcmp(t.name, argv[1]) != 0) continue;
+    Fn volatile run = t.fn;
     for (long i = 0; i < calls; ++i)
-      t.fn(model, data, pool[static_cast<std::size_t>(i) % pool.size()]);
+      run(model, data, pool[static_cast<std::size_t>(i) % pool.size()]);
     return 0;
   }
   return std::fprintf(stderr, "unknown algorithm %s\n", argv[1]), 2;

@@ -342,7 +342,6 @@ TEST(Model, SizesAndPerBodyConstants) {
   EXPECT_EQ(Model(test::two_arm_parameters(2)).body_name(3), "link3");
 }
 
-// SpaceDyn j_num: end points numbered by link, each with its chain from the base
 TEST(Model, BodiesAndEndPointsAreFoundByName) {
   // rrc7's names and defaults ("base", "link1", ...) and given names on a tree
   const Model rrc7(rrc7_parameters());
@@ -367,6 +366,7 @@ TEST(Model, BodiesAndEndPointsAreFoundByName) {
   EXPECT_EQ(rrc7.endpoint_index("link6"), -1);
 }
 
+// SpaceDyn j_num: end points numbered by link, each with its chain from the base
 TEST(Model, EndPointChainsOnATree) {
   const LinkParameters p = valid();
   const Model model(p);
