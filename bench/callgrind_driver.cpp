@@ -1,7 +1,8 @@
 // Instruction counts per call under valgrind (repeatable on a noisy machine,
 // unlike timings). Not built by CMake; docs/benchmarks.md has the commands (each one line):
-//   g++ -O3 -DNDEBUG -std=c++17 -Ilibspacedyn/include -Ibuild/libspacedyn/include
-//     -I/usr/include/eigen3 bench/callgrind_driver.cpp build/libspacedyn/libspacedyn.a
+//   g++ -O3 -DNDEBUG -DEIGEN_MALLOC_ALREADY_ALIGNED=0 -std=c++17 -Ilibspacedyn/include
+//     -Ibuild/libspacedyn/include -I/usr/include/eigen3 bench/callgrind_driver.cpp
+//     build/libspacedyn/libspacedyn.a
 //     -o build/callgrind_driver
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='run_*'
 //     build/callgrind_driver inertia_matrix 1000      # Ir / 1000 = instructions per call

@@ -7,15 +7,17 @@
 namespace spacedyn {
 namespace detail {
 
-Vector6d momentum_about_base(const Model& model, const Data& d, double* twice_T) {
+MomentumSums momentum_sums(const Model& model, const Data& d) {
   Vector6d h = Vector6d::Zero();
-  if (twice_T != nullptr) *twice_T = 0.0;
+  double twice_T = 0.0;
+  Eigen::Vector3d mr = Eigen::Vector3d::Zero();
   for (int b = 0; b <= model.num_links(); ++b) {
     const Vector6d hb = apply(d.I[b], d.V[b]);
     h += hb;
-    if (twice_T != nullptr) *twice_T += d.V[b].dot(hb);
+    twice_T += d.V[b].dot(hb);
+    mr += model.mass(b) * d.p_WL[b];
   }
-  return h;
+  return {h, twice_T, mr};
 }
 
 }  // namespace detail
@@ -28,16 +30,14 @@ const Momentum& momentum(const Model& model, Data& d, const State& s) {
   detail::inertia_pass(model, d, s);
   // spatial momentum about O = R0: (L_B; P), twice the kinetic energy, the mass-weighted
   // centroid
-  double twice_T = 0.0;
-  const Vector6d h = detail::momentum_about_base(model, d, &twice_T);
-  Eigen::Vector3d mr = Eigen::Vector3d::Zero();
-  for (int b = 0; b <= model.num_links(); ++b) mr += model.mass(b) * d.p_WL[b];
+  const detail::MomentumSums sums = detail::momentum_sums(model, d);
+  const Vector6d& h = sums.h;
   Momentum& m = d.momentum;
   m.L_WB = detail::ang(h);
   m.P_W = detail::lin(h);
-  m.p_WG = mr / model.total_mass();
+  m.p_WG = sums.mr / model.total_mass();
   m.L_WG = m.L_WB - (m.p_WG - s.p_WB).cross(m.P_W);
-  m.kinetic_energy = 0.5 * twice_T;
+  m.kinetic_energy = 0.5 * sums.twice_T;
   return m;
 }
 

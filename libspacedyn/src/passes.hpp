@@ -70,9 +70,15 @@ bool rk4_step_unchecked(const Model& model, Data& data, State& state, const Load
 /// After kinematics_pass: body inertias I_b about O.
 void inertia_pass(const Model& model, Data& data, const State& state);
 
-/// After velocity_pass and inertia_pass: the spatial momentum sum_b I_b V_b about O = R0,
-/// (L about R0; P), inertial; with twice_T, also twice the kinetic energy sum_b V_b' I_b V_b.
-Vector6d momentum_about_base(const Model& model, const Data& data, double* twice_T = nullptr);
+/// After velocity_pass and inertia_pass, the sums over bodies behind momentum(): the spatial
+/// momentum sum_b I_b V_b about O = R0 (L about R0; P), twice the kinetic energy
+/// sum_b V_b' I_b V_b, and the first mass moment sum_b m_b p_WLb, all inertial.
+struct MomentumSums {
+  Vector6d h = Vector6d::Zero();
+  double twice_T = 0.0;
+  Eigen::Vector3d mr = Eigen::Vector3d::Zero();
+};
+MomentumSums momentum_sums(const Model& model, const Data& data);
 
 /// After kinematics_pass: end-point Jacobian J_m of end point k into J.
 void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::Ref<Matrix6Xd> J);

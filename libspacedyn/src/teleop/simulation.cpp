@@ -172,7 +172,7 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.momentum_error = 0.0;
   if (model_.free_base()) {
     detail::velocity_pass(model_, data_, state_);
-    const Vector6d h = detail::momentum_about_base(model_, data_);
+    const Vector6d h = detail::momentum_sums(model_, data_).h;
     Vector6d PL;
     PL << detail::lin(h), detail::ang(h) + state_.p_WB.cross(detail::lin(h));
     s.momentum_error = (PL - opt_.momentum).norm();
