@@ -12,6 +12,7 @@ add_library(spacedyn
   src/forward_dynamics.cpp
   src/generalized_jacobian.cpp
   src/momentum.cpp
+  src/centroid_jacobian.cpp
   src/integrator.cpp
   src/reaction.cpp
   src/reference/kinematics.cpp

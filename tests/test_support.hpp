@@ -366,6 +366,16 @@ inline State advance_accelerated(const State& s, const Eigen::Vector3d& vd0,
   return r;
 }
 
+/// s with the generalized velocity u = (v0, w0, qd) (free base) or qd (fixed base).
+inline State with_generalized_velocity(const Model& model, State s, const Eigen::VectorXd& u) {
+  if (model.free_base()) {
+    s.v_WB = u.head<3>();
+    s.w_WB = u.segment<3>(3);
+  }
+  s.qd = u.tail(model.num_q());
+  return s;
+}
+
 // ---------------------------------------------------------------------------
 // planar two-link arm (textbook closed form)
 

@@ -40,6 +40,7 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model) {
   H_star_LD = Eigen::MatrixXd::Zero(n, n);
   H_star_inv_d = Eigen::VectorXd::Zero(n);
   tau = Eigen::VectorXd::Zero(nv);
+  tau_g = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);
   rhs = Eigen::VectorXd::Zero(nv);
   J_m = Matrix6Xd::Zero(6, n);
@@ -49,6 +50,9 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model) {
   X_bm = Matrix6Xd::Zero(6, n);
   Ht_wphi = Matrix3Xd::Zero(3, n);
   reaction_null_basis = Eigen::MatrixXd::Zero(n, 0);
+  J_G = Matrix3Xd::Zero(3, nv);
+  subtree_mass.assign(nb, 0.0);
+  subtree_moment.assign(nb, Eigen::Vector3d::Zero());
   for (auto& k : rk_k) k = Eigen::VectorXd::Zero(13 + 2 * n);
 }
 

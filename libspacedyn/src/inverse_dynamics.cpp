@@ -1,4 +1,5 @@
-// Recursive Newton-Euler inverse dynamics with a moving base, in body frames.
+// Recursive Newton-Euler inverse dynamics with a moving base, in body frames, and the
+// gravity-compensation efforts from the subtree centroids.
 #include "spacedyn/inverse_dynamics.hpp"
 
 #include "checks.hpp"
@@ -182,6 +183,30 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
   detail::joint_angles_pass(model, d, s);
   detail::rnea_pass(model, d, s, acc, Matrix6Xd(6, 0));
   return d.tau;
+}
+
+const Eigen::VectorXd& gravity_compensation(const Model& model, Data& d, const State& s) {
+  detail::check_call("gravity_compensation", model, d, s);
+  detail::link_poses(model, d, s);
+  detail::subtree_centroid_pass(model, d, s);
+  const Eigen::Vector3d& g = model.gravity();
+  const int nb = model.base_dofs();
+  // base: the whole system's weight w g at its centroid, held at R0
+  if (nb == 6) {
+    d.tau_g.head<3>() = -model.total_mass() * g;
+    d.tau_g.segment<3>(3) = -d.subtree_moment[0].cross(g);
+  }
+  // joint j: the torque (force) about (along) its axis of the weight of the subtree it carries,
+  // with the moments about R0: r_j - p_WJ_j = (h_j - w_j (p_WJ_j - R0)) / w_j
+  for (int b = 1; b <= model.num_links(); ++b) {
+    const Eigen::Vector3d& z = d.z_WJ[b];
+    const double m = d.subtree_mass[b];
+    if (model.joint_type(b) == JointType::Revolute)
+      d.tau_g(nb + b - 1) = -z.dot((d.subtree_moment[b] - m * (d.p_WJ[b] - s.p_WB)).cross(g));
+    else
+      d.tau_g(nb + b - 1) = -m * z.dot(g);
+  }
+  return d.tau_g;
 }
 
 }  // namespace spacedyn

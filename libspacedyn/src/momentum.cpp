@@ -1,4 +1,4 @@
-// Momentum, system centroid and kinetic energy, summed over bodies.
+// Momentum, system centroid, kinetic and potential energy, summed over bodies.
 #include "spacedyn/momentum.hpp"
 
 #include "checks.hpp"
@@ -38,6 +38,8 @@ const Momentum& momentum(const Model& model, Data& d, const State& s) {
   m.p_WG = mr / model.total_mass();
   m.L_WG = m.L_WB - (m.p_WG - s.p_WB).cross(m.P_W);
   m.kinetic_energy = 0.5 * twice_T;
+  // U = -g . sum_b m_b p_WL_b (zero with the centroid at the origin)
+  m.potential_energy = -model.gravity().dot(mr);
   return m;
 }
 

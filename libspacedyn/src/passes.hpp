@@ -74,6 +74,10 @@ void inertia_pass(const Model& model, Data& data, const State& state);
 /// (L about R0; P), inertial; with twice_T, also twice the kinetic energy sum_b V_b' I_b V_b.
 Vector6d momentum_about_base(const Model& model, const Data& data, double* twice_T = nullptr);
 
+/// After link_poses: data.subtree_mass and data.subtree_moment (first moments about R0) of the
+/// subtree of every body (centroid_jacobian.cpp).
+void subtree_centroid_pass(const Model& model, Data& data, const State& state);
+
 /// After kinematics_pass: end-point Jacobian J_m of end point k into J.
 void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::Ref<Matrix6Xd> J);
 

@@ -25,7 +25,8 @@ struct RigidInertia {
   Eigen::Matrix3d Ibar = Eigen::Matrix3d::Zero();
 };
 
-/// Momentum, system centroid and kinetic energy (the result of momentum(), momentum.hpp).
+/// Momentum, system centroid, kinetic and potential energy (the result of momentum(),
+/// momentum.hpp).
 struct Momentum {
   Eigen::Vector3d P_W = Eigen::Vector3d::Zero();  ///< system linear momentum [kg m/s], inertial
   Eigen::Vector3d L_WB =
@@ -34,6 +35,9 @@ struct Momentum {
                                                    ///< centroid [kg m^2/s], inertial
   Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();  ///< system centroid [m], inertial
   double kinetic_energy = 0.0;                     ///< [J]
+  /// potential energy of gravity U = -sum_b m_b g . p_WL_b [J]: zero with the system centroid at
+  /// the inertial origin (or anywhere on the plane through it normal to g); zero without gravity
+  double potential_energy = 0.0;
 };
 
 /// Workspace for one model: every algorithm's results and scratch, named as
@@ -102,6 +106,9 @@ struct Data {
   Eigen::MatrixXd H_star_LD;
   Eigen::VectorXd H_star_inv_d;
   Eigen::VectorXd tau;  ///< inverse_dynamics: (F0 [N], T0 [N m], tau) or tau, inertial
+  /// gravity_compensation: (F0 [N], T0 [N m], tau) or tau that hold the configuration static
+  /// against gravity, inertial (inverse_dynamics' layout)
+  Eigen::VectorXd tau_g;
   Eigen::VectorXd acc;  ///< forward_dynamics(_crba): (vd0, wd0, qdd) or qdd, inertial
   Eigen::VectorXd rhs;  ///< forward_dynamics_crba scratch, num_v
   /// inverse_dynamics: (F0 [N]; T0 [N m]) the base needs at R0, inertial (also for a fixed base)
@@ -129,8 +136,14 @@ struct Data {
   /// reaction_null_space: orthonormal basis of ker(Ht_wphi), n x (n - rank) (resized per call)
   Eigen::MatrixXd reaction_null_basis;
 
-  // --- momentum -----------------------------------------------------------
-  Momentum momentum;  ///< momentum(): P, L about R0 and G, the centroid, kinetic energy
+  // --- momentum and the system centroid ----------------------------------
+  Momentum momentum;  ///< momentum(): P, L about R0 and G, the centroid, T and U
+  /// centroid_jacobian: system centroid Jacobian, 3 x num_v, v_WG = J_G u [m/s per unit u],
+  /// inertial
+  Matrix3Xd J_G;
+  std::vector<double> subtree_mass;  ///< mass of the subtree of body b (b and its descendants) [kg]
+  /// sum over the subtree of body b of m_i (p_WL_i - R0), inertial [kg m]
+  std::vector<Eigen::Vector3d> subtree_moment;
 
   // --- integrator scratch (rk4_step) -------------------------------------
   State rk_state;           ///< the stage state

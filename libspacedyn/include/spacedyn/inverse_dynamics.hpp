@@ -1,5 +1,6 @@
 #pragma once
-// Recursive Newton-Euler inverse dynamics with a moving base (SpaceDyn's r_ne).
+// Recursive Newton-Euler inverse dynamics with a moving base (SpaceDyn's r_ne), and the
+// gravity-compensation efforts.
 #include "spacedyn/data.hpp"
 
 namespace spacedyn {
@@ -30,5 +31,19 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const St
 /// The same without end-point wrenches.
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc);
+
+/// Returns data.tau_g = (F0, T0, tau) for a free base (size 6 + n), tau for a fixed base (size
+/// n), in inverse_dynamics' layout: the generalized forces that hold the configuration of `state`
+/// static against the model's gravity g, i.e. inverse_dynamics with zero base twist, zero joint
+/// rates and acc = 0 (and no wrenches), and the gradient dU/du of the potential energy
+/// U = -w g.r_g (momentum.hpp) along the generalized velocity directions. With the subtree of
+/// joint j's link of mass w_j and centroid r_j (w, r_g the whole system's):
+///   F0 = -w g,   T0 = -(r_g - R0) x w g   (at the base centroid, inertial),
+///   tau_j = -z_j . ((r_j - p_WJ_j) x w_j g) (revolute, N m),  -w_j z_j . g (prismatic, N),
+/// that is -w J_G' g (centroid_jacobian.hpp), from one inward pass over the subtrees instead of
+/// the Newton-Euler recursion. Zero without gravity. Reads the configuration of `state` only.
+/// Also fills data.subtree_mass, data.subtree_moment and the link poses (R_WL, p_WL, p_WJ, z_WJ).
+/// O(n). Throws InputError as inverse_dynamics (data, state sizes).
+const Eigen::VectorXd& gravity_compensation(const Model& model, Data& data, const State& state);
 
 }  // namespace spacedyn

@@ -1,5 +1,6 @@
 #pragma once
 // Everything the library offers, in pipeline order.
+#include "spacedyn/centroid_jacobian.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/data.hpp"
 #include "spacedyn/errors.hpp"
