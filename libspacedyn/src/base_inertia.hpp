@@ -26,4 +26,16 @@ inline Vector6d base_inertia_solve(const Data& d, const Vector6d& y) {
   return x;
 }
 
+/// After base_coupling_pass: the base twist (v0; w0) = H_b^-1 (PL_R0 - H_bm qd) (paper Eq. 1)
+/// that gives the system the momentum PL = (P; L about the inertial origin), inertial, with
+/// joint rates qd (n); PL_R0 = (P; L - R0 x P) is the same momentum about the base centroid
+/// p_WB. (v0; w0) in (linear; angular) order.
+inline Vector6d momentum_base_twist(const Data& d, const Eigen::Vector3d& p_WB,
+                                    const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                    const Vector6d& PL) {
+  Vector6d PL_R0 = PL;
+  PL_R0.tail<3>() -= p_WB.cross(PL_R0.head<3>());
+  return base_inertia_solve(d, PL_R0 - d.H_bm * qd);
+}
+
 }  // namespace spacedyn::detail

@@ -49,6 +49,13 @@ inline void check_call(const char* function, const Model& model, const Data& dat
     fail_call(function, model, data, state);
 }
 
+/// A joint-space vector (rates, efforts) of num_q entries.
+inline void check_joint_vector(const char* function, const char* argument, const Model& model,
+                               Eigen::Index size) {
+  if (SPACEDYN_UNLIKELY(size != model.num_q()))
+    fail_entries(function, argument, size, model.num_q(), "joint");
+}
+
 /// A generalized acceleration (or velocity) of num_v entries.
 inline void check_generalized(const char* function, const char* argument, const Model& model,
                               Eigen::Index size) {

@@ -3,7 +3,7 @@
 
 namespace spacedyn {
 
-Data::Data(const Model& model) : model_id(model.id()), rk_state(model) {
+Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(model) {
   const std::size_t nb = static_cast<std::size_t>(model.num_links()) + 1;
   const std::size_t ne = static_cast<std::size_t>(model.num_endpoints());
   const int n = model.num_q();

@@ -1,9 +1,11 @@
-// Classical RK4 of the free-floating dynamics, SpaceDyn v2r1 f_dyn_rk2 semantics.
+// Classical RK4 of the free-floating dynamics, SpaceDyn v2r1 f_dyn_rk2 semantics, and of the
+// kinematic (velocity-driven) motion with conserved momentum.
 #include "spacedyn/integrator.hpp"
 
 #include <cmath>
 #include <sstream>
 
+#include "base_inertia.hpp"
 #include "checks.hpp"
 #include "passes.hpp"
 #include "rk4.hpp"
@@ -49,6 +51,32 @@ bool finite(const State& x) {
          x.w_WB.allFinite() && x.q.allFinite() && x.qd.allFinite();
 }
 
+// "<function>: dt = <dt> s must be finite and positive", thrown
+[[noreturn]] void fail_dt(const char* function, double dt) {
+  std::ostringstream os;
+  os.precision(17);
+  os << function << ": dt = " << dt << " s must be finite and positive";
+  throw InputError(os.str());
+}
+
+// x's rates for its configuration: qd given, the base twist from the momentum PL
+void kinematic_rates(const Model& model, Data& d, State& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& qd, const Vector6d& PL) {
+  x.qd = qd;
+  if (!model.free_base()) {
+    x.v_WB.setZero();
+    x.w_WB.setZero();
+    return;
+  }
+  detail::link_poses(model, d, x);
+  detail::axes_pass(model, d, x);
+  detail::inertia_pass(model, d, x);
+  detail::base_coupling_pass(model, d);
+  const Vector6d twist = detail::momentum_base_twist(d, x.p_WB, qd, PL);
+  x.v_WB = twist.head<3>();
+  x.w_WB = twist.tail<3>();
+}
+
 }  // namespace
 
 namespace detail {
@@ -75,12 +103,7 @@ bool rk4_step_unchecked(const Model& model, Data& d, State& state, const Loads& 
 void rk4_step(const Model& model, Data& d, State& state, const Loads& loads, double dt) {
   detail::check_call("rk4_step", model, d, state);
   detail::check_loads_sizes("rk4_step", model, loads);
-  if (!(std::isfinite(dt) && dt > 0.0)) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "rk4_step: dt = " << dt << " s must be finite and positive";
-    throw InputError(os.str());
-  }
+  if (!(std::isfinite(dt) && dt > 0.0)) fail_dt("rk4_step", dt);
   if (&state == &d.rk_state)
     throw InputError("rk4_step: state is data.rk_state, the integrator's own scratch");
   if (!detail::rk4_step_unchecked(model, d, state, loads, dt)) {
@@ -91,6 +114,47 @@ void rk4_step(const Model& model, Data& d, State& state, const Loads& loads, dou
           "overflow); state left unchanged";
     throw InputError(os.str());
   }
+}
+
+void rk4_kinematic_step(const Model& model, Data& d, State& state,
+                        const Eigen::Ref<const Eigen::VectorXd>& qd, const Vector6d& PL,
+                        double dt) {
+  const char* const f = "rk4_kinematic_step";
+  detail::check_call(f, model, d, state);
+  detail::check_joint_vector(f, "qd", model, qd.size());
+  if (!(std::isfinite(dt) && dt > 0.0)) fail_dt(f, dt);
+  if (!qd.allFinite()) throw InputError("rk4_kinematic_step: qd has a NaN or infinite entry");
+  if (!PL.allFinite()) throw InputError("rk4_kinematic_step: PL has a NaN or infinite entry");
+  if (!model.free_base() && !PL.isZero(0.0))
+    throw InputError(
+        "rk4_kinematic_step: PL is not zero, but a fixed base has no conserved momentum");
+  if (&state == &d.rk_state || &state == &d.rk_base)
+    throw InputError(
+        "rk4_kinematic_step: state is data.rk_state or data.rk_base, the integrator's own scratch");
+  // the start: the configuration of state with the rates of qd and PL
+  State& base = d.rk_base;
+  base.p_WB = state.p_WB;
+  base.q_WB = state.q_WB;
+  base.q = state.q;
+  kinematic_rates(model, d, base, qd, PL);
+  // the four stages, each with the base twist of its configuration
+  State& x = d.rk_state;
+  detail::kinematic_rk4(base, x, d.rk_k, dt,
+                        [&](State& xi) { kinematic_rates(model, d, xi, qd, PL); });
+  if (!finite(x)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "rk4_kinematic_step: the step of dt = " << dt
+       << " s gave a state that is not finite (too large a step, or rates, momentum or a state "
+          "that overflow); state left unchanged";
+    throw InputError(os.str());
+  }
+  state.p_WB = x.p_WB;
+  state.q_WB = x.q_WB;
+  state.v_WB = x.v_WB;
+  state.w_WB = x.w_WB;
+  state.q = x.q;
+  state.qd = x.qd;
 }
 
 }  // namespace spacedyn

@@ -1,7 +1,8 @@
 #pragma once
-// Internal: the classical fourth-order Runge-Kutta step in increments k_i = h f(x_i) and the
-// attitude quaternion's increment, shared by rk4_step (integrator.cpp) and the kinematic
-// teleoperation step (teleop/simulation.cpp).
+// Internal: the classical fourth-order Runge-Kutta step in increments k_i = h f(x_i), the
+// attitude quaternion's increment, and the velocity-driven (kinematic) step built from them,
+// shared by rk4_step and rk4_kinematic_step (integrator.cpp) and the kinematic teleoperation
+// step (teleop/simulation.cpp).
 #include <Eigen/Geometry>
 
 #include "spacedyn/state.hpp"
@@ -32,6 +33,32 @@ inline void rk4(const State& base, State& x, Eigen::VectorXd (&k)[4], Increment&
   increment(x, k[3]);
   k[0] += 2.0 * k[1] + 2.0 * k[2] + k[3];
   stage(k[0], 1.0 / 6.0, x);
+}
+
+/// One RK4 step of h seconds of the configuration (R0, q_WB, q) driven by the rates each stage
+/// state holds: dR0/dt = v0, dq_WB/dt = 1/2 (0, w0) * q_WB, dq/dt = qd. rates(x) writes x's
+/// rates (v_WB, w_WB, qd) for x's configuration; base's rates must be those of its
+/// configuration. The quaternion is normalised at every stage; the new configuration, with its
+/// rates, is left in x. k: the first 7 + n entries hold (R0 3, quaternion xyzw 4, q n).
+template <class Rates>
+inline void kinematic_rk4(const State& base, State& x, Eigen::VectorXd (&k)[4], double h,
+                          Rates&& rates) {
+  const Eigen::Index n = base.q.size();
+  // k = h f(x) from the rates held in x
+  const auto increment = [&](const State& xi, Eigen::VectorXd& ki) {
+    ki.segment<3>(0) = h * xi.v_WB;
+    quaternion_increment(xi.q_WB, xi.w_WB, h, ki.segment<4>(3));
+    ki.segment(7, n) = h * xi.qd;
+  };
+  // stage state base + a k, quaternion normalised, rates evaluated there
+  const auto stage = [&](const Eigen::VectorXd& ki, double a, State& xi) {
+    xi.p_WB = base.p_WB + a * ki.segment<3>(0);
+    xi.q_WB.coeffs() = base.q_WB.coeffs() + a * ki.segment<4>(3);
+    xi.q_WB.normalize();
+    xi.q = base.q + a * ki.segment(7, n);
+    rates(xi);
+  };
+  rk4(base, x, k, increment, stage);
 }
 
 }  // namespace spacedyn::detail

@@ -144,9 +144,13 @@ struct Data {
   std::vector<double> subtree_mass;  ///< mass of the subtree of body b (b and its descendants) [kg]
   /// sum over the subtree of body b of m_i (p_WL_i - R0), inertial [kg m]
   std::vector<Eigen::Vector3d> subtree_moment;
+  /// base_twist_from_momentum: (v0 [m/s]; w0 [rad/s]) of the base centroid, inertial, that gives
+  /// the requested momentum
+  Vector6d twist_WB = Vector6d::Zero();
 
-  // --- integrator scratch (rk4_step) -------------------------------------
+  // --- integrator scratch (rk4_step, rk4_kinematic_step) --------------------
   State rk_state;           ///< the stage state
+  State rk_base;            ///< rk4_kinematic_step: the step's start with its rates
   Eigen::VectorXd rk_k[4];  ///< stage derivatives of (R0, quat, v0, w0, q, qd): size 13 + 2n
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Base reaction of a free-floating robot: the paper's Eq. (2) partial angular
-// momenta about the system centroid and the reaction null space.
+// momenta about the system centroid, the reaction null space, and the base twist that the
+// momentum leaves for given joint rates (Eq. 1).
 #include "spacedyn/data.hpp"
 
 namespace spacedyn {
@@ -25,5 +26,22 @@ void reaction_inertia(const Model& model, Data& data, const State& state);
 /// Allocates (SVD, and the basis); not for the hot path.
 /// Throws InputError as reaction_inertia.
 const Eigen::MatrixXd& reaction_null_space(const Model& model, Data& data, const State& state);
+
+/// Returns data.twist_WB = (v0; w0), the base twist that gives the system the momentum PL with
+/// joint rates qd (paper Eq. 1, SpaceDyn's H_b^-1 (PL - H_bm qd)):
+///   (v0; w0) = H_b^-1 ((P; L - R0 x P) - H_bm qd),
+/// with PL = (P [kg m/s]; L [kg m^2/s] about the inertial origin), inertial (as
+/// TeleopOptions::momentum; generalized_jacobian_drift takes L about R0 instead). With PL = 0
+/// this is the reaction -H_b^-1 H_bm qd of a free-floating robot at rest: w0 = -Ht_w^-1 Ht_wphi
+/// qd (Eq. 2), and the end-point twist J_b (v0; w0) + J_m qd = J_GJ qd. v0 [m/s] is the velocity
+/// of the base centroid, w0 [rad/s]; qd has n entries [rad/s or m/s]. Reads the configuration of
+/// `state` only (not its base twist or joint rates). For a free base also fills the link poses,
+/// data.H_b, data.H_bm, data.Ht_w, data.Ht_wphi (as reaction_inertia). O(n). For a fixed base
+/// the twist is zero, and PL must be zero. Throws InputError (errors.hpp) if data was made for
+/// another model, state.q / state.qd do not have num_q entries, qd does not have num_q entries,
+/// or the base is fixed and PL is not zero.
+const Vector6d& base_twist_from_momentum(const Model& model, Data& data, const State& state,
+                                         const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                         const Vector6d& PL);
 
 }  // namespace spacedyn

@@ -22,9 +22,6 @@
 namespace spacedyn {
 namespace {
 
-// layout of the kinematic-mode stage derivative: R0(3) quat xyzw(4) q(n)
-constexpr int kR0 = 0, kQuat = 3, kQ = 7;
-
 double rotation_angle(const Eigen::Quaterniond& q) {
   return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
 }
@@ -138,10 +135,8 @@ void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, 
   v0.setZero();
   w0.setZero();
   if (!model_.free_base()) return;
-  // base twist from (P; L about R0) = H_b (v0; w0) + H_bm qd, with L_R0 = L_origin - R0 x P
-  Vector6d PL = opt_.momentum;
-  PL.tail<3>() -= x.p_WB.cross(PL.head<3>());
-  const Vector6d twist = detail::base_inertia_solve(data_, PL - data_.H_bm * qd);
+  // base twist from the momentum (as base_twist_from_momentum, on the coupling just computed)
+  const Vector6d twist = detail::momentum_base_twist(data_, x.p_WB, qd, opt_.momentum);
   v0 = twist.head<3>();
   w0 = twist.tail<3>();
 }
@@ -205,23 +200,10 @@ void TeleopSimulation::refresh_rates() {
 }
 
 StopReason TeleopSimulation::kinematic_step(double h) {
-  const int n = model_.num_q();
   ControlStatus status;
-  // stage increment k = h f(x) from the rates held in x
-  const auto increment = [&](const State& x, Eigen::VectorXd& k) {
-    k.segment<3>(kR0) = h * x.v_WB;
-    detail::quaternion_increment(x.q_WB, x.w_WB, h, k.segment<4>(kQuat));
-    k.segment(kQ, n) = h * x.qd;
-  };
-  // stage state base + a k, quaternion normalised, rates evaluated there
-  const auto stage = [&](const Eigen::VectorXd& k, double a, State& x) {
-    x.p_WB = state_.p_WB + a * k.segment<3>(kR0);
-    x.q_WB.coeffs() = state_.q_WB.coeffs() + a * k.segment<4>(kQuat);
-    x.q_WB.normalize();
-    x.q = state_.q + a * k.segment(kQ, n);
-    evaluate(x, x.qd, x.v_WB, x.w_WB, status);
-  };
-  detail::rk4(state_, stage_, k_, increment, stage);
+  // the kinematic RK4 of rk4_kinematic_step, with the controller's rates at every stage
+  detail::kinematic_rk4(state_, stage_, k_, h,
+                        [&](State& x) { evaluate(x, x.qd, x.v_WB, x.w_WB, status); });
   std::swap(state_, stage_);
   update_sample(status);
   return status.ok() ? StopReason::None : StopReason::ControllerError;
