@@ -223,6 +223,50 @@ void Rk4Step(benchmark::State& st) {
 }
 BENCHMARK(Rk4Step);
 
+void Rk4KinematicStep(benchmark::State& st) {
+  Fixture& f = fixture();
+  State x(f.model);
+  for (auto _ : st) {
+    const bench::Sample& s = f.next();
+    x.p_WB = s.state.p_WB;
+    x.q_WB = s.state.q_WB;
+    x.q = s.state.q;
+    rk4_kinematic_step(f.model, f.data, x, s.state.qd, s.PL, 1e-3);
+    benchmark::DoNotOptimize(x.w_WB.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(Rk4KinematicStep);
+
+void CentroidJacobian(benchmark::State& st) {
+  Fixture& f = fixture();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(centroid_jacobian(f.model, f.data, f.next().state).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(CentroidJacobian);
+
+void GravityCompensation(benchmark::State& st) {
+  Fixture& f = fixture();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(gravity_compensation(f.model, f.data, f.next().state).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(GravityCompensation);
+
+void BaseTwistFromMomentum(benchmark::State& st) {
+  Fixture& f = fixture();
+  for (auto _ : st) {
+    const bench::Sample& s = f.next();
+    benchmark::DoNotOptimize(
+        base_twist_from_momentum(f.model, f.data, s.state, s.state.qd, s.PL).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BaseTwistFromMomentum);
+
 void ReactionInertia(benchmark::State& st) {
   Fixture& f = fixture();
   for (auto _ : st) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "spacedyn/centroid_jacobian.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
@@ -103,6 +104,17 @@ std::vector<Algorithm> algorithms() {
       {"reaction_null_space",
        [](const Model& m, Data& d, State& s) { reaction_null_space(m, d, s); }},
       {"rk4_step", [&w](const Model& m, Data& d, State& s) { rk4_step(m, d, s, w.loads, 1e-3); }},
+      {"centroid_jacobian", [](const Model& m, Data& d, State& s) { centroid_jacobian(m, d, s); }},
+      {"gravity_compensation",
+       [](const Model& m, Data& d, State& s) { gravity_compensation(m, d, s); }},
+      {"base_twist_from_momentum",
+       [&w](const Model& m, Data& d, State& s) {
+         base_twist_from_momentum(m, d, s, w.rates, Vector6d::Zero());
+       }},
+      {"rk4_kinematic_step",
+       [&w](const Model& m, Data& d, State& s) {
+         rk4_kinematic_step(m, d, s, w.rates, Vector6d::Zero(), 1e-3);
+       }},
   };
 }
 
@@ -412,6 +424,124 @@ TEST(AdversarialApi, Rk4StepThatLeavesTheFiniteNumbersLeavesTheStateAsItWas) {
   }
   ++g_bad_inputs;
   EXPECT_TRUE(thrown) << "rrc7 with dt = 0.5 s stayed finite for " << steps << " steps";
+}
+
+TEST(AdversarialApi, KinematicStepAndBaseTwistRefuseBadArguments) {
+  World& w = world();
+  const Model fixed = [] {
+    LinkParameters p = rrc7_parameters();
+    p.base = BaseType::Fixed;
+    return Model(p);
+  }();
+  // each call on a copy of the state, which a refused step must leave as it was
+  const auto kinematic = [&w](const Model& m, const Eigen::VectorXd& qd, const Vector6d& PL,
+                              double dt) {
+    return [&w, &m, qd, PL, dt] {
+      Data d(m);
+      State s = m.free_base() ? w.state : test::random_state(m, 7);
+      const State before = s;
+      try {
+        rk4_kinematic_step(m, d, s, qd, PL, dt);
+      } catch (...) {
+        EXPECT_TRUE(same_bits(s, before));
+        throw;
+      }
+    };
+  };
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(7);
+  Eigen::VectorXd nan_rate = ones, inf_rate = ones;
+  nan_rate(3) = kNaN;
+  inf_rate(6) = -kInf;
+  Vector6d nan_PL = Vector6d::Zero();
+  nan_PL(5) = kNaN;
+  std::vector<ThrowCase> cases;
+  for (const double dt : {kNaN, 0.0, -0.0, -1e-3, kInf, -kInf})
+    cases.push_back({"rk4_kinematic_step dt = " + std::to_string(dt),
+                     kinematic(w.model, ones, Vector6d::Zero(), dt),
+                     Throws::Input,
+                     {"rk4_kinematic_step: dt = ", "must be finite and positive"}});
+  cases.push_back({"rk4_kinematic_step qd of 6",
+                   kinematic(w.model, Eigen::VectorXd::Ones(6), Vector6d::Zero(), 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: qd has 6 entries, model has 7 joints"}});
+  cases.push_back({"rk4_kinematic_step qd empty",
+                   kinematic(w.model, Eigen::VectorXd(), Vector6d::Zero(), 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: qd has 0 entries"}});
+  cases.push_back({"rk4_kinematic_step qd NaN",
+                   kinematic(w.model, nan_rate, Vector6d::Zero(), 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: qd has a NaN or infinite entry"}});
+  cases.push_back({"rk4_kinematic_step qd -inf",
+                   kinematic(w.model, inf_rate, Vector6d::Zero(), 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: qd has a NaN or infinite entry"}});
+  cases.push_back({"rk4_kinematic_step PL NaN",
+                   kinematic(w.model, ones, nan_PL, 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: PL has a NaN or infinite entry"}});
+  cases.push_back({"rk4_kinematic_step fixed base with momentum",
+                   kinematic(fixed, ones, Vector6d::Unit(0), 1e-3),
+                   Throws::Input,
+                   {"rk4_kinematic_step: PL is not zero", "fixed base has no conserved momentum"}});
+  cases.push_back({"rk4_kinematic_step on data.rk_state",
+                   [&w, ones] {
+                     Data d(w.model);
+                     d.rk_state = w.state;
+                     rk4_kinematic_step(w.model, d, d.rk_state, ones, Vector6d::Zero(), 1e-3);
+                   },
+                   Throws::Input,
+                   {"rk4_kinematic_step: state is data.rk_state or data.rk_base"}});
+  cases.push_back({"rk4_kinematic_step on data.rk_base",
+                   [&w, ones] {
+                     Data d(w.model);
+                     d.rk_base = w.state;
+                     rk4_kinematic_step(w.model, d, d.rk_base, ones, Vector6d::Zero(), 1e-3);
+                   },
+                   Throws::Input,
+                   {"rk4_kinematic_step: state is data.rk_state or data.rk_base"}});
+  cases.push_back(
+      {"rk4_kinematic_step with a NaN joint angle",
+       [&w, ones] {
+         Data d(w.model);
+         State s = w.state;
+         s.q(2) = kNaN;
+         const State before = s;
+         try {
+           rk4_kinematic_step(w.model, d, s, ones, Vector6d::Zero(), 1e-3);
+         } catch (...) {
+           EXPECT_TRUE(same_bits(s, before));
+           throw;
+         }
+       },
+       Throws::Input,
+       {"rk4_kinematic_step: the step of dt = 0.001 s", "not finite", "state left unchanged"}});
+  cases.push_back(
+      {"rk4_kinematic_step with rates that overflow",
+       kinematic(w.model, Eigen::VectorXd::Constant(7, 1e306), Vector6d::Zero(), 1e3),
+       Throws::Input,
+       {"rk4_kinematic_step: the step of dt = 1000 s", "not finite", "state left unchanged"}});
+  cases.push_back({"base_twist_from_momentum qd of 8",
+                   [&w] {
+                     base_twist_from_momentum(w.model, w.data, w.state, Eigen::VectorXd::Ones(8),
+                                              Vector6d::Zero());
+                   },
+                   Throws::Input,
+                   {"base_twist_from_momentum: qd has 8 entries, model has 7 joints"}});
+  cases.push_back(
+      {"base_twist_from_momentum fixed base with momentum",
+       [&fixed, ones] {
+         Data d(fixed);
+         base_twist_from_momentum(fixed, d, State(fixed), ones, Vector6d::Unit(3));
+       },
+       Throws::Input,
+       {"base_twist_from_momentum: PL is not zero", "fixed base has no conserved momentum"}});
+  run_throw_cases(cases);
+  // the valid edge next to them: a fixed base with zero momentum moves its joints only
+  Data d(fixed);
+  State s = test::random_state(fixed, 8);
+  EXPECT_NO_THROW(rk4_kinematic_step(fixed, d, s, ones, Vector6d::Zero(), 1e-3));
+  EXPECT_TRUE(s.v_WB.isZero(0.0) && s.w_WB.isZero(0.0));
 }
 
 // ---------------------------------------------------------------------------

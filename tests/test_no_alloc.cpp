@@ -14,6 +14,7 @@
 #include <new>
 
 #include "rt_loop.hpp"
+#include "spacedyn/centroid_jacobian.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
@@ -263,6 +264,11 @@ void check_algorithms(const Model& model, unsigned seed) {
   EXPECT_NO_ALLOCATION(momentum(model, data, s));
   EXPECT_NO_ALLOCATION(reaction_inertia(model, data, s));
   EXPECT_NO_ALLOCATION(rk4_step(model, data, x, loads, 1e-3));
+  EXPECT_NO_ALLOCATION(centroid_jacobian(model, data, s));
+  EXPECT_NO_ALLOCATION(gravity_compensation(model, data, s));
+  const Vector6d PL_model = model.free_base() ? PL : Vector6d::Zero();
+  EXPECT_NO_ALLOCATION(base_twist_from_momentum(model, data, s, s.qd, PL_model));
+  EXPECT_NO_ALLOCATION(rk4_kinematic_step(model, data, x, s.qd, PL_model, 1e-3));
 }
 
 TEST(NoAllocation, AlgorithmsOnRrc7) { check_algorithms(Model(rrc7_parameters()), 11); }
