@@ -366,8 +366,11 @@ inline State advance_accelerated(const State& s, const Eigen::Vector3d& vd0,
   return r;
 }
 
-/// s with the generalized velocity u = (v0, w0, qd) (free base) or qd (fixed base).
+/// s with the generalized velocity u = (v0, w0, qd) (free base) or qd (fixed base, whose base
+/// twist is set to zero, so that advance() keeps the base still).
 inline State with_generalized_velocity(const Model& model, State s, const Eigen::VectorXd& u) {
+  s.v_WB.setZero();
+  s.w_WB.setZero();
   if (model.free_base()) {
     s.v_WB = u.head<3>();
     s.w_WB = u.segment<3>(3);
