@@ -80,6 +80,10 @@ struct MomentumSums {
 };
 MomentumSums momentum_sums(const Model& model, const Data& data);
 
+/// After link_poses: data.subtree_mass and data.subtree_moment (first moments about R0) of the
+/// subtree of every body (centroid_jacobian.cpp).
+void subtree_centroid_pass(const Model& model, Data& data, const State& state);
+
 /// After kinematics_pass: end-point Jacobian J_m of end point k into J.
 void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::Ref<Matrix6Xd> J);
 
