@@ -6,6 +6,7 @@
 #include "convert.hpp"
 #include "eval.hpp"
 #include "info.hpp"
+#include "model_loader.hpp"
 #include "options.hpp"
 #include "rt.hpp"
 #include "spacedyn/version.hpp"
@@ -14,13 +15,15 @@
 namespace spacedyn::cli {
 
 std::string eval_usage() {
-  return "usage: spacedyn eval FILE.json [--model MODEL]\n"
+  return "usage: spacedyn eval FILE.json [--model MODEL] [--inertia warn|repair|strict]\n"
+         "         [--strict]\n"
          "  Evaluates every case of FILE.json (SpaceDyn reference format: top-level\n"
          "  gravity, model and cases[] with name and input) and prints\n"
          "  {\"cases\": [{\"name\", \"output\"}]} as JSON: AA, RR, vv, ww, vd, wd, HH,\n"
          "  endpoints, r_ne_bias, r_ne, f_dyn, rk4_10_steps.\n"
          "  --model MODEL  use MODEL instead of the file's model: \"rrc7\" (built in),\n"
-         "                 a .urdf file or a JSON model file; the file's gravity is kept.\n";
+         "                 a .urdf file or a JSON model file; the file's gravity is kept.\n" +
+         inertia_usage() + "  Warnings go to standard error, one line each.\n";
 }
 
 std::string usage() {

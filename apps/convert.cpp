@@ -16,18 +16,21 @@ namespace spacedyn::cli {
 
 std::string convert_usage() {
   return "usage: spacedyn convert IN OUT [--fixed-base] [--end-point NAME]...\n"
+         "         [--inertia warn|repair|strict] [--strict]\n"
          "  Converts a model between URDF, JSON link parameters and the built-in model.\n"
          "  IN: \"rrc7\", a .urdf file or a JSON model file; OUT: a .urdf or .json file\n"
          "  (the format follows the extension). URDF has no base type or gravity:\n"
          "  --fixed-base loads the base as fixed (JSON output records it).\n"
          "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
-         "                    every leaf link)\n";
+         "                    every leaf link)\n" +
+         inertia_usage() + "  Warnings go to standard error, one line each.\n";
 }
 
 int run_convert(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
     err << "spacedyn convert: error: " << one_line(problem)
-        << " (usage: spacedyn convert IN OUT [--fixed-base] [--end-point NAME]...)\n";
+        << " (usage: spacedyn convert IN OUT [--fixed-base] [--end-point NAME]... "
+           "[--inertia warn|repair|strict] [--strict])\n";
     return 2;
   };
   std::vector<std::string> files;
@@ -66,6 +69,7 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
                        " not written: " + e.what());
     }
     io::write_file(output, text);
+    print_warnings(m, "convert", err);
   } catch (const OutputError& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
     return 1;

@@ -300,7 +300,7 @@ std::string non_finite_at(const OrderedJson& value, const std::string& where) {
 // InputError or ModelError naming the source and field; an output that is not finite (the
 // input's numbers overflow the arithmetic) is refused naming the case and the quantity.
 void for_each_case(const Json& file, const std::optional<std::string>& model_spec,
-                   const std::string& source,
+                   const std::string& source, const EvalOptions& options,
                    const std::function<void(const std::string&, const OrderedJson&)>& use) {
   const InputReader in(source);
   in.object(file, "top level");
@@ -309,21 +309,35 @@ void for_each_case(const Json& file, const std::optional<std::string>& model_spe
   // Model: the file's own or the one named by model_spec; the file's gravity wins when given.
   LinkParameters parameters;
   std::string model_source = source;
+  std::vector<InertiaWarning> found;
   if (model_spec) {
-    parameters = load_any_model(*model_spec, {}).parameters;
+    UrdfOptions urdf;
+    urdf.inertia = options.inertia;
+    UrdfImport m = load_any_model(*model_spec, urdf);
+    parameters = std::move(m.parameters);
+    found = std::move(m.warnings);
     model_source = *model_spec;
   } else {
     const Json wrapper = {{"model", in.require(file, "model", "")}};
     parameters = link_parameters_from_json(wrapper.dump(), source);
   }
   if (file.contains("gravity")) parameters.gravity = in.vector3(file["gravity"], "gravity");
+  // the policy applies where the model is read (load_any_model has applied it already)
+  ModelOptions model_options;
+  model_options.inertia = model_spec ? InertiaPolicy::Warn : options.inertia;
   const Model model = [&] {
     try {
-      return Model(std::move(parameters));
+      return Model(std::move(parameters), model_options);
     } catch (const ModelError& e) {
       throw ModelError(model_source + ": invalid model: " + e.what());
     }
   }();
+  if (!model_spec)
+    for (InertiaWarning w : model.warnings()) {
+      w.source = source;
+      found.push_back(std::move(w));
+    }
+  if (options.warnings) *options.warnings = std::move(found);
 
   // Time step default for every case.
   const double file_d_time =
@@ -363,24 +377,26 @@ void for_each_case(const Json& file, const std::optional<std::string>& model_spe
 }  // namespace
 
 OrderedJson evaluate(const Json& file, const std::optional<std::string>& model_spec,
-                     const std::string& source) {
+                     const std::string& source, const EvalOptions& options) {
   OrderedJson results = OrderedJson::array();
-  for_each_case(file, model_spec, source, [&](const std::string& name, const OrderedJson& output) {
-    OrderedJson result = OrderedJson::object();
-    result["name"] = name;
-    result["output"] = output;
-    results.push_back(result);
-  });
+  for_each_case(file, model_spec, source, options,
+                [&](const std::string& name, const OrderedJson& output) {
+                  OrderedJson result = OrderedJson::object();
+                  result["name"] = name;
+                  result["output"] = output;
+                  results.push_back(result);
+                });
   OrderedJson out = OrderedJson::object();
   out["cases"] = results;
   return out;
 }
 
 void evaluate_to(const Json& file, const std::optional<std::string>& model_spec,
-                 const std::string& source, std::ostream& out) {
+                 const std::string& source, std::ostream& out, const EvalOptions& options) {
   // pass 1 checks every case, so that an error leaves the output empty
   std::size_t count = 0;
-  for_each_case(file, model_spec, source, [&](const std::string&, const OrderedJson&) { ++count; });
+  for_each_case(file, model_spec, source, options,
+                [&](const std::string&, const OrderedJson&) { ++count; });
   if (count == 0) {
     out << format_json(OrderedJson{{"cases", OrderedJson::array()}});
     return;
@@ -389,15 +405,17 @@ void evaluate_to(const Json& file, const std::optional<std::string>& model_spec,
   out << "{\n  \"cases\": [\n";
   std::size_t k = 0;
   std::string text;
-  for_each_case(file, model_spec, source, [&](const std::string& name, const OrderedJson& output) {
-    OrderedJson result = OrderedJson::object();
-    result["name"] = name;
-    result["output"] = output;
-    text = "    ";
-    format_into(result, 4, text);
-    text += ++k < count ? ",\n" : "\n";
-    out << text;
-  });
+  const EvalOptions quiet{options.inertia, nullptr};  // the warnings once, from pass 1
+  for_each_case(file, model_spec, source, quiet,
+                [&](const std::string& name, const OrderedJson& output) {
+                  OrderedJson result = OrderedJson::object();
+                  result["name"] = name;
+                  result["output"] = output;
+                  text = "    ";
+                  format_into(result, 4, text);
+                  text += ++k < count ? ",\n" : "\n";
+                  out << text;
+                });
   out << "  ]\n}\n";
 }
 
@@ -411,17 +429,27 @@ std::string format_json(const OrderedJson& value) {
 int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
     err << "spacedyn eval: error: " << problem
-        << " (usage: spacedyn eval FILE.json [--model MODEL])\n";
+        << " (usage: spacedyn eval FILE.json [--model MODEL] [--inertia warn|repair|strict] "
+           "[--strict])\n";
     return 2;
   };
   std::optional<std::string> file;
   std::optional<std::string> model_spec;
+  UrdfOptions model_options;  // only its inertia policy is read
   // Options and the one positional FILE.
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& arg = args[k];
     if (arg == "--help" || arg == "-h") {
       out << eval_usage();
       return 0;
+    }
+    if (arg == "--strict" || arg == "--inertia" || arg.rfind("--inertia=", 0) == 0) {
+      try {
+        parse_model_option(args, k, model_options);
+      } catch (const std::invalid_argument& e) {
+        return usage_error(e.what());
+      }
+      continue;
     }
     if (arg == "--model" || arg.rfind("--model=", 0) == 0) {
       if (model_spec) return usage_error("--model given twice");
@@ -444,7 +472,10 @@ int run_eval(const std::vector<std::string>& args, std::ostream& out, std::ostre
 
   // Every case is checked before anything is printed, so that an error leaves stdout empty.
   try {
-    evaluate_to(read_json_file(*file), model_spec, *file, out);
+    std::vector<InertiaWarning> warnings;
+    evaluate_to(read_json_file(*file), model_spec, *file, out,
+                EvalOptions{model_options.inertia, &warnings});
+    for (const InertiaWarning& w : warnings) err << "spacedyn eval: warning: " << w.text() << "\n";
   } catch (const std::exception& e) {
     err << "spacedyn eval: error: " << one_line(e.what()) << "\n";
     return 2;

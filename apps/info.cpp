@@ -67,22 +67,27 @@ constexpr int kMaxIndentDepth = 24;
 
 std::string info_usage() {
   return "usage: spacedyn info MODEL [--json] [--fixed-base] [--end-point NAME]...\n"
+         "         [--inertia warn|repair|strict] [--strict]\n"
          "  Prints the link tree of MODEL (\"rrc7\", a .urdf file or a JSON model file):\n"
-         "  joint types and axes, masses, total mass, centroid, end points, and the\n"
-         "  merges and assumptions the URDF loader made (docs/urdf.md).\n"
+         "  joint types and axes, masses, total mass, centroid, end points, the\n"
+         "  merges and assumptions the URDF loader made (docs/urdf.md), and the\n"
+         "  non-physical inertias found (warnings).\n"
          "  --json            one JSON object: name, source, base (\"free\"/\"fixed\"),\n"
          "                    base_link, total_mass [kg], num_q, num_v, centroid [m],\n"
          "                    links[] (name, parent, joint, joint_type, axis, mass,\n"
-         "                    frames), end_points, notes\n"
+         "                    frames), end_points, notes, warnings[] (source, line,\n"
+         "                    link, rule, detail, repaired, moments, repaired_moments,\n"
+         "                    text)\n"
          "  --fixed-base      load the base as fixed (default: free-floating)\n"
          "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
-         "                    every leaf link)\n";
+         "                    every leaf link)\n" +
+         inertia_usage();
 }
 
 int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
     err << "spacedyn info: error: " << one_line(problem) << " (usage: spacedyn info MODEL [--json] "
-        << "[--fixed-base] [--end-point NAME]...)\n";
+        << "[--fixed-base] [--end-point NAME]... [--inertia warn|repair|strict] [--strict])\n";
     return 2;
   };
   std::string spec;
@@ -145,6 +150,22 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       }
       j["end_points"] = m.end_points;
       j["notes"] = m.notes;
+      j["warnings"] = nlohmann::ordered_json::array();
+      for (const InertiaWarning& w : m.warnings) {
+        const auto triple = [](const Eigen::Vector3d& v) {
+          return nlohmann::ordered_json{v.x(), v.y(), v.z()};
+        };
+        j["warnings"].push_back({{"source", w.source},
+                                 {"line", w.line},
+                                 {"link", w.element},
+                                 {"rule", w.rule},
+                                 {"detail", w.detail},
+                                 {"repaired", w.repaired},
+                                 {"moments", triple(w.moments)},
+                                 {"repaired_moments", w.repaired ? triple(w.repaired_moments)
+                                                                 : nlohmann::ordered_json(nullptr)},
+                                 {"text", w.text()}});
+      }
       text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
     } else {
       std::ostringstream os;
@@ -186,6 +207,11 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       if (!m.notes.empty()) {
         os << "loader notes:\n";
         for (const std::string& note : m.notes) os << "  - " << note << "\n";
+      }
+      if (!m.warnings.empty()) {
+        os << "warnings (non-physical inertias" << (m.warnings[0].repaired ? ", repaired" : "")
+           << "):\n";
+        for (const InertiaWarning& w : m.warnings) os << "  - " << w.text() << "\n";
       }
       text = os.str();
     }

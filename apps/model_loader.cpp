@@ -4,6 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "options.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/models/rrc7.hpp"
@@ -28,13 +29,20 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   m.source = spec;
   m.parameters = spec == "rrc7" ? rrc7_parameters() : read_link_parameters(spec);
   if (options.fixed_base) m.parameters.base = BaseType::Fixed;
+  ModelOptions model_options;
+  model_options.inertia = options.inertia;
   const Model model = [&] {
     try {
-      return Model(m.parameters);
+      return Model(m.parameters, model_options);
     } catch (const ModelError& e) {
       throw ModelError(spec + ": invalid model: " + e.what());
     }
   }();
+  m.parameters = model.parameters();  // repaired inertias with InertiaPolicy::Repair
+  for (InertiaWarning w : model.warnings()) {
+    w.source = spec;
+    m.warnings.push_back(std::move(w));
+  }
   m.robot_name = m.parameters.name;
   m.frames.push_back({model.body_name(0), 0, false, model.mass(0), Eigen::Matrix3d::Identity(),
                       Eigen::Vector3d::Zero(), 0});
@@ -52,11 +60,37 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   return m;
 }
 
+std::string inertia_usage() {
+  return "  --inertia POLICY  a non-physical inertia (not positive semi-definite, or\n"
+         "                    breaking the triangle inequality): warn (default: load it,\n"
+         "                    list a warning), repair (principal moments set to their\n"
+         "                    mean, as MuJoCo's balanceinertia), strict (refuse it)\n"
+         "  --strict          the same as --inertia strict\n";
+}
+
+InertiaPolicy parse_inertia_policy(const std::string& option, const std::string& text) {
+  if (text == "warn") return InertiaPolicy::Warn;
+  if (text == "repair") return InertiaPolicy::Repair;
+  if (text == "strict") return InertiaPolicy::Strict;
+  throw std::invalid_argument(option + ": " + quoted(text) + " is not warn, repair or strict");
+}
+
 bool parse_model_option(const std::vector<std::string>& args, std::size_t& k,
                         UrdfOptions& options) {
   const std::string& arg = args[k];
   if (arg == "--fixed-base") {
     options.fixed_base = true;
+    return true;
+  }
+  if (arg == "--strict") {
+    options.inertia = InertiaPolicy::Strict;
+    return true;
+  }
+  if (arg == "--inertia" || arg.rfind("--inertia=", 0) == 0) {
+    if (arg == "--inertia" && k + 1 >= args.size())
+      throw std::invalid_argument("--inertia needs warn, repair or strict");
+    options.inertia =
+        parse_inertia_policy("--inertia", arg == "--inertia" ? args[++k] : arg.substr(10));
     return true;
   }
   if (arg == "--end-point" || arg.rfind("--end-point=", 0) == 0) {
@@ -72,6 +106,11 @@ bool parse_model_option(const std::vector<std::string>& args, std::size_t& k,
     return true;
   }
   return false;
+}
+
+void print_warnings(const UrdfImport& model, const std::string& command, std::ostream& err) {
+  for (const InertiaWarning& w : model.warnings)
+    err << "spacedyn " << command << ": warning: " << w.text() << "\n";
 }
 
 }  // namespace spacedyn::cli

@@ -433,6 +433,7 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
 
 std::string teleop_usage() {
   return "usage: spacedyn teleop [--scenario FILE.json] [--model MODEL] [--law LAW]\n"
+         "         [--inertia warn|repair|strict] [--strict]\n"
          "         [--config 1|2 | --q q1,...,qn] [--S s1,...,s6] [--l L] [--epsilon E]\n"
          "         [--sigma-rule clamped|literal] [--null-vector unit|cofactor] [--d-ref D]\n"
          "         [--dls-threshold S] [--dls-lambda L] [--endpoint K] [--mode kinematic|dynamic]\n"
@@ -440,7 +441,9 @@ std::string teleop_usage() {
          "         [--servo-gain K] [--out FILE.csv]\n"
          "  Simulates one teleoperation run and writes its trajectory CSV (stdout without\n"
          "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls. MODEL: rrc7 (default)\n"
-         "  or a JSON model file. A scenario file holds the same keys without the dashes\n"
+         "  or a JSON model file. --inertia warn|repair|strict (--strict: strict): what\n"
+         "  loading does with a non-physical inertia (default warn: a warning on stderr).\n"
+         "  A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
          "  Defaults are the paper's: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, epsilon = "
          "0.01,\n"
@@ -451,6 +454,7 @@ namespace {
 
 // The keys of a scenario file (the options without their dashes, '-' as '_').
 const std::set<std::string> kTeleopKeys = {"model",
+                                           "inertia",
                                            "law",
                                            "config",
                                            "q",
@@ -488,7 +492,17 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
   const std::string model_spec =
       model_it != settings.end() ? setting_string(model_it->second) : "rrc7";
   TeleopSetup setup;
-  setup.model = std::make_shared<const Model>(load_any_model(model_spec, {}).parameters);
+  UrdfOptions model_options;
+  if (const auto it = settings.find("inertia"); it != settings.end()) {
+    try {
+      model_options.inertia = parse_inertia_policy(it->second.name, setting_string(it->second));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  UrdfImport loaded = load_any_model(model_spec, model_options);
+  setup.warnings = std::move(loaded.warnings);
+  setup.model = std::make_shared<const Model>(std::move(loaded.parameters));
   const Model& model = *setup.model;
   TeleopOptions& o = setup.options;
   o.command = paper_command();
@@ -509,7 +523,7 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     throw InputError(v.name + ": " + quoted(r) + " is not " + list);
   };
   for (const auto& [key, v] : settings) {
-    if (key == "model") {
+    if (key == "model" || key == "inertia") {
       continue;
     } else if (key == "law") {
       o.controller.law = parse_law(v.name, setting_string(v));
@@ -581,6 +595,11 @@ TeleopSetup teleop_setup(const std::vector<std::string>& args, std::string* out_
     const std::string& a = args[i];
     if (a.rfind("--", 0) != 0)
       throw InputError("unexpected argument " + quoted(a) + " (see spacedyn teleop --help)");
+    if (a == "--strict") {  // the one option without a value: --inertia strict
+      if (!settings.emplace("inertia", Setting{"strict", a}).second)
+        throw InputError("option '--strict' given with --inertia or twice");
+      continue;
+    }
     if (i + 1 >= args.size()) throw InputError("option " + quoted(a) + " needs a value");
     std::string key = a.substr(2);
     for (char& ch : key)
@@ -618,6 +637,8 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
   try {
     std::string out_path;
     const TeleopSetup setup = teleop_setup(args, &out_path);
+    for (const InertiaWarning& w : setup.warnings)
+      err << "spacedyn teleop: warning: " << w.text() << "\n";
     const Model& model = *setup.model;
     const TeleopOptions& o = setup.options;
     const State& initial = setup.initial;

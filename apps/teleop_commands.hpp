@@ -40,6 +40,7 @@ struct TeleopSetup {
   std::shared_ptr<const Model> model;
   TeleopOptions options;
   State initial;
+  std::vector<InertiaWarning> warnings;  ///< the model's non-physical inertias (--inertia)
 };
 
 /// The setup of `spacedyn teleop ARGS` (ARGS without --help): options, then the scenario files

@@ -829,10 +829,18 @@ TEST(AdversarialApi, ModelRefusesDerivedConstantsThatOverflow) {
       },
       {"base: the composite inertia constants", "not finite"});
   run_throw_cases(cases);
-  // large but finite: still a model
+  // large but finite: still a model (every body to scale); two 1e300 kg point masses on a
+  // 10 kg base make HH singular to rounding, which the mass-distribution rule refuses
   LinkParameters big = two_links();
+  big.m0 = 1e300;
+  big.inertia0 = 1e299 * Eigen::Matrix3d::Identity();
   big.m = {1e300, 1e300};
+  big.inertia = {1e299 * Eigen::Matrix3d::Identity(), 1e299 * Eigen::Matrix3d::Identity()};
   EXPECT_NO_THROW(Model{big});
+  LinkParameters lopsided = two_links();
+  lopsided.m = {1e300, 1e300};
+  EXPECT_TRUE(test::contains_all(test::model_error(lopsided),
+                                 {"base: ", "the mass matrix would be singular"}));
 }
 
 TEST(AdversarialApi, ModelRefusesBadNames) {

@@ -328,13 +328,15 @@ TEST_F(AdversarialCli, EvalRefusesBadModelsInTheCaseFile) {
        {"eval", model_edit("m6.json", [](Json& m) { m["inertia"][0][0][1] = 0.3; })},
        2,
        {"m6.json", "inertia"}},
-      {"inertia breaks the triangle inequality",
-       {"eval", model_edit("m7.json",
-                           [](Json& m) {
-                             m["inertia"][0] = {{1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};
-                           })},
+      {"inertia breaks the triangle inequality (--strict)",
+       {"eval",
+        model_edit("m7.json",
+                   [](Json& m) {
+                     m["inertia"][0] = {{1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};
+                   }),
+        "--strict"},
        2,
-       {"m7.json", "inertia"}},
+       {"m7.json", "inertia", "triangle inequality", "I1 + I2 - I3 = -0.8 kg m^2"}},
       {"SE not 0/1",
        {"eval", model_edit("m8.json",
                            [](Json& m) {

@@ -72,16 +72,19 @@ std::vector<Rule> rules_missing_values() {
   return {
       {"negative link mass",
        [](LinkParameters& p) { p.m[1] = -2.5; },
-       {"link 2", "-2.5", "positive"}},
+       {"link 2", "-2.5", "negative"}},
       {"negative base mass (fixed)",
        [](LinkParameters& p) {
          p.base = BaseType::Fixed;
          p.m0 = -3.5;
        },
        {"base", "-3.5", "negative"}},
-      {"zero base mass (free)",
-       [](LinkParameters& p) { p.m0 = 0.0; },
-       {"base", "m0 = 0", "positive"}},
+      {"massless leaf",
+       [](LinkParameters& p) {
+         p.m[2] = 0.0;
+         p.inertia[2].setZero();
+       },
+       {"link 3", "has no mass", "joint 3 moves nothing"}},
       {"end-point flag", [](LinkParameters& p) { p.SE[0] = 2; }, {"link 1", "SE = 2", "0 or 1"}},
       {"inertia not symmetric",
        [](LinkParameters& p) { p.inertia[3](0, 1) += 0.25; },
@@ -94,11 +97,14 @@ std::vector<Rule> rules_missing_values() {
 
 using spacedyn::test::model_error;
 
+// Under the strict inertia policy, so that non-physical inertias are refused too.
 void check_rules(const std::vector<Rule>& rules) {
+  ModelOptions strict;
+  strict.inertia = InertiaPolicy::Strict;
   for (const Rule& r : rules) {
     LinkParameters p = base_parameters();
     r.edit(p);
-    const std::string message = model_error(p);
+    const std::string message = model_error(p, strict);
     EXPECT_TRUE(test::contains_all(message, r.parts)) << r.label;
     EXPECT_EQ(message.find('\n'), std::string::npos) << r.label;
   }
@@ -126,14 +132,29 @@ TEST(ErrorMessages, ModelFileErrorsThroughEvalNameTheFile) {
   const fs::path case_file = scratch("cases.json");
   write_text(case_file, cases.dump());
   LinkParameters p = test::TwoLink().parameters();
-  p.inertia[1] = Eigen::Vector3d(0.2, 0.1, -0.05).asDiagonal();
+  // a small negative moment, so that HH stays positive definite; a free base as the cases'
+  p.inertia[1] = Eigen::Vector3d(0.2, 0.1, -0.001).asDiagonal();
+  p.base = BaseType::Free;
+  p.m0 = 10.0;
+  p.inertia0 = 5.0 * Eigen::Matrix3d::Identity();
   const fs::path model_file = scratch("bad_inertia_model.json");
   write_link_parameters(p, model_file.string());
   std::ostringstream out, err;
-  EXPECT_EQ(cli::run_eval({case_file.string(), "--model", model_file.string()}, out, err), 2);
+  EXPECT_EQ(
+      cli::run_eval({case_file.string(), "--model", model_file.string(), "--strict"}, out, err), 2);
   EXPECT_TRUE(test::contains_all(err.str(), {model_file.string(), "invalid model", "link 2",
-                                             "-0.05", "not positive semi-definite"}));
+                                             "-0.001", "not positive semi-definite"}));
   EXPECT_TRUE(out.str().empty());
+  // by default the same model is evaluated, with one warning line naming the file
+  std::ostringstream warned_out, warned_err;
+  EXPECT_EQ(
+      cli::run_eval({case_file.string(), "--model", model_file.string()}, warned_out, warned_err),
+      0);
+  EXPECT_EQ(warned_err.str(), "spacedyn eval: warning: " + model_file.string() +
+                                  ": link 2 'link2': inertia is not positive semi-definite: I1 = "
+                                  "-0.001 kg m^2 < 0 (principal moments -0.001, 0.1, 0.2 kg "
+                                  "m^2, tolerance 1.505e-06)\n");
+  EXPECT_FALSE(warned_out.str().empty());
   // the file's own model, broken: the case file is named
   cases["model"]["BB"][1] = 2;
   const fs::path bad_cases = scratch("bad_parent_cases.json");

@@ -99,12 +99,10 @@ TEST(ModelValidation, JointTypeMustBeRorP) {
 // ---------------------------------------------------------------------------
 // masses
 
-TEST(ModelValidation, LinkMassMustBePositive) {
-  for (double bad : {0.0, -1.0}) {
-    LinkParameters p = valid();
-    p.m[2] = bad;
-    EXPECT_TRUE(contains_all(model_error(p), {"link 3", "mass must be positive"})) << bad;
-  }
+TEST(ModelValidation, LinkMassMustNotBeNegative) {
+  LinkParameters p = valid();
+  p.m[2] = -1.0;
+  EXPECT_TRUE(contains_all(model_error(p), {"link 3", "mass is negative (m = -1)"}));
 }
 
 TEST(ModelValidation, LinkMassMustBeFinite) {
@@ -115,11 +113,12 @@ TEST(ModelValidation, LinkMassMustBeFinite) {
   }
 }
 
-TEST(ModelValidation, FreeBaseMassMustBePositive) {
-  for (double bad : {0.0, -2.0}) {
+TEST(ModelValidation, BaseMassMustNotBeNegative) {
+  for (BaseType base : {BaseType::Free, BaseType::Fixed}) {
     LinkParameters p = valid();
-    p.m0 = bad;
-    EXPECT_TRUE(contains_all(model_error(p), {"base", "m0 must be positive"})) << bad;
+    p.base = base;
+    p.m0 = -2.0;
+    EXPECT_TRUE(contains_all(model_error(p), {"base", "m0 is negative"}));
   }
 }
 
@@ -134,69 +133,105 @@ TEST(ModelValidation, BaseMassMustBeFinite) {
   }
 }
 
-TEST(ModelValidation, FixedBaseMassMustNotBeNegative) {
+// A massless leaf moves nothing: the mass matrix would be singular.
+TEST(ModelValidation, AMasslessLeafIsRefused) {
   LinkParameters p = valid();
-  p.base = BaseType::Fixed;
-  p.m0 = -1.0;
-  EXPECT_TRUE(contains_all(model_error(p), {"base", "m0 is negative"}));
+  p.m[2] = 0.0;
+  p.inertia[2].setZero();
+  EXPECT_TRUE(contains_all(model_error(p), {"link 3", "has no mass", "joint 3 moves nothing"}));
+  p.m[2] = 1.0;
+  p.m[1] = 0.0;  // link 2 carries link 3: a massless gimbal is fine
+  p.inertia[1].setZero();
+  EXPECT_EQ(model_error(p), "<no ModelError>");
 }
 
 // ---------------------------------------------------------------------------
-// inertias: link 3, the free base, and a fixed base with mass
+// inertias: broken values are refused, non-physical ones follow the policy
 
 struct InertiaCase {
   const char* rule;
   Eigen::Matrix3d I;
 };
 
-std::vector<InertiaCase> bad_inertias() {
+TEST(ModelValidation, ABrokenInertiaIsRefusedUnderEveryPolicy) {
   Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
   nan(1, 2) = kNaN;
   Eigen::Matrix3d inf = Eigen::Matrix3d::Identity();
   inf(0, 0) = kInf;
   Eigen::Matrix3d asym = Eigen::Matrix3d::Identity();
   asym(0, 1) = 0.1;
-  const Eigen::Matrix3d indefinite = Eigen::Vector3d(1.0, 1.0, -0.5).asDiagonal();
-  Eigen::Matrix3d singular = Eigen::Matrix3d::Identity();
-  singular(2, 2) = 0.0;
-  singular(0, 1) = singular(1, 0) = 1.0;  // eigenvalues 0, 0, 2
-  const Eigen::Matrix3d triangle = Eigen::Vector3d(0.1, 0.2, 1.0).asDiagonal();
-  return {{"NaN or infinite", nan},
-          {"NaN or infinite", inf},
-          {"not symmetric", asym},
-          {"not positive definite", indefinite},
-          {"not positive definite", singular},
-          {"not positive definite", Eigen::Matrix3d::Zero()},
-          {"triangle inequality", triangle}};
-}
-
-TEST(ModelValidation, LinkInertiaMustBeAPhysicalInertia) {
-  for (const InertiaCase& c : bad_inertias()) {
-    LinkParameters p = valid();
-    p.inertia[2] = c.I;
-    // a moving link may be a point mass or a rod: only the base needs a definite inertia
-    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.I).eigenvalues();
-    if (c.I.allFinite() && c.I.isApprox(c.I.transpose()) && ev(0) >= 0.0) {
-      if (c.rule == std::string("triangle inequality")) {
-        EXPECT_TRUE(contains_all(model_error(p), {"link 3", "inertia", c.rule}));
-      }
-      continue;
+  const InertiaCase cases[] = {
+      {"NaN or infinite", nan}, {"NaN or infinite", inf}, {"not symmetric", asym}};
+  for (const InertiaPolicy policy :
+       {InertiaPolicy::Warn, InertiaPolicy::Repair, InertiaPolicy::Strict})
+    for (const InertiaCase& c : cases) {
+      ModelOptions o;
+      o.inertia = policy;
+      LinkParameters p = valid();
+      p.inertia[2] = c.I;
+      EXPECT_TRUE(contains_all(model_error(p, o), {"link 3", "inertia", c.rule})) << c.rule;
+      p = valid();
+      p.inertia0 = c.I;
+      EXPECT_TRUE(contains_all(model_error(p, o), {"base", "inertia", c.rule})) << c.rule;
     }
-    const std::string rule =
-        c.rule == std::string("not positive definite") ? "not positive semi-definite" : c.rule;
-    EXPECT_TRUE(contains_all(model_error(p), {"link 3", "inertia", rule})) << rule;
-  }
+  // a massless body with inertia
+  LinkParameters p = valid();
+  p.m[1] = 0.0;
+  EXPECT_TRUE(contains_all(model_error(p), {"link 2", "mass is 0 but the inertia is not"}));
 }
 
-// A point mass (zero inertia) or a rod is a legal moving link as long as its own
-// moment about its revolute axis is positive; then both forward-dynamics algorithms
-// agree. On the axis the mass matrix is singular, which Model refuses.
+// Non-physical link 3 (moments 0.1, 0.2, 1: I1 + I2 - I3 = -0.7) and base (-0.5, 1, 1).
+TEST(ModelValidation, NonPhysicalInertiasWarnRepairOrRefuse) {
+  LinkParameters p = valid();
+  p.inertia[2] = Eigen::Vector3d(0.1, 0.2, 1.0).asDiagonal();
+  p.inertia0 = Eigen::Vector3d(1.0, -0.5, 1.0).asDiagonal();
+  p.link_names = {"a", "b", "c", "d", "e", "f"};
+  // Warn (the default): loaded as given, both listed, base first
+  const Model warned(p);
+  ASSERT_EQ(warned.warnings().size(), 2u);
+  const InertiaWarning& base = warned.warnings()[0];
+  const InertiaWarning& link = warned.warnings()[1];
+  EXPECT_EQ(base.body, 0);
+  EXPECT_EQ(base.rule, "is not positive semi-definite");
+  EXPECT_EQ(link.body, 3);
+  EXPECT_EQ(link.element, "link 3 'c'");
+  EXPECT_EQ(link.rule, "breaks the triangle inequality");
+  EXPECT_TRUE(contains_all(link.text(), {"link 3 'c': inertia breaks the triangle inequality: ",
+                                         "I1 + I2 - I3 = -0.7 kg m^2, 70 % of I3"}));
+  EXPECT_FALSE(link.repaired);
+  EXPECT_EQ(warned.inertia(3), p.inertia[2]);
+  // Repair: the mean moment, (0.1 + 0.2 + 1) / 3 and (1 - 0.5 + 1) / 3, as MuJoCo does
+  ModelOptions o;
+  o.inertia = InertiaPolicy::Repair;
+  const Model repaired(p, o);
+  ASSERT_EQ(repaired.warnings().size(), 2u);
+  EXPECT_TRUE(repaired.warnings()[1].repaired);
+  EXPECT_TRUE(repaired.inertia(3).isApprox((1.3 / 3.0) * Eigen::Matrix3d::Identity(), 1e-15));
+  EXPECT_TRUE(repaired.inertia(0).isApprox(0.5 * Eigen::Matrix3d::Identity(), 1e-15));
+  EXPECT_EQ(repaired.parameters().inertia[2], repaired.inertia(3));
+  EXPECT_TRUE(contains_all(repaired.warnings()[1].text(),
+                           {"; repaired: principal moments (0.1, 0.2, 1) -> (0.4333333333, "
+                            "0.4333333333, 0.4333333333) kg m^2"}));
+  EXPECT_TRUE(Model(repaired.parameters()).warnings().empty());
+  // Strict: the first one refused, naming the rule and the numbers
+  o.inertia = InertiaPolicy::Strict;
+  EXPECT_TRUE(contains_all(model_error(p, o), {"base: inertia is not positive semi-definite",
+                                               "I1 = -0.5 kg m^2 < 0", "strict"}));
+  p.inertia0 = Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(contains_all(model_error(p, o), {"link 3: inertia breaks the triangle inequality",
+                                               "I1 + I2 - I3 = -0.7 kg m^2"}));
+}
+
+// A point mass (zero inertia) or a rod is a legal moving link as long as what its joint moves
+// has a moment about the axis; then both forward-dynamics algorithms agree. On the axis the
+// mass matrix is singular, which Model refuses.
 TEST(ModelValidation, PointMassLinksAreLegalOffTheirRevoluteAxis) {
   LinkParameters p = valid();
   for (int k : {2, 5}) p.inertia[k].setZero();  // links 3 and 6 (revolute, end points)
   for (int k : {1, 4}) p.inertia[k].setZero();  // links 2 and 5 (prismatic): any mass moves
   ASSERT_EQ(model_error(p), "<no ModelError>");
   const Model model(p);
+  EXPECT_TRUE(model.warnings().empty());
   Data data(model);
   State s(model);
   s.q = Eigen::VectorXd::LinSpaced(model.num_q(), 0.3, -0.4);
@@ -211,26 +246,34 @@ TEST(ModelValidation, PointMassLinksAreLegalOffTheirRevoluteAxis) {
   EXPECT_LE((aba - crba).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + crba.cwiseAbs().maxCoeff()));
   // the same point mass moved onto the axis of joint 3 (cc(3,3) along z only)
   p.cc[{3, 3}] = Eigen::Vector3d(0.0, 0.0, p.cc[{3, 3}].norm() + 0.1);
-  EXPECT_TRUE(contains_all(model_error(p),
-                           {"link 3", "moment of inertia about its joint axis", "singular"}));
+  EXPECT_TRUE(contains_all(
+      model_error(p),
+      {"link 3", "what joint 3 moves", "no moment of inertia about the joint axis", "singular"}));
 }
 
-TEST(ModelValidation, BaseInertiaMustBeAPhysicalInertia) {
-  for (BaseType base : {BaseType::Free, BaseType::Fixed}) {
-    for (const InertiaCase& c : bad_inertias()) {
-      LinkParameters p = valid();
-      p.base = base;
-      p.inertia0 = c.I;
-      EXPECT_TRUE(contains_all(model_error(p), {"base", "inertia", c.rule})) << c.rule;
-    }
-  }
+// A free base needs the system's inertia, not its own: a massless base carrying the arms loads.
+TEST(ModelValidation, AFreeBaseMayBeMasslessIfTheSystemIsNot) {
+  LinkParameters p = valid();
+  p.m0 = 0.0;
+  p.inertia0.setZero();
+  EXPECT_EQ(model_error(p), "<no ModelError>");
+  // a single free point mass is not a rigid body's inertia
+  LinkParameters point;
+  point.m0 = 2.0;
+  EXPECT_TRUE(contains_all(model_error(point), {"base",
+                                                "the free-floating system's inertia is "
+                                                "singular"}));
+  point.m0 = 0.0;
+  EXPECT_TRUE(contains_all(model_error(point), {"model", "the system has no mass"}));
 }
 
 // a lamina sits exactly on the triangle inequality (I_zz = I_xx + I_yy)
 TEST(Model, LaminaInertiaIsAccepted) {
   LinkParameters p = valid();
   p.inertia[2] = Eigen::Vector3d(0.1, 0.2, 0.3).asDiagonal();
-  EXPECT_NO_THROW(Model{p});
+  ModelOptions strict;
+  strict.inertia = InertiaPolicy::Strict;
+  EXPECT_NO_THROW(Model(p, strict));
 }
 
 // ---------------------------------------------------------------------------

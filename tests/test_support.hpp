@@ -50,9 +50,9 @@ inline std::string sci(double x) {
 }
 
 /// what() of the ModelError thrown by Model(p), or a marker if none is thrown.
-inline std::string model_error(const LinkParameters& p) {
+inline std::string model_error(const LinkParameters& p, const ModelOptions& options = {}) {
   try {
-    const Model model(p);
+    const Model model(p, options);
   } catch (const ModelError& e) {
     return e.what();
   }
@@ -67,6 +67,9 @@ inline std::string model_error(const LinkParameters& p) {
 inline const std::string kRrc7Urdf = std::string(SPACEDYN_SOURCE_DIR) + "/models/rrc7.urdf";
 inline const std::filesystem::path kCorpusDir =
     std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus";
+/// The second shared corpus (../shared/urdf-corpus-2, its SOURCES.md), third-party too.
+inline const std::filesystem::path kCorpus2Dir =
+    std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus-2";
 
 /// Bytes of a file ("" if it cannot be read).
 inline std::string read_text(const std::filesystem::path& path) {

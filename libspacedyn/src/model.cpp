@@ -20,8 +20,6 @@ namespace {
 
 std::string link_label(int i) { return "link " + std::to_string(i); }
 
-bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
-
 [[noreturn]] void fail(const std::string& where, const std::string& rule) {
   throw ModelError(where + ": " + rule);
 }
@@ -38,35 +36,44 @@ std::string show(const Eigen::Vector3d& v) {
   return "(" + show(v(0)) + ", " + show(v(1)) + ", " + show(v(2)) + ")";
 }
 
-// a rigid body's inertia about its centroid by the shared rules (inertia_rules.hpp): zero is
-// a point mass (point_mass_ok), a rank-one inertia a thin rod
-void check_inertia(const std::string& where, const Eigen::Matrix3d& I, bool point_mass_ok) {
-  const detail::InertiaCheck check = detail::check_inertia(I, point_mass_ok);
-  const Eigen::Vector3d& ev = check.moments;
+// a body's inertia by the shared rules (inertia_rules.hpp): a broken value is refused, a
+// non-physical one follows the policy (a warning, repaired, or refused)
+void check_inertia(const std::string& where, int body, const std::string& name, double m,
+                   Eigen::Matrix3d& I, InertiaPolicy policy,
+                   std::vector<InertiaWarning>& warnings) {
+  const detail::InertiaCheck check = detail::check_inertia(m, I);
   const Eigen::Index r = check.row, c = check.col;
-  std::ostringstream os;
   switch (check.failed) {
     case detail::InertiaRule::None:
       return;
     case detail::InertiaRule::NotFinite:
       fail(where, "inertia has a NaN or infinite entry");
-    case detail::InertiaRule::Zero:
-      fail(where, "inertia is zero (not positive definite)");
     case detail::InertiaRule::NotSymmetric:
       fail(where, "inertia is not symmetric (I(" + std::to_string(r) + "," + std::to_string(c) +
                       ") = " + show(I(r, c)) + " but I(" + std::to_string(c) + "," +
                       std::to_string(r) + ") = " + show(I(c, r)) + ", they differ by " +
                       show(std::abs(I(r, c) - I(c, r))) + ")");
-    case detail::InertiaRule::NotDefinite:
+    case detail::InertiaRule::MasslessWithInertia:
+      fail(where, "mass is 0 but the inertia is not (a body without mass has no inertia)");
     case detail::InertiaRule::NotSemiDefinite:
-      os << "inertia is not positive " << (point_mass_ok ? "semi-definite" : "definite")
-         << " (principal moments " << ev.transpose() << ")";
-      fail(where, os.str());
     case detail::InertiaRule::Triangle:
-      os << "inertia breaks the triangle inequality (principal moments " << ev.transpose() << ": "
-         << ev(0) << " + " << ev(1) << " < " << ev(2) << ")";
-      fail(where, os.str());
+      break;
   }
+  InertiaWarning w;
+  w.element = where + " '" + name + "'";
+  w.body = body;
+  w.rule = check.failed == detail::InertiaRule::Triangle ? "breaks the triangle inequality"
+                                                         : "is not positive semi-definite";
+  w.detail = detail::describe(check);
+  w.moments = check.moments;
+  if (policy == InertiaPolicy::Strict)
+    fail(where, "inertia " + w.rule + ": " + w.detail + " (strict inertia policy)");
+  if (policy == InertiaPolicy::Repair) {
+    I = detail::balanced_inertia(I);
+    w.repaired = true;
+    w.repaired_moments = I.diagonal();
+  }
+  warnings.push_back(std::move(w));
 }
 
 void check_finite(const std::string& where, const char* field, const Eigen::Vector3d& v) {
@@ -157,6 +164,16 @@ std::string check_names(const LinkParameters& p) {
   return {};
 }
 
+std::string InertiaWarning::text() const {
+  std::string s =
+      source.empty() ? "" : source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
+  s += element + ": inertia " + rule + ": " + detail;
+  if (repaired)
+    s += "; repaired: principal moments " + show(moments) + " -> " + show(repaired_moments) +
+         " kg m^2";
+  return s;
+}
+
 SignedAxes round_to_signed_axes(Eigen::Matrix3d& R) {
   SignedAxes a;
   for (int j = 0; j < 3; ++j) {
@@ -202,18 +219,11 @@ Model::Model(LinkParameters p, ModelOptions options)
   if (!lp.gravity.allFinite()) fail("model", "gravity has a NaN or infinite entry");
   gravity_ = lp.gravity;
 
-  // base body
-  const bool fixed = base_ == BaseType::Fixed;
+  // base body: any mass >= 0 (a free base's system is checked below)
   if (!std::isfinite(lp.m0)) fail("base", "mass m0 is NaN or infinite");
-  if (fixed) {
-    if (lp.m0 < 0.0) fail("base", "mass m0 is negative (m0 = " + show(lp.m0) + ")");
-    if (!finite(lp.inertia0)) fail("base", "inertia0 has a NaN or infinite entry");
-    if (lp.m0 > 0.0) check_inertia("base", lp.inertia0, false);
-  } else {
-    if (!(lp.m0 > 0.0))
-      fail("base", "mass m0 must be positive for a free-floating base (m0 = " + show(lp.m0) + ")");
-    check_inertia("base", lp.inertia0, false);
-  }
+  if (lp.m0 < 0.0) fail("base", "mass m0 is negative (m0 = " + show(lp.m0) + ")");
+  check_inertia("base", 0, lp.base_name.empty() ? "base" : lp.base_name, lp.m0, params_.inertia0,
+                options_.inertia, warnings_);
 
   parent_.assign(n_ + 1, -1);
   joint_type_.assign(n_ + 1, JointType::Revolute);
@@ -266,24 +276,9 @@ Model::Model(LinkParameters p, ModelOptions options)
     else
       fail(where, std::string("joint type '") + jt + "' is not R or P");
     if (!std::isfinite(lp.m[k])) fail(where, "mass is NaN or infinite");
-    if (!(lp.m[k] > 0.0)) fail(where, "mass must be positive (m = " + show(lp.m[k]) + ")");
-    check_inertia(where, lp.inertia[k], true);
-    // a revolute link's own moment of inertia about its joint axis (z of its frame
-    // through the joint) bounds S' IA S from below: positive, the articulated-body
-    // recursion never divides by zero and HH stays positive definite
-    if (jt == 'R') {
-      const Eigen::Vector3d r = cc(i, i);
-      const detail::AxisMoment axis = detail::moment_about_axis(
-          lp.inertia[k], r, lp.m[k], detail::body_size(lp.inertia[k], r, lp.m[k]));
-      if (!axis.finite())
-        fail(where, "moment of inertia about its joint axis is not finite (Izz + m r^2 overflows)");
-      if (!axis.positive())
-        fail(where,
-             "moment of inertia about its joint axis is zero (a point mass or a rod on "
-             "the axis of a revolute joint: Izz = " +
-                 show(lp.inertia[k](2, 2)) + ", centroid " + show(std::hypot(r(0), r(1))) +
-                 " m from the axis); the mass matrix would be singular");
-    }
+    if (lp.m[k] < 0.0) fail(where, "mass is negative (m = " + show(lp.m[k]) + ")");
+    check_inertia(where, i, lp.link_names.empty() ? "link" + std::to_string(i) : lp.link_names[k],
+                  lp.m[k], params_.inertia[k], options_.inertia, warnings_);
     check_finite(where, "c0", lp.c0[k]);
     check_finite(where, "ce", lp.ce[k]);
     check_finite(where, "Qi", lp.Qi[k]);
@@ -357,6 +352,13 @@ Model::Model(LinkParameters p, ModelOptions options)
       fail(b == 0 ? std::string("base") : link_label(b),
            "the composite inertia constants (its inertia about its joint point, its children's "
            "subtree masses at their joint points) are not finite (they overflow)");
+  // a mass matrix positive definite at q = 0 (inertia_rules.hpp)
+  for (const detail::TreeProblem& pr : detail::check_mass_distribution(lp)) {
+    const std::string child = pr.child > 0 ? "joint " + std::to_string(pr.child) : "";
+    fail(pr.body == 0 ? (pr.kind == detail::TreeProblem::NoSystemMass ? "model" : "base")
+                      : link_label(pr.body),
+         detail::describe(pr, "joint " + std::to_string(pr.body), child));
+  }
   // quarter-turn joint mounts and end-point frames as signed axes
   R_PJ_axes_.assign(n_ + 1, SignedAxes{});
   for (int b = 1; b <= n_; ++b) R_PJ_axes_[b] = round_to_signed_axes(R_PJ_[b]);

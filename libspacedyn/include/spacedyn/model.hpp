@@ -88,8 +88,35 @@ struct ModelCache;  // libspacedyn/src/model_cache.hpp: the fast paths' constant
 inline const ModelCache& cache(const Model& model);
 }  // namespace detail
 
+/// What loading does with a non-physical inertia: one that is not positive semi-definite or
+/// whose principal moments break the triangle inequality I1 + I2 >= I3, beyond the tolerance
+/// of docs/conventions.md ("Inertia rules"). The dynamics of such a body are still defined.
+enum class InertiaPolicy {
+  Warn,    ///< keep it as given and report an InertiaWarning (the default)
+  Repair,  ///< replace it by max(0, tr(I) / 3) 1 (MuJoCo's balanceinertia) and report it
+  Strict,  ///< refuse it: ModelError
+};
+
+/// One non-physical inertia found while loading (InertiaPolicy Warn or Repair).
+struct InertiaWarning {
+  std::string source;     ///< the file ("" for parameters given in C++)
+  int line = 0;           ///< line of its <inertia> or <link> element (0: none)
+  std::string element;    ///< e.g. "link 'thigh'" (URDF) or "link 3 'thigh'" (Model)
+  int body = 0;           ///< body index: 0 = the base, i = link i
+  std::string rule;       ///< "not positive semi-definite" or "triangle inequality"
+  std::string detail;     ///< the numbers, e.g. "I1 + I2 - I3 = -3.2e-05 kg m^2, 3.1 % of I3 ..."
+  bool repaired = false;  ///< InertiaPolicy::Repair replaced it
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();  ///< principal moments as given [kg m^2]
+  Eigen::Vector3d repaired_moments = Eigen::Vector3d::Zero();  ///< after repair [kg m^2]
+  /// One line: "<source>:<line>: <element>: inertia <rule>: <detail>" and, if repaired,
+  /// "; repaired: principal moments (a, b, c) -> (d, d, d) kg m^2".
+  std::string text() const;
+};
+
 /// Options of Model's constructor.
 struct ModelOptions {
+  /// What to do with a non-physical inertia (InertiaPolicy); Warn by default.
+  InertiaPolicy inertia = InertiaPolicy::Warn;
   /// true (default): the algorithms take the model's structure fast paths where its constants
   /// allow (all joints revolute on quarter-turn mounts, quarter-turn mounts and end-point frames
   /// as valid SignedAxes, diagonal inertias). false: none is flagged (R_PJ_axes and R_LE_axes
@@ -106,11 +133,15 @@ struct ModelOptions {
 class Model {
  public:
   /// Validates the parameters and builds the model. Throws ModelError naming
-  /// the link and the rule on bad input: sizes, topology, masses, inertias, vectors and
-  /// angles finite, names (check_names), and every derived constant finite (total mass,
-  /// joint-to-joint offsets, composite constants; e.g. two masses of 1e308 overflow the
-  /// total). O(n depth) time (each end point's chain is O(depth)), O(n) memory. `options`
-  /// (ModelOptions) can switch the structure fast paths off.
+  /// the link and the rule on bad input: sizes, topology, masses (finite, >= 0), inertias
+  /// (finite, symmetric, zero when the mass is), vectors and angles finite, names
+  /// (check_names), every derived constant finite (total mass, joint-to-joint offsets,
+  /// composite constants; e.g. two masses of 1e308 overflow the total), and a mass matrix
+  /// that is positive definite at q = 0 (docs/conventions.md, "Inertia rules": every moving
+  /// subtree has mass and a moment about its joint axis; a free base's system is not
+  /// singular). Non-physical inertias follow options.inertia (warnings()). O(n depth) time
+  /// (each end point's chain is O(depth)), O(n) memory. `options` (ModelOptions) can also
+  /// switch the structure fast paths off.
   explicit Model(LinkParameters parameters, ModelOptions options = {});
 
   /// This model's identity, unique in the process (a counter taken by the constructor)
@@ -163,8 +194,11 @@ class Model {
   /// (the base included) or it carries none. O(n) string comparisons, as body_index.
   int endpoint_index(const std::string& link_name) const;
 
-  /// The parameters the model was built from (for writing it back out).
+  /// The parameters the model was built from (for writing it back out); with
+  /// InertiaPolicy::Repair, the repaired inertias.
   const LinkParameters& parameters() const { return params_; }
+  /// The non-physical inertias found (InertiaPolicy Warn or Repair), base first.
+  const std::vector<InertiaWarning>& warnings() const { return warnings_; }
   /// The options the model was built with.
   const ModelOptions& options() const { return options_; }
 
@@ -189,6 +223,7 @@ class Model {
   std::vector<std::string> names_;
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
+  std::vector<InertiaWarning> warnings_;
   std::shared_ptr<const detail::ModelCache> cache_;  // shared by copies (immutable)
 };
 

@@ -51,13 +51,6 @@ std::string mass_text(double m) {
 
 std::string named(const std::string& name) { return "'" + shown(name) + "'"; }
 
-std::string vec_text(const Vector3d& v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v.x() << ", " << v.y() << ", " << v.z();
-  return os.str();
-}
-
 /// Every problem found, thrown at once as one ModelError.
 class Problems {
  public:
@@ -108,6 +101,8 @@ struct XLink {
   bool has_inertial = false;
   double mass = 0.0;
   bool zero_inertia = true;
+  int inertia_line = 0;        // line of its <inertia>
+  detail::InertiaCheck alone;  // its own inertia under the rules (non_physical(): noted)
   int geometry = 0;
   int parent_joint = -1;
   std::vector<int> child_joints;  // file order
@@ -148,6 +143,15 @@ bool parse_numbers(const char* text, double* out, int count) {
   }
   while (*s && is_space(*s)) ++s;
   return *s == '\0';
+}
+
+// Why a rule that URDF's other readers share refuses the file.
+constexpr const char* kUrdfdomRefuses = " (urdfdom, which Pinocchio and KDL use too, refuses it)";
+
+// A number attribute with trailing whitespace: urdfdom reads scalars whole and refuses it.
+bool ends_with_space(const char* text) {
+  const std::size_t n = std::strlen(text);
+  return n > 0 && is_space(text[n - 1]);
 }
 
 /// Reads attributes of one element, reporting bad ones under `label`.
@@ -192,12 +196,17 @@ class Reader {
     if (!text) {
       if (required)
         problems_.add(e.GetLineNum(), label_,
-                      std::string("<") + e.Name() + "> has no " + attr + " attribute");
+                      std::string("<") + e.Name() + "> has no " + attr + " attribute" +
+                          (std::strcmp(e.Name(), "limit") == 0 ? kUrdfdomRefuses : ""));
       return fallback;
     }
     double v = 0.0;
     if (!parse_numbers(text, &v, 1)) {
       bad(e, attr, text, "is not a number");
+      return fallback;
+    }
+    if (ends_with_space(text)) {
+      bad(e, attr, text, (std::string("ends with a space") + kUrdfdomRefuses).c_str());
       return fallback;
     }
     if (!std::isfinite(v)) {
@@ -241,8 +250,8 @@ class Reader {
   std::string label_;
 };
 
-// <inertial>: mass >= 0 and finite, inertia positive semi-definite with the
-// triangle inequality (zero = point mass), no inertia without mass.
+// <inertial>: mass >= 0 and finite, six finite inertia entries, no inertia without mass (the
+// physical rules apply to the merged bodies, check_body_inertias).
 void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
   link.has_inertial = true;
   bool mass_ok = false;
@@ -258,6 +267,9 @@ void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
       r.add(mass->GetLineNum(), "<mass> has no value attribute");
     } else if (!parse_numbers(text, &m, 1)) {
       r.add(mass->GetLineNum(), "<mass value=\"" + shown(text) + "\"> is not a number");
+    } else if (ends_with_space(text)) {
+      r.add(mass->GetLineNum(),
+            "<mass value=\"" + shown(text) + "\"> ends with a space" + kUrdfdomRefuses);
     } else if (!std::isfinite(m)) {
       r.add(mass->GetLineNum(), "mass is NaN or infinite (value=\"" + shown(text) + "\")");
     } else if (m < 0.0) {
@@ -284,16 +296,9 @@ void check_inertial(const Reader& r, const XMLElement& inertial, XLink& link) {
   if (!all) return;
   Matrix3d I;
   I << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
-  const detail::InertiaCheck check = detail::check_urdf_inertia(I);
   link.zero_inertia = I.isZero(0.0);
-  if (check.failed == detail::InertiaRule::NotSemiDefinite) {
-    r.add(inertia->GetLineNum(), "inertia is not positive semi-definite (principal moments " +
-                                     vec_text(check.moments) + " kg m^2)");
-  } else if (check.failed == detail::InertiaRule::Triangle) {
-    r.add(inertia->GetLineNum(), "inertia breaks the triangle inequality (principal moments " +
-                                     vec_text(check.moments) +
-                                     ": the two smaller sum to less than the largest)");
-  }
+  link.inertia_line = inertia->GetLineNum();
+  if (mass_ok && link.mass > 0.0) link.alone = detail::check_inertia(link.mass, I);
   if (mass_ok && link.mass == 0.0 && !link.zero_inertia)
     r.add(inertia->GetLineNum(),
           "mass is 0 but the inertia is not (a body without mass has no inertia)");
@@ -677,15 +682,6 @@ Matrix3d axes_for(const Vector3d& a) {
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
 }
 
-// Model's rule for a revolute body: its own moment of inertia about the joint axis (z of the
-// joint frame C; c = centroid from the joint origin, in U) is positive, its size measured in U.
-bool axis_moment_positive(const Body& b) {
-  const Matrix3d I_joint = b.C.transpose() * b.I * b.C;
-  const Vector3d c_joint = b.C.transpose() * b.c;
-  return detail::moment_about_axis(I_joint, c_joint, b.m, detail::body_size(b.I, b.c, b.m))
-      .positive();
-}
-
 std::string join(const std::vector<std::string>& names) {
   std::string s;
   for (std::size_t k = 0; k < names.size(); ++k) s += (k ? ", " : "") + named(names[k]);
@@ -882,51 +878,81 @@ std::string with_fixed_links(const XRobot& robot, const Body& b) {
   return others.empty() ? "" : " (with the links fixed to it: " + join(others) + ")";
 }
 
-// A free-floating base needs mass and a positive-definite inertia.
-void check_base_body(const Tree& t, Problems& problems) {
-  if (t.options.fixed_base) return;
-  const Body& b = t.bodies[0];
-  const std::string with = with_fixed_links(t.robot, b);
-  const int line = t.robot.links[b.link].line;
-  if (b.m == 0.0)
-    problems.add(line, link_label(t.robot, b.link),
-                 "the free-floating base has no mass" + with +
-                     ": give it an <inertial>, or load it with a fixed base");
-  else if (!detail::positive_definite(b.I))
-    problems.add(line, link_label(t.robot, b.link),
-                 "the free-floating base's inertia" + with + " is singular (principal moments " +
-                     vec_text(detail::principal_moments(b.I)) +
-                     "): a floating body needs a positive-definite inertia");
-}
-
-// A moving body needs mass, and a revolute one a moment of inertia about its axis.
-void check_moving_body(const Tree& t, const Body& b, Problems& problems) {
+// Each body's inertia under the physical rules, after merging: a non-physical one is a
+// warning, repaired or refused (options.inertia); a member link that is non-physical on its
+// own inside a physical body gets a note.
+void check_body_inertias(Tree& t, UrdfImport& out, Problems& problems) {
   const XRobot& robot = t.robot;
-  const std::string with = with_fixed_links(robot, b);
-  const int line = robot.links[b.link].line;
-  const std::string moved = "moved by joint " + named(robot.joints[b.joint].name);
-  if (b.m == 0.0) {
-    std::vector<std::string> lacking;
+  for (std::size_t k = 0; k < t.bodies.size(); ++k) {
+    Body& b = t.bodies[k];
+    const detail::InertiaCheck check = detail::check_inertia(b.m, b.I);
+    if (!check.non_physical()) {
+      for (int l : b.members)
+        if (robot.links[l].alone.non_physical() && b.members.size() > 1)
+          out.notes.push_back("link " + named(robot.links[l].name) + ": its own inertia " +
+                              (robot.links[l].alone.failed == detail::InertiaRule::Triangle
+                                   ? "breaks the triangle inequality"
+                                   : "is not positive semi-definite") +
+                              " (" + detail::describe(robot.links[l].alone) +
+                              "), but the body it is merged into, " +
+                              named(robot.links[b.link].name) + with_fixed_links(robot, b) +
+                              ", is physical");
+      continue;
+    }
+    // the line of the one link that carries the mass, else of the body's own link
+    int line = robot.links[b.link].line, carriers = 0;
     for (int l : b.members)
-      if (!robot.links[l].has_inertial) lacking.push_back(robot.links[l].name);
-    problems.add(line, link_label(robot, b.link),
-                 "has no mass (" + moved + ")" + with +
-                     (lacking.empty() ? std::string(": every mass is 0")
-                                      : ": no <inertial> on " + join(lacking)) +
-                     "; a moving body needs mass");
-  } else if (robot.joints[b.joint].type != "prismatic" && !axis_moment_positive(b)) {
-    problems.add(line, link_label(robot, b.link),
-                 "moment of inertia about the axis of joint " + named(robot.joints[b.joint].name) +
-                     with +
-                     " is zero (a point mass or a rod on the joint axis): the mass matrix "
-                     "would be singular; move the centroid off the axis or give it inertia");
+      if (robot.links[l].mass > 0.0) ++carriers, line = robot.links[l].inertia_line;
+    if (carriers != 1) line = robot.links[b.link].line;
+    InertiaWarning w;
+    w.source = problems.source();
+    w.line = line;
+    w.element = link_label(robot, b.link) + with_fixed_links(robot, b);
+    w.body = static_cast<int>(k);
+    w.rule = check.failed == detail::InertiaRule::Triangle ? "breaks the triangle inequality"
+                                                           : "is not positive semi-definite";
+    w.detail = detail::describe(check);
+    w.moments = check.moments;
+    if (t.options.inertia == InertiaPolicy::Strict) {
+      problems.add(line, w.element,
+                   "inertia " + w.rule + ": " + w.detail +
+                       " (strict inertia policy; the default loads it with a warning)");
+      continue;
+    }
+    if (t.options.inertia == InertiaPolicy::Repair) {
+      b.I = detail::balanced_inertia(b.I);
+      w.repaired = true;
+      w.repaired_moments = b.I.diagonal();
+    }
+    out.warnings.push_back(std::move(w));
   }
 }
 
-// The physical checks of every body.
-void check_bodies(const Tree& t, Problems& problems) {
-  check_base_body(t, problems);
-  for (std::size_t k = 1; k < t.bodies.size(); ++k) check_moving_body(t, t.bodies[k], problems);
+// The mass matrix at q = 0 is positive definite (inertia_rules.hpp), reported per body.
+void check_mass_distribution(const Tree& t, const LinkParameters& p, Problems& problems) {
+  const XRobot& robot = t.robot;
+  for (const detail::TreeProblem& pr : detail::check_mass_distribution(p)) {
+    const Body& b = t.bodies[pr.body];
+    const std::string with = with_fixed_links(robot, b);
+    const int line = robot.links[b.link].line;
+    const std::string joint = b.joint >= 0 ? "joint " + named(robot.joints[b.joint].name) : "";
+    const std::string child =
+        pr.child > 0 ? "joint " + named(robot.joints[t.bodies[pr.child].joint].name) : "";
+    std::string rule = detail::describe(pr, joint, child);
+    if (pr.kind == detail::TreeProblem::NoSubtreeMass) {
+      std::vector<std::string> lacking;
+      for (int l : b.members)
+        if (!robot.links[l].has_inertial) lacking.push_back(robot.links[l].name);
+      rule = "has no mass (moved by " + joint + ")" + with +
+             (lacking.empty() ? std::string(": every mass is 0")
+                              : ": no <inertial> on " + join(lacking)) +
+             ", and neither has anything it carries: the mass matrix would be singular";
+    } else if (pr.body == 0 && pr.kind != detail::TreeProblem::NoSystemMass) {
+      rule += with.empty() ? "" : " (the base is " + named(robot.links[b.link].name) + with + ")";
+    }
+    const bool system = pr.kind == detail::TreeProblem::NoSystemMass;
+    problems.add(system ? 0 : line, system ? "<robot>" : link_label(robot, b.link), rule);
+  }
 }
 
 // End points named in the options: links on moving bodies, one per body.
@@ -1100,11 +1126,12 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   note_merges(t, out.notes);
   note_ignored(robot, out.notes);
   // the physical checks and the end points: any problem refuses the file here
-  check_bodies(t, problems);
+  check_body_inertias(t, out, problems);
   choose_end_points(t, out.notes, problems);
-  problems.throw_if_any();
-  // the result: link parameters, joints, frames
   out.parameters = link_parameters(t);
+  check_mass_distribution(t, out.parameters, problems);
+  problems.throw_if_any();
+  // the result: joints, frames
   list_joints(t, out);
   list_frames(t, out);
   note_base(t, out);

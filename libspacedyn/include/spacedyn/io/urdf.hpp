@@ -19,6 +19,10 @@ struct UrdfOptions {
   std::vector<std::string> end_points;
   /// Gravity in the inertial frame [m/s^2] (URDF has none); default zero (orbit).
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  /// What to do with a body (a moving link with the links fixed to it, or the base) whose
+  /// merged inertia is not physical: Warn (default; UrdfImport::warnings), Repair or Strict
+  /// (docs/urdf.md, "What each feature gets").
+  InertiaPolicy inertia = InertiaPolicy::Warn;
 };
 
 /// One URDF joint that became SpaceDyn joint i (entry i-1).
@@ -55,6 +59,9 @@ struct UrdfImport {
   std::vector<UrdfFrame> frames;        ///< every URDF link except a dropped world link, file order
   std::vector<std::string> end_points;  ///< URDF link (frame) of end point k
   std::vector<std::string> notes;  ///< merges and assumptions the loader made, one sentence each
+  /// Bodies whose merged inertia is not physical (InertiaPolicy Warn or Repair), each with the
+  /// file, the line of its <inertia> (or <link>), the link, the rule and the numbers.
+  std::vector<InertiaWarning> warnings;
 };
 
 /// Reads a URDF file; see import_urdf_string. Throws InputError when the file cannot be read
@@ -62,7 +69,8 @@ struct UrdfImport {
 UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options = {});
 
 /// Parses URDF text with urdfdom after a TinyXML2 pass that checks structure
-/// and physics (docs/urdf.md lists the rules). Throws one ModelError holding
+/// and physics (docs/urdf.md lists the rules; non-physical inertias follow
+/// options.inertia). Throws one ModelError holding
 /// every problem found, one per line, each "<source>:<line>: <element> '<name>':
 /// <rule>"; with several problems the first line is "<source>: N problems".
 /// Never prints (urdfdom's console output is captured).

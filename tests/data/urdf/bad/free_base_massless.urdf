@@ -1,4 +1,4 @@
-<!-- expect: link 'world': the free-floating base has no mass | fixed base -->
+<!-- expect: link 'world': the free-floating base has a motion that no inertia resists | its only joint, joint 'j1' | load it with a fixed base -->
 <robot name="bad">
   <link name="world"/>
   <link name="arm">

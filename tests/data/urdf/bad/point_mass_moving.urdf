@@ -1,4 +1,4 @@
-<!-- expect: link 'arm': moment of inertia about the axis of joint 'j1' is zero -->
+<!-- expect: link 'arm': what joint 'j1' moves (this link and all it carries) has no moment of inertia about the joint axis -->
 <robot name="bad">
   <link name="base">
     <inertial>

@@ -1,4 +1,4 @@
-<!-- expect: link 'arm': inertia breaks the triangle inequality -->
+<!-- loads with a warning: link 'arm' (line 14): inertia is not positive semi-definite -->
 <robot name="bad">
   <link name="base">
     <inertial>
@@ -11,7 +11,7 @@
     <inertial>
       <origin xyz="0 0 0.1" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"/>
+      <inertia ixx="0.1" ixy="0.12" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>
     </inertial>
   </link>
   <joint name="j1" type="continuous">
