@@ -43,7 +43,7 @@ LinkParameters policy_gimbal(BaseType base) {
   p.inertia = {Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
   p.c0 = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   p.ce = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  p.Qi = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, M_PI / 2, 0.0)};
+  p.Qi = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, test::kPi / 2, 0.0)};
   p.Qe = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   p.cc[{2, 2}] = Eigen::Vector3d(0.0, -kGimbalArm, 0.0);
   return p;
@@ -96,7 +96,7 @@ TEST(InertiaPolicyGimbal, AtTheSingularConfigurationTheResultsAreNotFinite) {
   const Model model(policy_gimbal(BaseType::Fixed));
   Data data(model);
   State s(model);
-  s.q = Eigen::Vector2d(0.0, M_PI / 2);
+  s.q = Eigen::Vector2d(0.0, test::kPi / 2);
   Loads loads(model);
   loads.tau = Eigen::Vector2d(1.0, 0.0);
   const Eigen::VectorXd aba = forward_dynamics(model, data, s, loads);

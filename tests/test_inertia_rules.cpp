@@ -20,6 +20,8 @@ using spacedyn::detail::InertiaRule;
 using spacedyn::detail::TreeProblem;
 namespace rules = spacedyn::detail;
 
+const double kRulesHalfPi = std::acos(0.0);
+
 // A solid box of mass m and edges a, b, c (along x, y, z) about its centroid.
 Matrix3d rules_box(double m, double a, double b, double c) {
   return Vector3d(m * (b * b + c * c) / 12.0, m * (a * a + c * c) / 12.0,
@@ -155,7 +157,7 @@ LinkParameters rules_tree(const std::vector<int>& BB, const std::string& J_type,
 TEST(RulesMassDistribution, AMasslessGimbalCarryingAnOffsetMassIsFine) {
   // link 1 massless (z), link 2 about x at the same point with a point mass 0.5 m off both axes
   LinkParameters p = rules_tree({0, 1}, "RR", BaseType::Fixed, 0.0, Matrix3d::Zero());
-  p.Qi[1] = Vector3d(0.0, M_PI / 2, 0.0);
+  p.Qi[1] = Vector3d(0.0, kRulesHalfPi, 0.0);
   p.m[1] = 2.0;
   p.cc[{2, 2}] = Vector3d(0.0, -0.5, 0.0);
   EXPECT_TRUE(rules::check_mass_distribution(p).empty());
@@ -195,7 +197,7 @@ TEST(RulesMassDistribution, AFreeBaseNeedsTheSystemNotItsOwnInertia) {
   p.inertia = {rules_box(1.0, 0.1, 0.2, 0.3), rules_box(1.0, 0.1, 0.2, 0.3)};
   p.c0[0] = Vector3d(0.5, 0.0, 0.0);
   p.c0[1] = Vector3d(-0.5, 0.0, 0.0);
-  p.Qi[1] = Vector3d(M_PI / 2, 0.0, 0.0);
+  p.Qi[1] = Vector3d(kRulesHalfPi, 0.0, 0.0);
   p.cc[{1, 1}] = Vector3d(0.0, -0.2, 0.0);
   p.cc[{2, 2}] = Vector3d(0.0, -0.2, 0.0);
   EXPECT_TRUE(rules::check_mass_distribution(p).empty());

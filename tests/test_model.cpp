@@ -257,6 +257,11 @@ TEST(ModelValidation, AFreeBaseMayBeMasslessIfTheSystemIsNot) {
   p.m0 = 0.0;
   p.inertia0.setZero();
   EXPECT_EQ(model_error(p), "<no ModelError>");
+  // an inertia without mass is refused on a free base, ignored on a fixed one (never moves)
+  p.inertia0 = Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(contains_all(model_error(p), {"base: mass is 0 but the inertia is not"}));
+  p.base = BaseType::Fixed;
+  EXPECT_EQ(model_error(p), "<no ModelError>");
   // a single free point mass is not a rigid body's inertia
   LinkParameters point;
   point.m0 = 2.0;

@@ -222,8 +222,13 @@ Model::Model(LinkParameters p, ModelOptions options)
   // base body: any mass >= 0 (a free base's system is checked below)
   if (!std::isfinite(lp.m0)) fail("base", "mass m0 is NaN or infinite");
   if (lp.m0 < 0.0) fail("base", "mass m0 is negative (m0 = " + show(lp.m0) + ")");
-  check_inertia("base", 0, lp.base_name.empty() ? "base" : lp.base_name, lp.m0, params_.inertia0,
-                options_.inertia, warnings_);
+  // a massless fixed base never moves: its inertia0 is not read (only finite)
+  if (base_ == BaseType::Fixed && lp.m0 == 0.0) {
+    if (!lp.inertia0.allFinite()) fail("base", "inertia has a NaN or infinite entry");
+  } else {
+    check_inertia("base", 0, lp.base_name.empty() ? "base" : lp.base_name, lp.m0, params_.inertia0,
+                  options_.inertia, warnings_);
+  }
 
   parent_.assign(n_ + 1, -1);
   joint_type_.assign(n_ + 1, JointType::Revolute);
