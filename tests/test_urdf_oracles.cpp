@@ -342,23 +342,26 @@ std::string with_balanced_link(std::string xml, const std::string& link) {
 // The newly loading free-floating robots against MuJoCo, which checks every link's inertia
 // before it fuses static ones: ANYmal B with its placeholder base link balanced by hand in the
 // text both read (that link is fused into base_inertia), the Mini Cheetah (no fixed joints)
-// repaired by InertiaPolicy::Repair against MuJoCo's own balanceinertia, iiwa 7 as given.
-// (Draco 3, its knee balanced by hand the same way, differs from MuJoCo by 6e-9 of HH in the
-// base's rotational block and agrees with KDL's fixed-base dynamics to 1e-10; not compared.)
+// repaired by InertiaPolicy::Repair against MuJoCo's own balanceinertia, iiwa 7 as given, and
+// Draco 3 with its knee balanced by hand and its root torso_link made isotropic too: with the
+// torso's full inertia (ixz = 0.027) as given, MuJoCo 2.2's HH differs by 6e-9 of its largest
+// entry in the base's rotational block only (KDL, which never sees a root's inertia, agrees with
+// the rest of Draco 3 to 1e-10 above).
 TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfThePublishedRobots) {
   if (!std::filesystem::is_directory(kOracleCorpus)) GTEST_SKIP() << kOracleCorpus << " absent";
   struct Case {
     const char* file;
     InertiaPolicy policy;
-    const char* balanced;  // link balanced in the text, or ""
+    std::vector<std::string> balanced;  // links balanced in the text
   };
-  const Case files[] = {{"anymal_b.urdf", InertiaPolicy::Warn, "base"},
-                        {"mini_cheetah.urdf", InertiaPolicy::Repair, ""},
-                        {"iiwa7.urdf", InertiaPolicy::Warn, ""}};
+  const Case files[] = {{"anymal_b.urdf", InertiaPolicy::Warn, {"base"}},
+                        {"mini_cheetah.urdf", InertiaPolicy::Repair, {}},
+                        {"iiwa7.urdf", InertiaPolicy::Warn, {}},
+                        {"draco3.urdf", InertiaPolicy::Warn, {"r_knee_fe_lp", "torso_link"}}};
   for (const auto& [file, policy, balanced] : files) {
     const std::string path = (kOracleCorpus / file).string();
     std::string text = read_text(path);
-    if (*balanced) text = with_balanced_link(text, balanced);
+    for (const std::string& link : balanced) text = with_balanced_link(text, link);
     UrdfOptions o;
     o.inertia = policy;
     const UrdfImport im = import_urdf_string(text, path, o);
