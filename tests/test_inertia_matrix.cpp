@@ -19,17 +19,6 @@ using test::near;
 // all comparisons below are between O(n) sums of O(1) terms: round-off ~1e-15 relative
 constexpr double kHHTol = 1e-12;
 
-// state with generalized velocity u
-State with_velocity(const Model& model, State s, const Eigen::VectorXd& u) {
-  const int nb = model.base_dofs();
-  if (nb == 6) {
-    s.v_WB = u.head<3>();
-    s.w_WB = u.segment<3>(3);
-  }
-  s.qd = u.tail(model.num_q());
-  return s;
-}
-
 // kinetic energy and (P, L about R0) summed over bodies from forward_velocities
 struct BodySums {
   double T = 0.0;
@@ -96,7 +85,7 @@ TEST_P(InertiaMatrix, QuadraticFormIsKineticEnergy) {
     const Eigen::MatrixXd HH = inertia_matrix(m, d, s0);
     for (unsigned trial = 0; trial < 3; ++trial) {
       const Eigen::VectorXd u = test::random_vector(m.num_v(), 40 + trial, 2.0);
-      const State s = with_velocity(m, s0, u);
+      const State s = test::with_generalized_velocity(m, s0, u);
       const double T = body_sums(m, s).T;
       EXPECT_NEAR(0.5 * u.dot(HH * u), T, kHHTol * T);
       EXPECT_NEAR(momentum(m, d, s).kinetic_energy, T, kHHTol * T);
@@ -115,7 +104,7 @@ TEST_P(InertiaMatrix, EqualsSumOverBodiesOfJacobianProducts) {
   std::vector<Eigen::MatrixXd> Jw = Jv;
   Data d(m);
   for (int j = 0; j < nv; ++j) {
-    forward_velocities(m, d, with_velocity(m, s0, Eigen::VectorXd::Unit(nv, j)));
+    forward_velocities(m, d, test::with_generalized_velocity(m, s0, Eigen::VectorXd::Unit(nv, j)));
     for (int b = 0; b <= m.num_links(); ++b) {
       Jv[static_cast<std::size_t>(b)].col(j) = d.v_WL[b];
       Jw[static_cast<std::size_t>(b)].col(j) = d.w_WL[b];
