@@ -34,6 +34,15 @@ void fail_columns(const char* function, const char* argument, Eigen::Index got, 
                    (got == 1 ? " column" : " columns") + ", model has " + count(want, unit));
 }
 
+void fail_link_wrench_value(const char* function, const char* argument,
+                            const Eigen::Ref<const Matrix6Xd>& wrench_L) {
+  Eigen::Index b = 0;
+  while (b + 1 < wrench_L.cols() && wrench_L.col(b).allFinite()) ++b;
+  throw InputError(std::string(function) + ": " + argument + " column " + std::to_string(b) + " (" +
+                   (b == 0 ? std::string("the base") : "link " + std::to_string(b)) +
+                   ") has a NaN or infinite entry");
+}
+
 void fail_call(const char* function, const Model& model, const Data& data, const State& state) {
   check_data(function, model, data);
   check_state_sizes(function, model, state);

@@ -17,6 +17,9 @@ namespace spacedyn::detail {
                                              Eigen::Index got, Eigen::Index want, const char* unit);
 [[noreturn]] SPACEDYN_COLD void fail_columns(const char* function, const char* argument,
                                              Eigen::Index got, Eigen::Index want, const char* unit);
+/// link wrenches with a NaN or infinite entry: names the first such column (body)
+[[noreturn]] SPACEDYN_COLD void fail_link_wrench_value(const char* function, const char* argument,
+                                                       const Eigen::Ref<const Matrix6Xd>& wrench_L);
 [[noreturn]] SPACEDYN_COLD void fail_endpoint(const char* function, long long k, int count);
 [[noreturn]] SPACEDYN_COLD void fail_link(const char* function, long long b, int n);
 /// check_call's failure: finds the argument that is wrong and throws
@@ -70,11 +73,26 @@ inline void check_wrenches(const char* function, const char* argument, const Mod
     fail_columns(function, argument, columns, model.num_endpoints(), "end point");
 }
 
-/// loads.tau has num_q entries, loads.wrench_E num_endpoints columns.
+/// Link wrenches: 6 x (num_links + 1) with finite entries, or 6 x 0 (none). Unlike the other
+/// loads their values are checked too (they are usually computed every step by a contact or
+/// environment model); the scan runs only when there are columns.
+inline void check_link_wrenches(const char* function, const char* argument, const Model& model,
+                                const Eigen::Ref<const Matrix6Xd>& wrench_L) {
+  const Eigen::Index columns = wrench_L.cols();
+  if (columns == 0) return;
+  if (SPACEDYN_UNLIKELY(columns != model.num_links() + 1))
+    fail_columns(function, argument, columns, model.num_links() + 1, "body");
+  if (SPACEDYN_UNLIKELY(!wrench_L.allFinite()))
+    fail_link_wrench_value(function, argument, wrench_L);
+}
+
+/// loads.tau has num_q entries, loads.wrench_E num_endpoints columns, loads.wrench_L as
+/// check_link_wrenches.
 inline void check_loads_sizes(const char* function, const Model& model, const Loads& loads) {
   if (SPACEDYN_UNLIKELY(loads.tau.size() != model.num_q()))
     fail_entries(function, "loads.tau", loads.tau.size(), model.num_q(), "joint");
   check_wrenches(function, "loads.wrench_E", model, loads.wrench_E.cols(), false);
+  check_link_wrenches(function, "loads.wrench_L", model, loads.wrench_L);
 }
 
 /// End point k in [0, num_endpoints).

@@ -38,6 +38,12 @@ const Eigen::VectorXd& detail::articulated_body(const Model& model, Data& d, con
     const Vector6d w = loads.wrench_E.col(static_cast<Eigen::Index>(k));
     d.pA[eps[k].link] -= detail::wrench_at(d.p_WE[k] - s.p_WB, w.head<3>(), w.tail<3>());
   }
+  // link wrenches at the centroids (none if wrench_L is empty)
+  for (Eigen::Index b = 0; b < loads.wrench_L.cols(); ++b) {
+    const Vector6d w = loads.wrench_L.col(b);
+    const int body = static_cast<int>(b);
+    d.pA[body] -= detail::wrench_at(d.p_WL[body] - s.p_WB, w.head<3>(), w.tail<3>());
+  }
   // inward pass (RBDA 7.3), with Ia = IA - U U'/D never formed:
   //   IA_p += IA - U U'/D,  pA_p += pA + IA c + U (u - U'c)/D
   for (int b = n; b >= 1; --b) {
@@ -79,11 +85,11 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   detail::check_loads_sizes("forward_dynamics_crba", model, loads);
   inertia_matrix(model, d, s);
   const int nb = model.base_dofs();
-  // bias = r_ne at zero acceleration with the end-point wrenches (the joint angles are
-  // current; the wrenches need the link axes)
-  if (loads.wrench_E.cols() > 0) detail::link_rotations(model, d, s);
+  // bias = r_ne at zero acceleration with the end-point and link wrenches (the joint angles
+  // are current; the wrenches need the link axes)
+  if (loads.wrench_E.cols() > 0 || loads.wrench_L.cols() > 0) detail::link_rotations(model, d, s);
   d.acc.setZero();
-  detail::rnea_pass(model, d, s, d.acc, loads.wrench_E);
+  detail::rnea_pass(model, d, s, d.acc, loads.wrench_E, loads.wrench_L);
   // HH acc = applied - bias
   if (nb == 6) {
     d.rhs.head<3>() = loads.F_B;

@@ -68,7 +68,8 @@ SPACEDYN_ALWAYS_INLINE inline void body_force(const Eigen::Matrix3d& Ic, bool di
 // Joint: the joint policy, AnyJoint or RevoluteQuarterTurn (joint_transform.hpp)
 template <class Joint>
 void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Eigen::VectorXd>& acc,
-          const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+          const Eigen::Ref<const Matrix6Xd>& wrench_E,
+          const Eigen::Ref<const Matrix6Xd>& wrench_L) {
   const int n = model.num_links();
   const int nb = model.base_dofs();
   // base: velocity and acceleration (gravity as a fictitious -g) in base axes,
@@ -133,6 +134,16 @@ void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Ei
     d.f_L[e.link].head<3>() -= T + (e.p_LE - model.p_LJ(e.link)).cross(F);
     d.f_L[e.link].tail<3>() -= F;
   }
+  // link wrenches (F; T) at the centroids, inertial, act on the robot: subtract them from
+  // each body in its axes, about its origin (the centroid at -p_LJ; p_LJ(0) = 0)
+  for (Eigen::Index b = 0; b < wrench_L.cols(); ++b) {
+    const int body = static_cast<int>(b);
+    const Eigen::Matrix3d& R = d.R_WL[body];
+    const Eigen::Vector3d F = R.transpose() * wrench_L.col(b).head<3>();
+    const Eigen::Vector3d T = R.transpose() * wrench_L.col(b).tail<3>();
+    d.f_L[body].head<3>() -= T - model.p_LJ(body).cross(F);
+    d.f_L[body].tail<3>() -= F;
+  }
   // inward pass: tau_b = S_b' f_b, f_p += X_b' f_b = (R_pb n + r_b x R_pb F; R_pb F)
   for (int b = n; b >= 1; --b) {
     const double* f = d.f_L[b].data();
@@ -154,25 +165,28 @@ void rnea(const Model& model, Data& d, const State& s, const Eigen::Ref<const Ei
 
 void rnea_pass(const Model& model, Data& d, const State& s,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
-               const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+               const Eigen::Ref<const Matrix6Xd>& wrench_E,
+               const Eigen::Ref<const Matrix6Xd>& wrench_L) {
   if (detail::cache(model).revolute_quarter_turns)
-    rnea<RevoluteQuarterTurn>(model, d, s, acc, wrench_E);
+    rnea<RevoluteQuarterTurn>(model, d, s, acc, wrench_E, wrench_L);
   else
-    rnea<AnyJoint>(model, d, s, acc, wrench_E);
+    rnea<AnyJoint>(model, d, s, acc, wrench_E, wrench_L);
 }
 
 }  // namespace detail
 
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State& s,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
-                                        const Eigen::Ref<const Matrix6Xd>& wrench_E) {
+                                        const Eigen::Ref<const Matrix6Xd>& wrench_E,
+                                        const Eigen::Ref<const Matrix6Xd>& wrench_L) {
   detail::check_call("inverse_dynamics", model, d, s);
   detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
   detail::check_wrenches("inverse_dynamics", "wrench_E", model, wrench_E.cols(), true);
-  // link axes are needed only to bring end-point wrenches into body coordinates
+  detail::check_link_wrenches("inverse_dynamics", "wrench_L", model, wrench_L);
+  // link axes are needed only to bring inertial wrenches into body coordinates
   detail::joint_angles_pass(model, d, s);
-  if (wrench_E.cols() > 0) detail::link_rotations(model, d, s);
-  detail::rnea_pass(model, d, s, acc, wrench_E);
+  if (wrench_E.cols() > 0 || wrench_L.cols() > 0) detail::link_rotations(model, d, s);
+  detail::rnea_pass(model, d, s, acc, wrench_E, wrench_L);
   return d.tau;
 }
 
@@ -181,7 +195,7 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
   detail::check_call("inverse_dynamics", model, d, s);
   detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
   detail::joint_angles_pass(model, d, s);
-  detail::rnea_pass(model, d, s, acc, Matrix6Xd(6, 0));
+  detail::rnea_pass(model, d, s, acc, Matrix6Xd(6, 0), Matrix6Xd(6, 0));
   return d.tau;
 }
 

@@ -94,12 +94,14 @@ void composite_pass(const Model& model, Data& data);
 /// data.H_bm (the base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
-/// After joint_angles_pass (with wrench_E columns, also link_rotations or link_poses):
-/// Newton-Euler in body coordinates for the generalized acceleration acc into data.tau and
-/// data.f_base (see inverse_dynamics). wrench_E has one column per end point, or none.
+/// After joint_angles_pass (with wrench_E or wrench_L columns, also link_rotations or
+/// link_poses): Newton-Euler in body coordinates for the generalized acceleration acc into
+/// data.tau and data.f_base (see inverse_dynamics). wrench_E has one column per end point, or
+/// none; wrench_L one per body (0 = base), or none.
 void rnea_pass(const Model& model, Data& data, const State& state,
                const Eigen::Ref<const Eigen::VectorXd>& acc,
-               const Eigen::Ref<const Matrix6Xd>& wrench_E);
+               const Eigen::Ref<const Matrix6Xd>& wrench_E,
+               const Eigen::Ref<const Matrix6Xd>& wrench_L);
 
 /// Spatial velocity of the base about O: (w0; v0), zero for a fixed base.
 inline Vector6d base_velocity(const Model& model, const State& state) {

@@ -43,10 +43,32 @@ std::string check_loads(const Model& model, const Loads& l) {
   if (l.wrench_E.cols() != model.num_endpoints())
     return "loads.wrench_E has " + std::to_string(l.wrench_E.cols()) + " columns, model has " +
            std::to_string(model.num_endpoints()) + " end points";
+  if (l.wrench_L.cols() != 0 && l.wrench_L.cols() != model.num_links() + 1)
+    return "loads.wrench_L has " + std::to_string(l.wrench_L.cols()) + " columns, model has " +
+           std::to_string(model.num_links() + 1) + " bodies (or 0 columns for none)";
   if (!l.F_B.allFinite() || !l.T_B.allFinite()) return "loads.F_B/T_B is not finite";
   if (!l.tau.allFinite()) return "loads.tau is not finite";
   if (!l.wrench_E.allFinite()) return "loads.wrench_E is not finite";
+  if (!l.wrench_L.allFinite()) return "loads.wrench_L is not finite";
   return {};
+}
+
+Eigen::Matrix<double, 6, 1> wrench_at_centroid(const Eigen::Vector3d& p_WL,
+                                               const Eigen::Vector3d& p_WP,
+                                               const Eigen::Vector3d& F_W,
+                                               const Eigen::Vector3d& T_W) {
+  // the moment of F about the centroid joins the pure torque
+  Eigen::Matrix<double, 6, 1> w;
+  w << F_W, T_W + (p_WP - p_WL).cross(F_W);
+  return w;
+}
+
+Eigen::Matrix<double, 6, 1> wrench_at_centroid_from_body_point(const Eigen::Matrix3d& R_WL,
+                                                               const Eigen::Vector3d& p_LP,
+                                                               const Eigen::Vector3d& F_W,
+                                                               const Eigen::Vector3d& T_W) {
+  // the body-frame offset turned into W, then as above
+  return wrench_at_centroid(Eigen::Vector3d::Zero(), R_WL * p_LP, F_W, T_W);
 }
 
 }  // namespace spacedyn

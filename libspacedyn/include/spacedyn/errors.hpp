@@ -17,7 +17,8 @@ class ModelError : public std::runtime_error {
 /// not finite. Also the one exception type of every API precondition violation: every public
 /// algorithm checks at entry that `Data` was made for this `Model` (Data::model_id), that
 /// state.q and state.qd have num_q entries, accelerations num_v, loads.tau num_q and
-/// loads.wrench_E num_endpoints columns, that end-point and link indices are in range and
+/// loads.wrench_E num_endpoints columns, loads.wrench_L (or inverse_dynamics' wrench_L)
+/// num_links + 1 or 0 columns with finite entries, that end-point and link indices are in range and
 /// out-arguments have the documented size; rk4_step also checks dt and the finiteness of its
 /// result. The message names the function, the argument and the sizes, e.g.
 /// "generalized_jacobian: end point 3 out of range (model has 1 end point)" or

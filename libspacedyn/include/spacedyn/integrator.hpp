@@ -13,12 +13,13 @@ namespace spacedyn {
 /// `data` holds the intermediate values of the last stage, not of the new
 /// state: every algorithm recomputes what it needs from the state it is given,
 /// so call it (e.g. forward_kinematics) before reading data's fields. `loads` as in
-/// forward_dynamics (sized for the model, inertial). Four forward_dynamics evaluations.
+/// forward_dynamics (sized for the model, inertial); link wrenches (Loads::wrench_L) too are held
+/// as given, fixed in W at the centroids, over the whole step. Four forward_dynamics evaluations.
 /// Throws InputError if data was made for another model, state or loads are not sized for it
-/// (as forward_dynamics), state is data.rk_state, dt is not finite and positive, or the new
-/// state would not be finite (a step too large for the dynamics, e.g. dt = 0.5 s on rrc7, or
-/// overflowing loads): then `state` is left exactly as it was (strong guarantee), and a
-/// non-finite state is never returned.
+/// or loads.wrench_L is not finite (as forward_dynamics), state is data.rk_state, dt is not finite
+/// and positive, or the new state would not be finite (a step too large for the dynamics, e.g. dt =
+/// 0.5 s on rrc7, or overflowing loads): then `state` is left exactly as it was (strong guarantee),
+/// and a non-finite state is never returned.
 void rk4_step(const Model& model, Data& data, State& state, const Loads& loads, double dt);
 
 /// Advances the configuration of `state` (R0, q_WB, q) by one classical RK4 step of `dt` [s]

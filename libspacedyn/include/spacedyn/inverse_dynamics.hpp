@@ -8,27 +8,32 @@ namespace spacedyn {
 /// Returns data.tau = (F0, T0, tau) for a free base (size 6 + n), tau for a
 /// fixed base (size n): the base wrench at the base centroid (inertial frame)
 /// and the joint torques needed to produce the generalized acceleration `acc`
-/// = (vd0, wd0, qdd) (or qdd) at this state, against gravity and against the
+/// = (vd0, wd0, qdd) (or qdd) at this state, against gravity, against the
 /// end-point wrenches `wrench_E` (6 x num_endpoints, applied TO the robot, see
-/// Loads). Equals HH acc + bias - sum_k [J_b,k J_m,k]' wrench_k (the full
-/// Jacobian of end point k, base columns included). data.f_base holds
-/// (F0; T0) in both base modes. Featherstone RBDA 5.3 in body coordinates (body i's
+/// Loads) and against the link wrenches `wrench_L` (6 x (num_links + 1), column b = (F; T)
+/// applied TO body b at its centroid, 0 = the base, as Loads::wrench_L). Either may have 0
+/// columns (none); wrench_L defaults to none. Equals HH acc + bias - sum_k [J_b,k J_m,k]'
+/// wrench_k - sum_b [J_b,b J_L,b]' wrench_L,b (the full Jacobians of end point k and of body b's
+/// centroid, base columns included; for the base itself only the base columns). data.f_base
+/// holds (F0; T0) in both base modes. Featherstone RBDA 5.3 in body coordinates (body i's
 /// axes, origin at joint point i; the base at its centroid), where the inertias are
 /// the model's constants and X_i = (R_PJ Rz(q_i), r_i) is the parent-to-body transform:
 ///   V_i = X_i V_p + S_i qd_i,  A_i = X_i A_p + S_i qdd_i + V_i x S_i qd_i,
 ///   f_i = I_i A_i + V_i x* I_i V_i - f_ext_i,  tau_i = S_i' f_i (after f_p += X_i' f_i),
 /// with A_0 = R0' (wd0; vd0 - w0 x v0 - g). Fills data.V_L, A_L, f_L, cos_q, sin_q, tau,
-/// f_base; with end-point wrenches also the link rotations data.R_WL (not the positions).
+/// f_base; with wrenches also the link rotations data.R_WL (not the positions).
 /// Units: acc as in forward_accelerations; F0 [N], T0 [N m] (inertial), tau [N m or N]. Reads
 /// the whole state (configuration and velocities). O(n).
 /// Throws InputError (errors.hpp) if data was made for another model or state.q / state.qd do
-/// not have num_q entries, acc is not num_v
-/// or wrench_E has neither num_endpoints nor 0 columns.
+/// not have num_q entries, acc is not num_v, wrench_E has neither num_endpoints nor 0 columns,
+/// or wrench_L has neither num_links + 1 nor 0 columns or a NaN or infinite entry.
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc,
-                                        const Eigen::Ref<const Matrix6Xd>& wrench_E);
+                                        const Eigen::Ref<const Matrix6Xd>& wrench_E,
+                                        const Eigen::Ref<const Matrix6Xd>& wrench_L = Matrix6Xd(6,
+                                                                                                0));
 
-/// The same without end-point wrenches.
+/// The same without wrenches.
 const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& data, const State& state,
                                         const Eigen::Ref<const Eigen::VectorXd>& acc);
 

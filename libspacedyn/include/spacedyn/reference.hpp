@@ -18,8 +18,9 @@
 /// algorithms", lists them with their equations. Each checks its arguments' sizes as the fast
 /// function does and throws InputError (errors.hpp) with the same message, the function named
 /// "reference::<name>": state.q / state.qd not num_q entries, acc not num_v, wrench_E neither
-/// num_endpoints nor 0 columns, loads.tau not num_q or loads.wrench_E not num_endpoints columns,
-/// end point k not in [0, num_endpoints). Values are not checked (check_state, check_loads).
+/// num_endpoints nor 0 columns, wrench_L (and loads.wrench_L) neither num_links + 1 nor 0 columns
+/// or not finite, loads.tau not num_q or loads.wrench_E not num_endpoints columns, end point k
+/// not in [0, num_endpoints). Other values are not checked (check_state, check_loads).
 namespace spacedyn::reference {
 
 /// The poses forward_kinematics writes into Data, in W: per body b = 0..n (0 = base) R_WL
@@ -44,11 +45,13 @@ Matrix6Xd endpoint_jacobian(const Model& model, const State& state, int k);
 Eigen::MatrixXd inertia_matrix(const Model& model, const State& state);
 
 /// (F0, T0, tau) for a free base (size 6 + n), tau for a fixed base (size n), for the
-/// generalized acceleration acc against gravity and the end-point wrenches wrench_E (6 x
-/// num_endpoints, applied to the robot, or 6 x 0) by the recursive Newton-Euler algorithm,
+/// generalized acceleration acc against gravity, the end-point wrenches wrench_E (6 x
+/// num_endpoints, applied to the robot, or 6 x 0) and the link wrenches wrench_L (6 x
+/// (num_links + 1) at the body centroids, or 6 x 0) by the recursive Newton-Euler algorithm,
 /// RBDA §5.3: as spacedyn::inverse_dynamics (data.tau).
 Eigen::VectorXd inverse_dynamics(const Model& model, const State& state, const Eigen::VectorXd& acc,
-                                 const Matrix6Xd& wrench_E = Matrix6Xd(6, 0));
+                                 const Matrix6Xd& wrench_E = Matrix6Xd(6, 0),
+                                 const Matrix6Xd& wrench_L = Matrix6Xd(6, 0));
 
 /// (vd0, wd0, qdd), or qdd for a fixed base, under gravity and `loads`, by the articulated-body
 /// algorithm, RBDA §7.3 with the floating base of §9.2: as spacedyn::forward_dynamics.

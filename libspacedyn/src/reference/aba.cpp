@@ -18,6 +18,7 @@ Eigen::VectorXd forward_dynamics(const Model& model, const State& s, const Loads
   std::vector<Vector6d> V(n + 1), S(n + 1), c(n + 1), pA(n + 1), U(n + 1), A(n + 1);
   std::vector<double> D(n + 1), u(n + 1);
   // outward: V_i = V_p + S_i qd_i, c_i = V_i x S_i qd_i, IA_i = I_i, pA_i = V_i x* I_i V_i - f^x_i
+  // (f^x: base wrench, end-point wrenches, link wrenches at the centroids)
   V[0] = base_velocity(model, s);
   IA[0] = body_inertia(model, P, s, 0);
   pA[0] = crf(V[0]) * IA[0] * V[0] - force_at(Eigen::Vector3d::Zero(), loads.F_B, loads.T_B);
@@ -33,6 +34,9 @@ Eigen::VectorXd forward_dynamics(const Model& model, const State& s, const Loads
     pA[model.endpoints()[static_cast<std::size_t>(k)].link] -=
         force_at(P.p_WE[static_cast<std::size_t>(k)] - s.p_WB, w.head<3>(), w.tail<3>());
   }
+  for (int b = 0; b < loads.wrench_L.cols(); ++b)
+    pA[b] -= force_at(P.p_WL[static_cast<std::size_t>(b)] - s.p_WB, loads.wrench_L.col(b).head<3>(),
+                      loads.wrench_L.col(b).tail<3>());
   // inward: U_i = IA_i S_i, D_i = S_i' U_i, u_i = tau_i - S_i' pA_i,
   // Ia = IA_i - U_i U_i' / D_i, pa = pA_i + Ia c_i + U_i u_i / D_i, IA_p += Ia, pA_p += pa
   for (int b = n; b >= 1; --b) {

@@ -6,11 +6,12 @@
 namespace spacedyn::reference {
 
 Eigen::VectorXd inverse_dynamics(const Model& model, const State& s, const Eigen::VectorXd& acc,
-                                 const Matrix6Xd& wrench_E) {
+                                 const Matrix6Xd& wrench_E, const Matrix6Xd& wrench_L) {
   const char* const fn = "reference::inverse_dynamics";
   spacedyn::detail::check_state_sizes(fn, model, s);
   spacedyn::detail::check_generalized(fn, "acc", model, acc.size());
   spacedyn::detail::check_wrenches(fn, "wrench_E", model, wrench_E.cols(), true);
+  spacedyn::detail::check_link_wrenches(fn, "wrench_L", model, wrench_L);
   using namespace detail;
   const int n = model.num_links(), nb = model.base_dofs();
   const Poses P = forward_kinematics(model, s);
@@ -36,12 +37,16 @@ Eigen::VectorXd inverse_dynamics(const Model& model, const State& s, const Eigen
     A[b] = A[p] + S[b] * qdd + crm(V[b]) * S[b] * qd;
     f[b] = I * A[b] + crf(V[b]) * I * V[b];
   }
-  // external forces f^x: the end-point wrenches (applied to the robot), f_i -= f^x_i (§5.3)
+  // external forces f^x: the end-point and link wrenches (applied to the robot at the end
+  // points and at the centroids), f_i -= f^x_i (§5.3)
   for (Eigen::Index k = 0; k < wrench_E.cols(); ++k) {
     const EndPoint& e = model.endpoints()[static_cast<std::size_t>(k)];
     f[e.link] -= force_at(P.p_WE[static_cast<std::size_t>(k)] - s.p_WB, wrench_E.col(k).head<3>(),
                           wrench_E.col(k).tail<3>());
   }
+  for (int b = 0; b < wrench_L.cols(); ++b)
+    f[b] -= force_at(P.p_WL[static_cast<std::size_t>(b)] - s.p_WB, wrench_L.col(b).head<3>(),
+                     wrench_L.col(b).tail<3>());
   // inward: tau_i = S_i' f_i, f_p += f_i (§5.3; no transform in world coordinates)
   Eigen::VectorXd tau(model.num_v());
   for (int b = n; b >= 1; --b) {
