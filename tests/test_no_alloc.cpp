@@ -264,6 +264,15 @@ void check_algorithms(const Model& model, unsigned seed) {
   EXPECT_NO_ALLOCATION(momentum(model, data, s));
   EXPECT_NO_ALLOCATION(reaction_inertia(model, data, s));
   EXPECT_NO_ALLOCATION(rk4_step(model, data, x, loads, 1e-3));
+  // link wrenches (Loads::wrench_L) on every body: the same calls through their path
+  Loads linked = loads;
+  linked.wrench_L = Matrix6Xd::Constant(6, model.num_links() + 1, 0.5);
+  EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc, loads.wrench_E, linked.wrench_L));
+  EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc, Matrix6Xd(6, 0), linked.wrench_L));
+  EXPECT_NO_ALLOCATION(forward_dynamics(model, data, s, linked));
+  EXPECT_NO_ALLOCATION(forward_dynamics_crba(model, data, s, linked));
+  EXPECT_NO_ALLOCATION(rk4_step(model, data, x, linked, 1e-3));
+  EXPECT_NO_ALLOCATION(wrench_at_centroid(data.p_WL[1], data.p_WJ[1], linked.F_B, linked.T_B));
   EXPECT_NO_ALLOCATION(centroid_jacobian(model, data, s));
   EXPECT_NO_ALLOCATION(gravity_compensation(model, data, s));
   const Vector6d PL_model = model.free_base() ? PL : Vector6d::Zero();

@@ -2,7 +2,8 @@
 // - Orocos KDL (kdl_parser): fixed-base mass matrix and inverse dynamics with
 //   gravity of arm6.urdf (non-z axes, rotated inertial frames, a fixed tool);
 // - MuJoCo 2.2 (its own URDF compiler): the free-floating mass matrix of
-//   two_arm_satellite.urdf, mapped to SpaceDyn's generalized velocity;
+//   two_arm_satellite.urdf, mapped to SpaceDyn's generalized velocity, and its forward dynamics
+//   at rest under link wrenches (xfrc_applied against Loads::wrench_L);
 // - both on the published robots of ../shared/urdf-corpus-2 that load (skipped when absent):
 //   KDL's tree inverse dynamics with a fixed base, MuJoCo's free-floating mass matrix (with
 //   its balanceinertia against InertiaPolicy::Repair).
@@ -158,6 +159,98 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfTheTwoArmSatellite) {
     mj_fullM(m, M.data(), d->qM);  // symmetric, so row- or column-major does not matter
     const MatrixXd HH_mj = T.transpose() * M * T;
     EXPECT_TRUE(near(inertia_matrix(model, data, s), HH_mj, 1e-12)) << "seed " << seed;
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+// Link wrenches (issue 18) against MuJoCo's xfrc_applied (force at the body's centre of mass and
+// a torque, world axes, as Loads::wrench_L): forward dynamics at rest without gravity, where
+// MuJoCo's constraint-free qacc_smooth = T acc with T the velocity map above.
+TEST(UrdfOracleMujoco, LinkWrenchesOfTheTwoArmSatelliteAsXfrcApplied) {
+  const UrdfImport im = import_urdf_file(kDir + "two_arm_satellite.urdf");
+  const Model model(im.parameters);
+  ASSERT_TRUE(model.gravity().isZero());
+  const int n = model.num_q();
+  // the same MuJoCo compiler options as the mass-matrix test above
+  std::string xml = read_text(kDir + "two_arm_satellite.urdf");
+  const auto replace_all = [&](const std::string& from, const std::string& to) {
+    for (std::size_t at = xml.find(from); at != std::string::npos;
+         at = xml.find(from, at + to.size()))
+      xml.replace(at, from.size(), to);
+  };
+  replace_all("\"world\"", "\"space\"");
+  replace_all("<robot name=\"two_arm_satellite\">",
+              "<robot name=\"two_arm_satellite\"><mujoco><compiler fusestatic=\"true\" "
+              "discardvisual=\"true\" "
+              "balanceinertia=\"false\" inertiafromgeom=\"false\" angle=\"radian\" "
+              "strippath=\"true\"/></mujoco>");
+  replace_all("<collision>\n      <geometry><box size=\"2 2 2\"/></geometry>\n    </collision>",
+              "");
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("spacedyn_mujoco_xfrc_" + std::to_string(::getpid()) + ".urdf"))
+                               .string();
+  std::ofstream(path) << xml;
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  std::filesystem::remove(path);
+  ASSERT_NE(m, nullptr) << error;
+  for (int k = 0; k < 3; ++k) m->opt.gravity[k] = 0.0;
+  mjData* d = mj_makeData(m);
+  ASSERT_EQ(m->nv, 6 + n);
+  const int base_body = mj_name2id(m, mjOBJ_BODY, "bus");
+  const int free_joint = mj_name2id(m, mjOBJ_JOINT, "float");
+  ASSERT_GE(base_body, 0);
+  ASSERT_GE(free_joint, 0);
+  const Vector3d c_B(m->body_ipos[3 * base_body], m->body_ipos[3 * base_body + 1],
+                     m->body_ipos[3 * base_body + 2]);
+  // our body b is MuJoCo's body of the same name (fixed children merged by both)
+  std::vector<int> mj_body(static_cast<std::size_t>(model.num_links()) + 1);
+  for (int b = 0; b <= model.num_links(); ++b) {
+    mj_body[static_cast<std::size_t>(b)] = mj_name2id(m, mjOBJ_BODY, model.body_name(b).c_str());
+    ASSERT_GE(mj_body[static_cast<std::size_t>(b)], 0) << model.body_name(b);
+  }
+  Data data(model);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    State s = test::random_state(model, seed);
+    s.v_WB.setZero();
+    s.w_WB.setZero();
+    s.qd.setZero();
+    const Eigen::Matrix3d R = s.q_WB.toRotationMatrix();
+    const Vector3d r = -R * c_B;
+    const int qa = m->jnt_qposadr[free_joint], va = m->jnt_dofadr[free_joint];
+    const Vector3d origin = s.p_WB + r;
+    for (int k = 0; k < 3; ++k) d->qpos[qa + k] = origin(k);
+    d->qpos[qa + 3] = s.q_WB.w();
+    d->qpos[qa + 4] = s.q_WB.x();
+    d->qpos[qa + 5] = s.q_WB.y();
+    d->qpos[qa + 6] = s.q_WB.z();
+    MatrixXd T = MatrixXd::Zero(6 + n, 6 + n);
+    T.block<3, 3>(va, 0).setIdentity();
+    T.block<3, 3>(va, 3) = -skew(r);
+    T.block<3, 3>(va + 3, 3) = R.transpose();
+    for (int i = 0; i < n; ++i) {
+      const int j = mj_name2id(m, mjOBJ_JOINT, im.joints[i].name.c_str());
+      ASSERT_GE(j, 0) << im.joints[i].name;
+      d->qpos[m->jnt_qposadr[j]] = s.q(i);
+      T(m->jnt_dofadr[j], 6 + i) = 1.0;
+    }
+    for (int k = 0; k < m->nv; ++k) d->qvel[k] = 0.0;
+    // the same wrenches on both sides: (F; T) per body, MuJoCo's row (force, torque)
+    Loads loads(model);
+    loads.wrench_L = Matrix6Xd::Zero(6, model.num_links() + 1);
+    for (int k = 0; k < 6 * m->nbody; ++k) d->xfrc_applied[k] = 0.0;
+    for (int b = 0; b <= model.num_links(); ++b) {
+      const Vector6d w = test::random_vector(6, 100 * seed + static_cast<unsigned>(b), 5.0);
+      loads.wrench_L.col(b) = w;
+      for (int k = 0; k < 6; ++k)
+        d->xfrc_applied[6 * mj_body[static_cast<std::size_t>(b)] + k] = w(k);
+    }
+    mj_forward(m, d);
+    const VectorXd qacc_mj = Eigen::Map<const VectorXd>(d->qacc_smooth, m->nv);
+    const VectorXd ours = T * forward_dynamics(model, data, s, loads);
+    EXPECT_GT(qacc_mj.norm(), 0.1) << "seed " << seed;
+    EXPECT_TRUE(near(ours, qacc_mj, 1e-9)) << "seed " << seed;
   }
   mj_deleteData(d);
   mj_deleteModel(m);
