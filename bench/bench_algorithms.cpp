@@ -157,6 +157,19 @@ void InverseDynamicsWrenches(benchmark::State& st) {
 }
 BENCHMARK(InverseDynamicsWrenches);
 
+// link wrenches on every body (issue 18), besides the end-point wrench
+void InverseDynamicsLinkWrenches(benchmark::State& st) {
+  Fixture& f = fixture();
+  const Matrix6Xd wrench_L = Matrix6Xd::Constant(6, f.model.num_links() + 1, 0.5);
+  for (auto _ : st) {
+    const bench::Sample& s = f.next();
+    benchmark::DoNotOptimize(
+        inverse_dynamics(f.model, f.data, s.state, s.acc, s.loads.wrench_E, wrench_L).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(InverseDynamicsLinkWrenches);
+
 void ForwardDynamicsABA(benchmark::State& st) {
   Fixture& f = fixture();
   for (auto _ : st) {
