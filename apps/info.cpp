@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -39,6 +40,17 @@ std::string vec(const Eigen::Vector3d& v) {
   return "(" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + ")";
 }
 
+// A joint's limits for the text listing: ", limits [lower, upper] rad, effort e N m, velocity
+// v rad/s" (m, N, m/s for a prismatic joint), nothing for a joint without limits.
+std::string limits_text(const Model& model, int i) {
+  const std::optional<JointLimits>& l = model.joint_limits(i);
+  if (!l) return "";
+  const bool prismatic = model.joint_type(i) == JointType::Prismatic;
+  return ", limits [" + number(l->lower) + ", " + number(l->upper) + "] " +
+         (prismatic ? "m" : "rad") + ", effort " + number(l->effort) + (prismatic ? " N" : " N m") +
+         ", velocity " + number(l->velocity) + (prismatic ? " m/s" : " rad/s");
+}
+
 // System centroid at q = 0, base at the origin with identity attitude: in the base frame,
 // measured from the base centroid [m]. One pass down the tree in O(n) memory (no Data: its
 // num_v x num_v matrices would be gigabytes on a long chain). At q = 0 every joint rotation
@@ -69,15 +81,15 @@ std::string info_usage() {
   return "usage: spacedyn info MODEL [--json] [--fixed-base] [--end-point NAME]...\n"
          "         [--inertia warn|repair|strict] [--strict]\n"
          "  Prints the link tree of MODEL (\"rrc7\", a .urdf file or a JSON model file):\n"
-         "  joint types and axes, masses, total mass, centroid, end points, the\n"
-         "  merges and assumptions the URDF loader made (docs/urdf.md), and the\n"
-         "  non-physical inertias found (warnings).\n"
+         "  joint names, types, axes and limits, masses, total mass, centroid, end\n"
+         "  points, the merges and assumptions the URDF loader made (docs/urdf.md),\n"
+         "  and the non-physical inertias found (warnings).\n"
          "  --json            one JSON object: name, source, base (\"free\"/\"fixed\"),\n"
          "                    base_link, total_mass [kg], num_q, num_v, centroid [m],\n"
-         "                    links[] (name, parent, joint, joint_type, axis, mass,\n"
-         "                    frames), end_points, notes, warnings[] (source, line,\n"
-         "                    link, rule, detail, repaired, moments, repaired_moments,\n"
-         "                    text)\n"
+         "                    links[] (name, parent, joint, joint_type, limits (null\n"
+         "                    or lower, upper, effort, velocity), axis, mass, frames),\n"
+         "                    end_points, notes, warnings[] (source, line, link, rule,\n"
+         "                    detail, repaired, moments, repaired_moments, text)\n"
          "  --fixed-base      load the base as fixed (default: free-floating)\n"
          "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
          "                    every leaf link)\n" +
@@ -140,10 +152,17 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
       j["links"] = nlohmann::ordered_json::array();
       for (int i = 1; i <= n; ++i) {
         const UrdfJoint& jt = m.joints[i - 1];
+        const std::optional<JointLimits>& l = model.joint_limits(i);
+        const nlohmann::ordered_json limits = l ? nlohmann::ordered_json{{"lower", l->lower},
+                                                                         {"upper", l->upper},
+                                                                         {"effort", l->effort},
+                                                                         {"velocity", l->velocity}}
+                                                : nlohmann::ordered_json(nullptr);
         j["links"].push_back({{"name", model.body_name(i)},
                               {"parent", model.body_name(model.parent(i))},
-                              {"joint", jt.name},
-                              {"joint_type", jt.type},
+                              {"joint", model.joint_name(i)},
+                              {"joint_type", model.joint_type_name(i)},
+                              {"limits", limits},
                               {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
                               {"mass", model.mass(i)},
                               {"frames", merged[i]}});
@@ -189,7 +208,8 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
           os << "  [base]";
         } else {
           const UrdfJoint& jt = m.joints[b - 1];
-          os << "  <- " << jt.name << " (" << jt.type << ", axis " << vec(jt.axis) << ")";
+          os << "  <- " << model.joint_name(b) << " (" << model.joint_type_name(b) << ", axis "
+             << vec(jt.axis) << limits_text(model, b) << ")";
         }
         os << "  " << number(model.mass(b)) << " kg";
         for (const std::string& f : merged[b]) os << "  +" << f;

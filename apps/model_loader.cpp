@@ -2,6 +2,7 @@
 #include "model_loader.hpp"
 
 #include <cctype>
+#include <optional>
 #include <stdexcept>
 
 #include "options.hpp"
@@ -48,8 +49,15 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
                       Eigen::Vector3d::Zero(), 0});
   for (int i = 1; i <= model.num_links(); ++i) {
     UrdfJoint j;
-    j.name = "joint" + std::to_string(i);
-    j.type = model.joint_type(i) == JointType::Prismatic ? "prismatic" : "revolute";
+    j.name = model.joint_name(i);
+    j.type = model.joint_type_name(i);
+    if (const std::optional<JointLimits>& l = model.joint_limits(i)) {
+      j.has_limits = true;
+      j.lower = l->lower;
+      j.upper = l->upper;
+      j.effort = l->effort;
+      j.velocity = l->velocity;
+    }
     j.parent = model.body_name(model.parent(i));
     j.child = model.body_name(i);
     m.joints.push_back(j);

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 
 #include "inertia_rules.hpp"
 #include "model_cache.hpp"
@@ -164,6 +165,44 @@ std::string check_names(const LinkParameters& p) {
   return {};
 }
 
+std::string check_joint_limits(const JointLimits& l) {
+  const std::pair<const char*, double> fields[] = {
+      {"lower", l.lower}, {"upper", l.upper}, {"effort", l.effort}, {"velocity", l.velocity}};
+  for (const auto& [field, value] : fields)
+    if (!std::isfinite(value)) return std::string(field) + " is NaN or infinite";
+  if (l.lower > l.upper) return "lower = " + show(l.lower) + " > upper = " + show(l.upper);
+  if (l.effort < 0.0) return "effort = " + show(l.effort) + " is negative";
+  if (l.velocity < 0.0) return "velocity = " + show(l.velocity) + " is negative";
+  return {};
+}
+
+std::string check_joints(const LinkParameters& p) {
+  const std::size_t n = p.BB.size();
+  for (const auto& [field, size] : {std::make_pair("joint_names", p.joint_names.size()),
+                                    std::make_pair("joint_limits", p.joint_limits.size())})
+    if (size != 0 && size != n)
+      return std::string("model: ") + field + " has " + std::to_string(size) +
+             " entries but BB has " + std::to_string(n);
+  std::unordered_map<std::string_view, std::size_t> seen;  // name -> joint (1-based)
+  seen.reserve(p.joint_names.size());
+  for (std::size_t k = 0; k < p.joint_names.size(); ++k) {
+    const std::string& name = p.joint_names[k];
+    const std::string where = "joint " + std::to_string(k + 1) + ": ";
+    const std::string bad = name_problem(name);
+    if (!bad.empty()) return where + bad;
+    const auto [it, fresh] = seen.emplace(std::string_view(name), k + 1);
+    if (!fresh)
+      return where + "name " + quoted(name) + " is also the name of joint " +
+             std::to_string(it->second);
+  }
+  for (std::size_t k = 0; k < p.joint_limits.size(); ++k) {
+    if (!p.joint_limits[k]) continue;
+    const std::string bad = check_joint_limits(*p.joint_limits[k]);
+    if (!bad.empty()) return "joint " + std::to_string(k + 1) + ": limits: " + bad;
+  }
+  return {};
+}
+
 std::string InertiaWarning::text() const {
   std::string s =
       source.empty() ? "" : source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
@@ -216,6 +255,7 @@ Model::Model(LinkParameters p, ModelOptions options)
   check_size("Qe", lp.Qe.size());
   if (!lp.link_names.empty()) check_size("link_names", lp.link_names.size());
   if (const std::string bad = check_names(lp); !bad.empty()) throw ModelError(bad);
+  if (const std::string bad = check_joints(lp); !bad.empty()) throw ModelError(bad);
   if (!lp.gravity.allFinite()) fail("model", "gravity has a NaN or infinite entry");
   gravity_ = lp.gravity;
 
@@ -238,6 +278,8 @@ Model::Model(LinkParameters p, ModelOptions options)
   p_LJ_.assign(n_ + 1, Eigen::Vector3d::Zero());
   R_PJ_.assign(n_ + 1, Eigen::Matrix3d::Identity());
   names_.assign(n_ + 1, "");
+  joint_names_.assign(n_ + 1, "");
+  joint_limits_.assign(n_ + 1, std::nullopt);
   endpoint_of_link_.assign(n_ + 1, -1);
   mass_[0] = lp.m0;
   inertia_[0] = lp.inertia0;
@@ -304,6 +346,8 @@ Model::Model(LinkParameters p, ModelOptions options)
     p_LJ_[i] = cc(i, i);
     R_PJ_[i] = rpy_to_rotation(lp.Qi[k]);
     names_[i] = lp.link_names.empty() ? "link" + std::to_string(i) : lp.link_names[k];
+    joint_names_[i] = lp.joint_names.empty() ? "joint" + std::to_string(i) : lp.joint_names[k];
+    if (!lp.joint_limits.empty()) joint_limits_[i] = lp.joint_limits[k];
 
     // end points in increasing link order, each with its chain from the base
     if (lp.SE[k] == 1) {
@@ -408,6 +452,17 @@ int Model::body_index(const std::string& name) const {
   for (int b = 0; b <= n_; ++b)
     if (names_[b] == name) return b;
   return -1;
+}
+
+int Model::joint_index(const std::string& name) const {
+  for (int i = 1; i <= n_; ++i)
+    if (joint_names_[i] == name) return i;
+  return -1;
+}
+
+const char* Model::joint_type_name(int i) const {
+  if (joint_type_[i] == JointType::Prismatic) return "prismatic";
+  return joint_limits_[i] ? "revolute" : "continuous";
 }
 
 int Model::endpoint_index(const std::string& link_name) const {

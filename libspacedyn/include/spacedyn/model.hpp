@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,19 @@ namespace spacedyn {
 
 enum class JointType { Revolute, Prismatic };
 enum class BaseType { Free, Fixed };
+
+/// A joint's limits as a model file gives them (URDF's <limit>). Kept for users and for
+/// export; the engine does not enforce them. Finite, lower <= upper, effort and velocity >= 0.
+struct JointLimits {
+  double lower = 0.0;     ///< lowest position [rad or m]
+  double upper = 0.0;     ///< highest position [rad or m]
+  double effort = 0.0;    ///< largest effort [N m or N]
+  double velocity = 0.0;  ///< largest rate [rad/s or m/s]
+  bool operator==(const JointLimits& o) const {
+    return lower == o.lower && upper == o.upper && effort == o.effort && velocity == o.velocity;
+  }
+  bool operator!=(const JointLimits& o) const { return !(*this == o); }
+};
 
 /// SpaceDyn's link parameters (the `LP` struct), as a user writes them.
 /// Links are numbered 1..n as in SpaceDyn; index k of every per-link vector is
@@ -47,6 +61,14 @@ struct LinkParameters {
   std::vector<std::string> link_names;  ///< optional; size n or empty ("link1", ...)
   std::string base_name;                ///< optional; empty means "base"
 
+  /// Joint metadata (optional, not used by the algorithms). joint_names: size n or empty
+  /// ("joint1", ...). joint_limits: size n or empty (no joint has limits); an entry without
+  /// a value is a joint without limits. The type a model file gives a joint follows from
+  /// J_type and the limits: 'R' with limits is "revolute", 'R' without is "continuous",
+  /// 'P' is "prismatic" (Model::joint_type_name).
+  std::vector<std::string> joint_names;
+  std::vector<std::optional<JointLimits>> joint_limits;
+
   int num_q() const { return static_cast<int>(BB.size()); }
 };
 
@@ -57,6 +79,21 @@ struct LinkParameters {
 /// valid, else a message naming the body, e.g. "link 3: name is empty" or
 /// "link 5: name \"arm\" is also the name of link 2".
 std::string check_names(const LinkParameters& parameters);
+
+/// The limits' rule: every number finite, lower <= upper, effort >= 0, velocity >= 0. Returns
+/// an empty string if valid, else the rule broken with the offending value, e.g.
+/// "lower = 2 > upper = 1", "effort = -1 is negative" or "velocity is NaN or infinite".
+std::string check_joint_limits(const JointLimits& limits);
+
+/// The joint metadata's rule, checked by Model's constructor (the JSON reader and the URDF
+/// import check the same rules where the values enter): joint_names and joint_limits have n
+/// entries or none; every joint name is non-empty, valid UTF-8 without control characters
+/// and differs from the other joints' names (as check_names; joints and bodies are named
+/// apart, as in URDF); every limit passes check_joint_limits. Returns an empty string if
+/// valid, else one line naming the joint and the rule, e.g. "joint 3: name is empty",
+/// "joint 2: name \"elbow\" is also the name of joint 1" or
+/// "joint 4: limits: effort = -1 is negative".
+std::string check_joints(const LinkParameters& parameters);
 
 /// A rotation made of quarter turns (a signed permutation): column j is
 /// sign[j] times unit axis axis[j]. Lets kinematics compose R_A R by reordering
@@ -187,6 +224,17 @@ class Model {
   /// The body named `name` (body_name(b) == name: 0 for the base, i for link i), or -1 if no
   /// body has that name. O(n) string comparisons: look a name up once and keep the index.
   int body_index(const std::string& name) const;
+  /// Joint i's name (i = 1..n: the joint that moves link i): LinkParameters::joint_names,
+  /// default "joint<i>".
+  const std::string& joint_name(int i) const { return joint_names_[i]; }
+  /// The joint i named `name` (1..n; its coordinate is q(i-1)), or -1 if no joint has that
+  /// name. O(n) string comparisons, as body_index.
+  int joint_index(const std::string& name) const;
+  /// Joint i's limits (LinkParameters::joint_limits), or no value if it has none.
+  const std::optional<JointLimits>& joint_limits(int i) const { return joint_limits_[i]; }
+  /// Joint i's type as a URDF file names it: "revolute" (R with limits), "continuous" (R
+  /// without limits) or "prismatic".
+  const char* joint_type_name(int i) const;
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
   int endpoint_of_link(int b) const { return endpoint_of_link_[b]; }
@@ -221,6 +269,8 @@ class Model {
   std::vector<Eigen::Matrix3d> R_PJ_;
   std::vector<SignedAxes> R_PJ_axes_;
   std::vector<std::string> names_;
+  std::vector<std::string> joint_names_;                  // [0] unused
+  std::vector<std::optional<JointLimits>> joint_limits_;  // [0] unused
   std::vector<EndPoint> endpoints_;
   std::vector<int> endpoint_of_link_;
   std::vector<InertiaWarning> warnings_;

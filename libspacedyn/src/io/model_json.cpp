@@ -2,6 +2,7 @@
 // writer (full-precision, one element per line for per-link arrays).
 #include "spacedyn/io/model_json.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -27,8 +29,12 @@ using json::Json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
 const std::set<std::string> kModelKeys = {
-    "name", "base",     "gravity", "base_name", "link_names", "num_q", "BB", "J_type", "SE",
-    "m0",   "inertia0", "m",       "inertia",   "c0",         "ce",    "Qi", "Qe",     "cc"};
+    "name",   "base", "gravity", "base_name", "link_names",  "num_q",       "BB",
+    "J_type", "SE",   "m0",      "inertia0",  "m",           "inertia",     "c0",
+    "ce",     "Qi",   "Qe",      "cc",        "joint_names", "joint_limits"};
+
+// Keys of one joint_limits entry (besides "_comment..." keys), all required.
+const std::set<std::string> kLimitKeys = {"lower", "upper", "effort", "velocity"};
 
 using json::describe;
 using json::is_comment_key;
@@ -172,6 +178,35 @@ LinkParameters read_model(Reader reader, const Json& model,
   // the names' rule is Model's (check_names), reported against the file here
   if (const std::string bad = check_names(p); !bad.empty())
     reader.fail(bad.rfind("base", 0) == 0 ? "base_name" : "link_names", bad);
+
+  // Joint metadata: names (Model's rule, check_joints) and limits (null: none).
+  if (model.contains("joint_names")) {
+    p.joint_names = per_link<std::string>(
+        reader, model, "joint_names", n, "strings",
+        [&](const Json& j, const std::string& f) { return reader.string(j, f); });
+  }
+  if (model.contains("joint_limits")) {
+    p.joint_limits = per_link<std::optional<JointLimits>>(
+        reader, model, "joint_limits", n, "null or {lower, upper, effort, velocity} objects",
+        [&](const Json& j, const std::string& f) -> std::optional<JointLimits> {
+          if (j.is_null()) return std::nullopt;
+          if (!j.is_object())
+            reader.fail(f,
+                        "expected null (no limits) or an object {lower, upper, effort, "
+                        "velocity}, got " +
+                            describe(j));
+          reader.check_keys(j, kLimitKeys, f + ".");
+          JointLimits l;
+          l.lower = reader.number(reader.require(j, "lower", f + "."), f + ".lower");
+          l.upper = reader.number(reader.require(j, "upper", f + "."), f + ".upper");
+          l.effort = reader.number(reader.require(j, "effort", f + "."), f + ".effort");
+          l.velocity = reader.number(reader.require(j, "velocity", f + "."), f + ".velocity");
+          if (const std::string bad = check_joint_limits(l); !bad.empty()) reader.fail(f, bad);
+          return l;
+        });
+  }
+  // limits are checked above, so only the names can still break Model's rule here
+  if (const std::string bad = check_joints(p); !bad.empty()) reader.fail("joint_names", bad);
   return p;
 }
 
@@ -210,8 +245,9 @@ std::string format_items(const std::vector<std::pair<std::string, Json>>& items)
   for (std::size_t k = 0; k < items.size(); ++k) {
     const auto& [key, value] = items[k];
     out += "  " + Json(key).dump() + ": ";
-    const bool nested =
-        value.is_array() && !value.empty() && (value[0].is_array() || value[0].is_object());
+    const bool nested = value.is_array() &&
+                        std::any_of(value.begin(), value.end(),
+                                    [](const Json& e) { return e.is_array() || e.is_object(); });
     if (nested) {
       out += "[\n";
       for (std::size_t e = 0; e < value.size(); ++e) {
@@ -294,6 +330,25 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   }
   items.emplace_back("cc", cc_list);
   if (!p.link_names.empty()) items.emplace_back("link_names", p.link_names);
+  if (!p.joint_names.empty()) items.emplace_back("joint_names", p.joint_names);
+  if (!p.joint_limits.empty()) {
+    Json limits = Json::array();
+    for (std::size_t k = 0; k < p.joint_limits.size(); ++k) {
+      const std::optional<JointLimits>& l = p.joint_limits[k];
+      if (!l) {
+        limits.push_back(nullptr);
+        continue;
+      }
+      const std::string field = Reader::index("joint_limits", k);
+      Json entry = Json::object();
+      entry["lower"] = finite_number(l->lower, field + ".lower");
+      entry["upper"] = finite_number(l->upper, field + ".upper");
+      entry["effort"] = finite_number(l->effort, field + ".effort");
+      entry["velocity"] = finite_number(l->velocity, field + ".velocity");
+      limits.push_back(std::move(entry));
+    }
+    items.emplace_back("joint_limits", limits);
+  }
 
   // One item per line; arrays of arrays or objects get one element per line.
   try {

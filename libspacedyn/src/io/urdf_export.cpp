@@ -76,7 +76,8 @@ XMLElement* joint(XMLElement* robot, const std::string& name, const char* type,
 UrdfExportOptions export_options(const UrdfImport& import) {
   UrdfExportOptions o;
   o.robot_name = import.robot_name;
-  o.joints = import.joints;
+  // the joints' names, types and limits travel in import.parameters (joint_names,
+  // joint_limits), the default source of export_urdf
   o.end_point_names = import.end_points;
   return o;
 }
@@ -99,8 +100,7 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
   link[0] = model.body_name(0);
   for (int i = 1; i <= n; ++i) {
     link[i] = model.body_name(i);
-    joint_name[i] =
-        options.joints.empty() ? "joint" + std::to_string(i) : options.joints[i - 1].name;
+    joint_name[i] = options.joints.empty() ? model.joint_name(i) : options.joints[i - 1].name;
   }
   for (int k = 0; k < model.num_endpoints(); ++k) {
     const int i = model.endpoints()[k].link;
@@ -149,9 +149,15 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
     l->SetAttribute("name", link[i].c_str());
     inertial(l, p.m[k], c_i, p.inertia[k]);
 
+    // names, types and limits: the options' joints when given, else the parameters'
     const bool prismatic = p.J_type[k] == 'P';
-    const UrdfJoint* info = options.joints.empty() ? nullptr : &options.joints[k];
-    const bool limited = info && info->has_limits;
+    bool limited = model.joint_limits(i).has_value();
+    JointLimits limits = limited ? *model.joint_limits(i) : JointLimits{};
+    if (!options.joints.empty()) {
+      const UrdfJoint& info = options.joints[k];
+      limited = info.has_limits;
+      limits = JointLimits{info.lower, info.upper, info.effort, info.velocity};
+    }
     const char* type = prismatic ? "prismatic" : (limited ? "revolute" : "continuous");
     XMLElement* j = joint(robot, joint_name[i], type, link[bb], link[i]);
     origin(j, c_parent + model.p_PJ(i), model.R_PJ(i));
@@ -159,11 +165,11 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
     if (prismatic || limited) {
       XMLElement* lim = child(j, "limit");
       if (limited) {
-        lim->SetAttribute("lower", number(info->lower).c_str());
-        lim->SetAttribute("upper", number(info->upper).c_str());
+        lim->SetAttribute("lower", number(limits.lower).c_str());
+        lim->SetAttribute("upper", number(limits.upper).c_str());
       }
-      lim->SetAttribute("effort", limited ? number(info->effort).c_str() : "0");
-      lim->SetAttribute("velocity", limited ? number(info->velocity).c_str() : "0");
+      lim->SetAttribute("effort", limited ? number(limits.effort).c_str() : "0");
+      lim->SetAttribute("velocity", limited ? number(limits.velocity).c_str() : "0");
     }
     // end point: a massless link on a fixed joint at ce, rotated by Qe
     if (p.SE[k] == 1) {

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -435,11 +436,20 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
   if (limit) {
     const double lower = r.number(*limit, "lower", false, 0.0);
     const double upper = r.number(*limit, "upper", false, 0.0);
-    r.number(*limit, "effort", true, 0.0);
-    r.number(*limit, "velocity", true, 0.0);
+    const double effort = r.number(*limit, "effort", true, 0.0);
+    const double velocity = r.number(*limit, "velocity", true, 0.0);
     if ((joint.type == "revolute" || joint.type == "prismatic") && lower > upper) {
       std::ostringstream os;
       os << "lower limit " << lower << " > upper limit " << upper;
+      r.add(limit->GetLineNum(), os.str(), true);
+    }
+    // the limits are kept (LinkParameters::joint_limits): effort and velocity are >= 0
+    if ((joint.type == "revolute" || joint.type == "prismatic") &&
+        (effort < 0.0 || velocity < 0.0)) {
+      std::ostringstream os;
+      os << (effort < 0.0 ? "effort limit " : "velocity limit ")
+         << (effort < 0.0 ? effort : velocity) << " is negative (effort and velocity limits are "
+         << ">= 0)";
       r.add(limit->GetLineNum(), os.str(), true);
     }
   }
@@ -1079,6 +1089,11 @@ void list_joints(const Tree& t, UrdfImport& out) {
       j.velocity = uj->limits->velocity;
     }
     out.joints.push_back(j);
+    out.parameters.joint_names.push_back(j.name);
+    out.parameters.joint_limits.push_back(
+        j.has_limits
+            ? std::optional<JointLimits>(JointLimits{j.lower, j.upper, j.effort, j.velocity})
+            : std::nullopt);
   }
 }
 

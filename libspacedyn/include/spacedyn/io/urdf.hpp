@@ -80,14 +80,17 @@ UrdfImport import_urdf_string(const std::string& xml, const std::string& source_
 /// Names and limits to write with export_urdf (all optional).
 struct UrdfExportOptions {
   std::string robot_name;  ///< default: parameters.name, else "robot"
-  std::vector<UrdfJoint>
-      joints;  ///< per joint: name, type, limits; empty: "joint<i>", continuous / prismatic
+  /// per joint: name, type, limits, overriding the parameters' joint_names and joint_limits;
+  /// empty (the default): those of the parameters (default "joint<i>", continuous or
+  /// prismatic without limits)
+  std::vector<UrdfJoint> joints;
   /// per end point: frame link name; default (or when it is the carrying link's own name)
   /// "<link>_end_point"
   std::vector<std::string> end_point_names;
 };
 
-/// Export options that keep an import's joint names, types, limits and end-point names.
+/// Export options that keep an import's robot name and end-point names (its joint names,
+/// types and limits are in import.parameters, which export_urdf reads by default).
 UrdfExportOptions export_options(const UrdfImport& import);
 
 /// URDF text of `parameters` (TinyXML2): the base link at the base centroid
