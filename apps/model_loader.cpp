@@ -64,6 +64,9 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
     m.frames.push_back({model.body_name(i), i, false, model.mass(i), Eigen::Matrix3d::Identity(),
                         Eigen::Vector3d::Zero(), 0});
   }
+  // named frames, listed as frames on their bodies (as a URDF's merged links)
+  for (const Frame& f : model.frames())
+    m.frames.push_back({f.name, f.body, true, 0.0, f.R_LF, f.p_LF, 0});
   for (const EndPoint& e : model.endpoints()) m.end_points.push_back(model.body_name(e.link));
   return m;
 }

@@ -7,6 +7,7 @@ add_library(spacedyn
   src/checks.cpp
   src/kinematics.cpp
   src/jacobians.cpp
+  src/frames.cpp
   src/inertia_matrix.cpp
   src/inverse_dynamics.cpp
   src/forward_dynamics.cpp

@@ -14,6 +14,8 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(
   z_WJ.assign(nb, Eigen::Vector3d::UnitZ());
   p_WE.assign(ne, Eigen::Vector3d::Zero());
   R_WE.assign(ne, Eigen::Matrix3d::Identity());
+  p_WF.assign(static_cast<std::size_t>(model.num_frames()), Eigen::Vector3d::Zero());
+  R_WF.assign(static_cast<std::size_t>(model.num_frames()), Eigen::Matrix3d::Identity());
   v_WL.assign(nb, Eigen::Vector3d::Zero());
   w_WL.assign(nb, Eigen::Vector3d::Zero());
   vd_WL.assign(nb, Eigen::Vector3d::Zero());
@@ -45,6 +47,7 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(
   rhs = Eigen::VectorXd::Zero(nv);
   J_m = Matrix6Xd::Zero(6, n);
   J_L = Matrix6Xd::Zero(6, n);
+  J_F = Matrix6Xd::Zero(6, n);
   J_GJ = Matrix6Xd::Zero(6, n);
   H_bm = Matrix6Xd::Zero(6, n);
   X_bm = Matrix6Xd::Zero(6, n);

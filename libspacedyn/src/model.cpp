@@ -203,6 +203,36 @@ std::string check_joints(const LinkParameters& p) {
   return {};
 }
 
+std::string check_frames(const LinkParameters& p) {
+  const int n = p.num_q();
+  const bool named_links = static_cast<int>(p.link_names.size()) == n;
+  // body names (as Model gives them) -> body
+  std::unordered_map<std::string, int> bodies;
+  bodies.emplace(p.base_name.empty() ? std::string("base") : p.base_name, 0);
+  for (int i = 1; i <= n; ++i)
+    bodies.emplace(
+        named_links ? p.link_names[static_cast<std::size_t>(i - 1)] : "link" + std::to_string(i),
+        i);
+  std::unordered_map<std::string_view, std::size_t> seen;  // frame name -> frame
+  for (std::size_t f = 0; f < p.frames.size(); ++f) {
+    const FrameParameters& frame = p.frames[f];
+    const std::string where = "frame " + std::to_string(f);
+    if (const std::string bad = name_problem(frame.name); !bad.empty()) return where + ": " + bad;
+    if (const auto [it, fresh] = seen.emplace(std::string_view(frame.name), f); !fresh)
+      return where + ": name " + quoted(frame.name) + " is also the name of frame " +
+             std::to_string(it->second);
+    if (const auto it = bodies.find(frame.name); it != bodies.end())
+      return where + ": name " + quoted(frame.name) + " is also the name of " +
+             (it->second == 0 ? std::string("the base") : link_label(it->second));
+    const std::string label = where + " " + quoted(frame.name);
+    if (frame.body < 0 || frame.body > n)
+      return label + ": body " + std::to_string(frame.body) + " is not 0.." + std::to_string(n);
+    if (!frame.p_LF.allFinite()) return label + ": p_LF has a NaN or infinite entry";
+    if (!frame.Qf.allFinite()) return label + ": Qf has a NaN or infinite entry";
+  }
+  return {};
+}
+
 std::string InertiaWarning::text() const {
   std::string s =
       source.empty() ? "" : source + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
@@ -256,6 +286,10 @@ Model::Model(LinkParameters p, ModelOptions options)
   if (!lp.link_names.empty()) check_size("link_names", lp.link_names.size());
   if (const std::string bad = check_names(lp); !bad.empty()) throw ModelError(bad);
   if (const std::string bad = check_joints(lp); !bad.empty()) throw ModelError(bad);
+  if (const std::string bad = check_frames(lp); !bad.empty()) throw ModelError(bad);
+  frames_.reserve(lp.frames.size());
+  for (const FrameParameters& f : lp.frames)
+    frames_.push_back(Frame{f.name, f.body, f.p_LF, rpy_to_rotation(f.Qf)});
   if (!lp.gravity.allFinite()) fail("model", "gravity has a NaN or infinite entry");
   gravity_ = lp.gravity;
 
@@ -457,6 +491,12 @@ int Model::body_index(const std::string& name) const {
 int Model::joint_index(const std::string& name) const {
   for (int i = 1; i <= n_; ++i)
     if (joint_names_[i] == name) return i;
+  return -1;
+}
+
+int Model::frame_index(const std::string& name) const {
+  for (std::size_t f = 0; f < frames_.size(); ++f)
+    if (frames_[f].name == name) return static_cast<int>(f);
   return -1;
 }
 

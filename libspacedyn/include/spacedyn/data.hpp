@@ -61,6 +61,8 @@ struct Data {
   std::vector<Eigen::Vector3d> z_WJ;  ///< joint b unit axis, inertial ([0] unused)
   std::vector<Eigen::Vector3d> p_WE;  ///< POS_e: end point k position, inertial [m]
   std::vector<Eigen::Matrix3d> R_WE;  ///< ORI_e: end point k frame -> inertial
+  std::vector<Eigen::Vector3d> p_WF;  ///< frame_pose: named frame f's origin, inertial [m]
+  std::vector<Eigen::Matrix3d> R_WF;  ///< frame_pose: named frame f's axes -> inertial
 
   // --- velocities / accelerations (forward_velocities, forward_accelerations) --
   std::vector<Eigen::Vector3d> v_WL;   ///< vv: body b centroid velocity, inertial [m/s]
@@ -117,6 +119,7 @@ struct Data {
   // --- Jacobians (rows (v; w) [m/s; rad/s] per unit qd, inertial; 6 x n) --------
   Matrix6Xd J_m;   ///< endpoint_jacobian: end-point Jacobian J_m (base held still)
   Matrix6Xd J_L;   ///< link_jacobian: link centroid Jacobian, rows (J_T; J_R)
+  Matrix6Xd J_F;   ///< frame_jacobian: named frame Jacobian (base held still)
   Matrix6Xd J_GJ;  ///< generalized_jacobian: generalized Jacobian J_GJ
   /// generalized_jacobian_drift: end-point twist J_b H_b^-1 PL from the momentum, inertial
   /// [m/s; rad/s]

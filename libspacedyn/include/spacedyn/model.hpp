@@ -27,6 +27,16 @@ struct JointLimits {
   bool operator!=(const JointLimits& o) const { return !(*this == o); }
 };
 
+/// A named frame fixed on a body (a tool flange, a camera, a URDF link merged by a fixed
+/// joint): frame F of docs/conventions.md, given in the body frame L as an end point is.
+struct FrameParameters {
+  std::string name;                                ///< unique among the frames and the bodies
+  int body = 0;                                    ///< 0 = the base, i = link i
+  Eigen::Vector3d p_LF = Eigen::Vector3d::Zero();  ///< body centroid -> frame origin, L [m]
+  /// frame axes in L as (roll, pitch, yaw) [rad]: R_LF = Rx Ry Rz (as Qe)
+  Eigen::Vector3d Qf = Eigen::Vector3d::Zero();
+};
+
 /// SpaceDyn's link parameters (the `LP` struct), as a user writes them.
 /// Links are numbered 1..n as in SpaceDyn; index k of every per-link vector is
 /// link k+1. Units SI. Frames: the axes of link frame i are those of joint i
@@ -68,6 +78,8 @@ struct LinkParameters {
   /// 'P' is "prismatic" (Model::joint_type_name).
   std::vector<std::string> joint_names;
   std::vector<std::optional<JointLimits>> joint_limits;
+  /// Named frames (optional), any number per body, in any order (Model::frames keeps it).
+  std::vector<FrameParameters> frames;
 
   int num_q() const { return static_cast<int>(BB.size()); }
 };
@@ -95,6 +107,14 @@ std::string check_joint_limits(const JointLimits& limits);
 /// "joint 4: limits: effort = -1 is negative".
 std::string check_joints(const LinkParameters& parameters);
 
+/// The frames' rule, checked by Model's constructor: every frame's name is non-empty, valid
+/// UTF-8 without control characters, differs from the other frames' names and from every body
+/// name; its body is 0..n; p_LF and Qf are finite. Returns an empty string if valid, else one
+/// line naming the frame (0-based, as Model::frames) and the rule, e.g.
+/// "frame 2 \"tool0\": body 9 is not 0..7" or
+/// "frame 3: name \"camera\" is also the name of frame 1".
+std::string check_frames(const LinkParameters& parameters);
+
 /// A rotation made of quarter turns (a signed permutation): column j is
 /// sign[j] times unit axis axis[j]. Lets kinematics compose R_A R by reordering
 /// the columns of R_A instead of multiplying.
@@ -117,6 +137,14 @@ struct EndPoint {
   Eigen::Matrix3d R_LE = Eigen::Matrix3d::Identity();  ///< end-point frame in link frame (from Qe)
   SignedAxes R_LE_axes;    ///< R_LE as signed axes, when Qe is made of quarter turns
   std::vector<int> chain;  ///< links from the base to `link`, 1-based (j_num)
+};
+
+/// One named frame of a Model (FrameParameters, with its rotation).
+struct Frame {
+  std::string name;
+  int body = 0;                                        ///< 0 = the base, i = link i
+  Eigen::Vector3d p_LF = Eigen::Vector3d::Zero();      ///< body centroid -> origin, L [m]
+  Eigen::Matrix3d R_LF = Eigen::Matrix3d::Identity();  ///< frame axes in L (from Qf)
 };
 
 class Model;
@@ -235,6 +263,12 @@ class Model {
   /// Joint i's type as a URDF file names it: "revolute" (R with limits), "continuous" (R
   /// without limits) or "prismatic".
   const char* joint_type_name(int i) const;
+  /// The named frames (LinkParameters::frames, in their order): frame f at [f].
+  const std::vector<Frame>& frames() const { return frames_; }
+  int num_frames() const { return static_cast<int>(frames_.size()); }
+  /// The frame f named `name` (0..num_frames-1), or -1. O(number of frames) string
+  /// comparisons, as body_index.
+  int frame_index(const std::string& name) const;
   const std::vector<EndPoint>& endpoints() const { return endpoints_; }
   /// Index of the end point carried by link b, or -1.
   int endpoint_of_link(int b) const { return endpoint_of_link_[b]; }
@@ -272,6 +306,7 @@ class Model {
   std::vector<std::string> joint_names_;                  // [0] unused
   std::vector<std::optional<JointLimits>> joint_limits_;  // [0] unused
   std::vector<EndPoint> endpoints_;
+  std::vector<Frame> frames_;
   std::vector<int> endpoint_of_link_;
   std::vector<InertiaWarning> warnings_;
   std::shared_ptr<const detail::ModelCache> cache_;  // shared by copies (immutable)

@@ -5,6 +5,7 @@
 #include "spacedyn/data.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/forward_dynamics.hpp"
+#include "spacedyn/frames.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/integrator.hpp"

@@ -29,9 +29,12 @@ using json::Json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
 const std::set<std::string> kModelKeys = {
-    "name",   "base", "gravity", "base_name", "link_names",  "num_q",       "BB",
-    "J_type", "SE",   "m0",      "inertia0",  "m",           "inertia",     "c0",
-    "ce",     "Qi",   "Qe",      "cc",        "joint_names", "joint_limits"};
+    "name",   "base", "gravity", "base_name", "link_names",  "num_q",        "BB",
+    "J_type", "SE",   "m0",      "inertia0",  "m",           "inertia",      "c0",
+    "ce",     "Qi",   "Qe",      "cc",        "joint_names", "joint_limits", "frames"};
+
+// Keys of one frames entry (besides "_comment..." keys), all required.
+const std::set<std::string> kFrameKeys = {"name", "body", "p_LF", "Qf"};
 
 // Keys of one joint_limits entry (besides "_comment..." keys), all required.
 const std::set<std::string> kLimitKeys = {"lower", "upper", "effort", "velocity"};
@@ -207,6 +210,26 @@ LinkParameters read_model(Reader reader, const Json& model,
   }
   // limits are checked above, so only the names can still break Model's rule here
   if (const std::string bad = check_joints(p); !bad.empty()) reader.fail("joint_names", bad);
+
+  // Named frames: a list of {name, body, p_LF, Qf}; names and bodies by Model's rule.
+  if (model.contains("frames")) {
+    const Json& list = model["frames"];
+    if (!list.is_array())
+      reader.fail("frames",
+                  "expected an array of {name, body, p_LF, Qf} objects, got " + describe(list));
+    for (std::size_t f = 0; f < list.size(); ++f) {
+      const std::string field = Reader::index("frames", f);
+      reader.object(list[f], field);
+      reader.check_keys(list[f], kFrameKeys, field + ".");
+      FrameParameters frame;
+      frame.name = reader.string(reader.require(list[f], "name", field + "."), field + ".name");
+      frame.body = reader.integer(reader.require(list[f], "body", field + "."), field + ".body");
+      frame.p_LF = reader.vector3(reader.require(list[f], "p_LF", field + "."), field + ".p_LF");
+      frame.Qf = reader.vector3(reader.require(list[f], "Qf", field + "."), field + ".Qf");
+      p.frames.push_back(std::move(frame));
+    }
+    if (const std::string bad = check_frames(p); !bad.empty()) reader.fail("frames", bad);
+  }
   return p;
 }
 
@@ -348,6 +371,18 @@ std::string link_parameters_to_json(const LinkParameters& p) {
       limits.push_back(std::move(entry));
     }
     items.emplace_back("joint_limits", limits);
+  }
+  if (!p.frames.empty()) {
+    Json frames = Json::array();
+    for (std::size_t f = 0; f < p.frames.size(); ++f) {
+      const FrameParameters& frame = p.frames[f];
+      const std::string field = Reader::index("frames", f);
+      frames.push_back(Json{{"name", frame.name},
+                            {"body", frame.body},
+                            {"p_LF", vector_json(frame.p_LF, field + ".p_LF")},
+                            {"Qf", vector_json(frame.Qf, field + ".Qf")}});
+    }
+    items.emplace_back("frames", frames);
   }
 
   // One item per line; arrays of arrays or objects get one element per line.
