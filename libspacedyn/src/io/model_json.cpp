@@ -2,6 +2,7 @@
 // writer (full-precision, one element per line for per-link arrays).
 #include "spacedyn/io/model_json.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -27,8 +29,15 @@ using json::Json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
 const std::set<std::string> kModelKeys = {
-    "name", "base",     "gravity", "base_name", "link_names", "num_q", "BB", "J_type", "SE",
-    "m0",   "inertia0", "m",       "inertia",   "c0",         "ce",    "Qi", "Qe",     "cc"};
+    "name",   "base", "gravity", "base_name", "link_names",  "num_q",        "BB",
+    "J_type", "SE",   "m0",      "inertia0",  "m",           "inertia",      "c0",
+    "ce",     "Qi",   "Qe",      "cc",        "joint_names", "joint_limits", "frames"};
+
+// Keys of one frames entry (besides "_comment..." keys), all required.
+const std::set<std::string> kFrameKeys = {"name", "body", "p_LF", "Qf"};
+
+// Keys of one joint_limits entry (besides "_comment..." keys), all required.
+const std::set<std::string> kLimitKeys = {"lower", "upper", "effort", "velocity"};
 
 using json::describe;
 using json::is_comment_key;
@@ -172,6 +181,55 @@ LinkParameters read_model(Reader reader, const Json& model,
   // the names' rule is Model's (check_names), reported against the file here
   if (const std::string bad = check_names(p); !bad.empty())
     reader.fail(bad.rfind("base", 0) == 0 ? "base_name" : "link_names", bad);
+
+  // Joint metadata: names (Model's rule, check_joints) and limits (null: none).
+  if (model.contains("joint_names")) {
+    p.joint_names = per_link<std::string>(
+        reader, model, "joint_names", n, "strings",
+        [&](const Json& j, const std::string& f) { return reader.string(j, f); });
+  }
+  if (model.contains("joint_limits")) {
+    p.joint_limits = per_link<std::optional<JointLimits>>(
+        reader, model, "joint_limits", n, "null or {lower, upper, effort, velocity} objects",
+        [&](const Json& j, const std::string& f) -> std::optional<JointLimits> {
+          if (j.is_null()) return std::nullopt;
+          if (!j.is_object())
+            reader.fail(f,
+                        "expected null (no limits) or an object {lower, upper, effort, "
+                        "velocity}, got " +
+                            describe(j));
+          reader.check_keys(j, kLimitKeys, f + ".");
+          JointLimits l;
+          l.lower = reader.number(reader.require(j, "lower", f + "."), f + ".lower");
+          l.upper = reader.number(reader.require(j, "upper", f + "."), f + ".upper");
+          l.effort = reader.number(reader.require(j, "effort", f + "."), f + ".effort");
+          l.velocity = reader.number(reader.require(j, "velocity", f + "."), f + ".velocity");
+          if (const std::string bad = check_joint_limits(l); !bad.empty()) reader.fail(f, bad);
+          return l;
+        });
+  }
+  // limits are checked above, so only the names can still break Model's rule here
+  if (const std::string bad = check_joints(p); !bad.empty()) reader.fail("joint_names", bad);
+
+  // Named frames: a list of {name, body, p_LF, Qf}; names and bodies by Model's rule.
+  if (model.contains("frames")) {
+    const Json& list = model["frames"];
+    if (!list.is_array())
+      reader.fail("frames",
+                  "expected an array of {name, body, p_LF, Qf} objects, got " + describe(list));
+    for (std::size_t f = 0; f < list.size(); ++f) {
+      const std::string field = Reader::index("frames", f);
+      reader.object(list[f], field);
+      reader.check_keys(list[f], kFrameKeys, field + ".");
+      FrameParameters frame;
+      frame.name = reader.string(reader.require(list[f], "name", field + "."), field + ".name");
+      frame.body = reader.integer(reader.require(list[f], "body", field + "."), field + ".body");
+      frame.p_LF = reader.vector3(reader.require(list[f], "p_LF", field + "."), field + ".p_LF");
+      frame.Qf = reader.vector3(reader.require(list[f], "Qf", field + "."), field + ".Qf");
+      p.frames.push_back(std::move(frame));
+    }
+    if (const std::string bad = check_frames(p); !bad.empty()) reader.fail("frames", bad);
+  }
   return p;
 }
 
@@ -210,8 +268,9 @@ std::string format_items(const std::vector<std::pair<std::string, Json>>& items)
   for (std::size_t k = 0; k < items.size(); ++k) {
     const auto& [key, value] = items[k];
     out += "  " + Json(key).dump() + ": ";
-    const bool nested =
-        value.is_array() && !value.empty() && (value[0].is_array() || value[0].is_object());
+    const bool nested = value.is_array() &&
+                        std::any_of(value.begin(), value.end(),
+                                    [](const Json& e) { return e.is_array() || e.is_object(); });
     if (nested) {
       out += "[\n";
       for (std::size_t e = 0; e < value.size(); ++e) {
@@ -294,6 +353,37 @@ std::string link_parameters_to_json(const LinkParameters& p) {
   }
   items.emplace_back("cc", cc_list);
   if (!p.link_names.empty()) items.emplace_back("link_names", p.link_names);
+  if (!p.joint_names.empty()) items.emplace_back("joint_names", p.joint_names);
+  if (!p.joint_limits.empty()) {
+    Json limits = Json::array();
+    for (std::size_t k = 0; k < p.joint_limits.size(); ++k) {
+      const std::optional<JointLimits>& l = p.joint_limits[k];
+      if (!l) {
+        limits.push_back(nullptr);
+        continue;
+      }
+      const std::string field = Reader::index("joint_limits", k);
+      Json entry = Json::object();
+      entry["lower"] = finite_number(l->lower, field + ".lower");
+      entry["upper"] = finite_number(l->upper, field + ".upper");
+      entry["effort"] = finite_number(l->effort, field + ".effort");
+      entry["velocity"] = finite_number(l->velocity, field + ".velocity");
+      limits.push_back(std::move(entry));
+    }
+    items.emplace_back("joint_limits", limits);
+  }
+  if (!p.frames.empty()) {
+    Json frames = Json::array();
+    for (std::size_t f = 0; f < p.frames.size(); ++f) {
+      const FrameParameters& frame = p.frames[f];
+      const std::string field = Reader::index("frames", f);
+      frames.push_back(Json{{"name", frame.name},
+                            {"body", frame.body},
+                            {"p_LF", vector_json(frame.p_LF, field + ".p_LF")},
+                            {"Qf", vector_json(frame.Qf, field + ".Qf")}});
+    }
+    items.emplace_back("frames", frames);
+  }
 
   // One item per line; arrays of arrays or objects get one element per line.
   try {
