@@ -89,12 +89,7 @@ bool rk4_step_unchecked(const Model& model, Data& d, State& state, const Loads& 
       [&](const State& xi, Eigen::VectorXd& k) { derivative(model, d, xi, loads, dt, k); },
       [&](const Eigen::VectorXd& k, double a, State& xi) { stage(model, state, k, a, xi); });
   if (!finite(x)) return false;  // state left as it was
-  state.p_WB = x.p_WB;
-  state.q_WB = x.q_WB;
-  state.v_WB = x.v_WB;
-  state.w_WB = x.w_WB;
-  state.q = x.q;
-  state.qd = x.qd;
+  detail::commit(x, state);
   return true;
 }
 
@@ -149,12 +144,7 @@ void rk4_kinematic_step(const Model& model, Data& d, State& state,
           "that overflow); state left unchanged";
     throw InputError(os.str());
   }
-  state.p_WB = x.p_WB;
-  state.q_WB = x.q_WB;
-  state.v_WB = x.v_WB;
-  state.w_WB = x.w_WB;
-  state.q = x.q;
-  state.qd = x.qd;
+  detail::commit(x, state);
 }
 
 }  // namespace spacedyn

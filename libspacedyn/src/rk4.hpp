@@ -2,7 +2,7 @@
 // Internal: the classical fourth-order Runge-Kutta step in increments k_i = h f(x_i), the
 // attitude quaternion's increment, and the velocity-driven (kinematic) step built from them,
 // shared by rk4_step and rk4_kinematic_step (integrator.cpp) and the kinematic teleoperation
-// step (teleop/simulation.cpp).
+// step (teleop/simulation.cpp); commit, the copy of a step's result into the caller's state.
 #include <Eigen/Geometry>
 
 #include "spacedyn/state.hpp"
@@ -16,6 +16,17 @@ inline void quaternion_increment(const Eigen::Quaterniond& q, const Eigen::Vecto
                                  Out&& k) {
   k.template head<3>() = h * 0.5 * (q.w() * w + w.cross(q.vec()));
   k(3) = h * -0.5 * w.dot(q.vec());
+}
+
+/// state = x, field by field: the end of a step, the new state x (a stage state of the same
+/// model, so no vector is resized and nothing is allocated) into the caller's state.
+inline void commit(const State& x, State& state) {
+  state.p_WB = x.p_WB;
+  state.q_WB = x.q_WB;
+  state.v_WB = x.v_WB;
+  state.w_WB = x.w_WB;
+  state.q = x.q;
+  state.qd = x.qd;
 }
 
 /// One RK4 step from `base`: increment(x, k) writes k = h f(x); stage(k, a, x) writes the stage
