@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model_cache.hpp"
@@ -34,83 +35,18 @@ Loads lw_loads(const Model& m, unsigned seed) {
   return l;
 }
 
-/// Qi and Qe in multiples of pi/2 (quarter-turn mounts), optionally principal inertias.
-LinkParameters lw_quarter_turns(LinkParameters p, unsigned seed, bool diagonal) {
-  std::mt19937 rng(seed);
-  auto quarter = [&] {
-    Eigen::Vector3d q;
-    for (int i = 0; i < 3; ++i)
-      q(i) = std::uniform_int_distribution<int>(-2, 2)(rng) * test::kPi / 2;
-    return q;
-  };
-  for (std::size_t k = 0; k < p.BB.size(); ++k) {
-    p.Qi[k] = quarter();
-    if (p.SE[k]) p.Qe[k] = quarter();
-    if (diagonal) p.inertia[k] = Eigen::Matrix3d(p.inertia[k].diagonal().asDiagonal());
-  }
-  if (diagonal) p.inertia0 = Eigen::Matrix3d(p.inertia0.diagonal().asDiagonal());
-  return p;
-}
-
-LinkParameters lw_random(unsigned seed, BaseType base, double prismatic, bool chain,
-                         int num_links = 8) {
-  test::RandomModelOptions o;
-  o.base = base;
-  o.prismatic_fraction = prismatic;
-  o.num_links = num_links;
-  o.gravity = seed % 2 ? Eigen::Vector3d(0.3, -9.81, 1.2) : Eigen::Vector3d::Zero();
-  if (chain)
-    for (int i = 0; i < num_links; ++i) o.BB.push_back(i);
-  return test::random_parameters(seed, o);
-}
-
-struct LwCase {
-  std::string name;
-  LinkParameters p;
-};
+using LwCase = test::NamedParameters;
 
 const std::vector<LwCase>& lw_cases() {
-  static const std::vector<LwCase> cases = [] {
-    std::vector<LwCase> c;
-    for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
-      const std::string b = base == BaseType::Free ? " free" : " fixed";
-      for (unsigned seed : {1u, 2u}) {
-        c.push_back({"random tree" + b, lw_random(seed, base, 0.3, false)});
-        c.push_back({"chain" + b, lw_random(seed + 10, base, 0.3, true, 10)});
-        c.push_back({"two arms" + b, test::two_arm_parameters(seed + 20, base)});
-        c.push_back({"quarter-turn revolute tree" + b,
-                     lw_quarter_turns(lw_random(seed + 40, base, 0.0, false), seed, seed != 2)});
-        c.push_back({"quarter-turn revolute chain" + b,
-                     lw_quarter_turns(lw_random(seed + 50, base, 0.0, true, 12), seed, false)});
-        c.push_back({"quarter-turn prismatic tree" + b,
-                     lw_quarter_turns(lw_random(seed + 60, base, 0.4, false), seed, true)});
-      }
-      LinkParameters rrc7 = rrc7_parameters();
-      rrc7.base = base;
-      rrc7.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-      c.push_back({"rrc7 gravity" + b, rrc7});
-    }
-    return c;
-  }();
+  static const std::vector<LwCase> cases =
+      test::random_cases({1u, 2u}, /*revolute_tree=*/false, /*rrc7_no_gravity=*/false);
   return cases;
-}
-
-ModelOptions lw_general() {
-  ModelOptions o;
-  o.fast_paths = false;
-  return o;
 }
 
 /// f(model, state, where, seed) for every case, on the default model and on its general copy.
 template <class F>
 void lw_for_each(F&& f) {
-  for (const LwCase& c : lw_cases()) {
-    const Model fast(c.p), general(c.p, lw_general());
-    for (const Model* m : {&fast, &general})
-      for (unsigned seed : {5u, 6u})
-        f(*m, test::random_state(*m, seed),
-          c.name + (m == &fast ? "" : " (general copy)") + ", state " + std::to_string(seed), seed);
-  }
+  test::for_each_case(lw_cases(), {5u, 6u}, std::forward<F>(f));
 }
 
 /// The applied generalized force (F_B, T_B, tau), or tau for a fixed base.

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "model_cache.hpp"
 #include "spacedyn/spacedyn.hpp"
@@ -19,79 +20,12 @@ namespace {
 
 constexpr double kRefTol = 1e-13;
 
-struct RefCase {
-  std::string name;
-  LinkParameters p;
-};
-
-// Qi (and Qe) in multiples of pi/2, optionally principal-axis (diagonal) inertias
-LinkParameters ref_quarter_turns(LinkParameters p, unsigned seed, bool diagonal) {
-  std::mt19937 rng(seed);
-  auto quarter = [&] {
-    Eigen::Vector3d q;
-    for (int i = 0; i < 3; ++i)
-      q(i) = std::uniform_int_distribution<int>(-2, 2)(rng) * test::kPi / 2;
-    return q;
-  };
-  for (std::size_t k = 0; k < p.BB.size(); ++k) {
-    p.Qi[k] = quarter();
-    if (p.SE[k]) p.Qe[k] = quarter();
-    if (diagonal) p.inertia[k] = Eigen::Matrix3d(p.inertia[k].diagonal().asDiagonal());
-  }
-  if (diagonal) p.inertia0 = Eigen::Matrix3d(p.inertia0.diagonal().asDiagonal());
-  return p;
-}
-
-LinkParameters ref_random(unsigned seed, BaseType base, double prismatic, std::vector<int> BB = {},
-                          int num_links = 8) {
-  test::RandomModelOptions o;
-  o.base = base;
-  o.prismatic_fraction = prismatic;
-  o.gravity = seed % 2 ? Eigen::Vector3d(0.3, -9.81, 1.2) : Eigen::Vector3d::Zero();
-  o.BB = std::move(BB);
-  o.num_links = num_links;
-  return test::random_parameters(seed, o);
-}
-
-std::vector<int> ref_chain(int n) {
-  std::vector<int> BB;
-  for (int i = 0; i < n; ++i) BB.push_back(i);
-  return BB;
-}
+using RefCase = test::NamedParameters;
 
 const std::vector<RefCase>& ref_cases() {
-  static const std::vector<RefCase> cases = [] {
-    std::vector<RefCase> c;
-    for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
-      const std::string b = base == BaseType::Free ? " free" : " fixed";
-      for (unsigned seed : {1u, 2u, 3u}) {
-        c.push_back({"random tree" + b, ref_random(seed, base, 0.3)});
-        c.push_back({"chain" + b, ref_random(seed + 10, base, 0.3, ref_chain(10))});
-        c.push_back({"two arms" + b, test::two_arm_parameters(seed + 20, base)});
-        c.push_back({"revolute tree" + b, ref_random(seed + 30, base, 0.0)});
-        c.push_back({"quarter-turn revolute tree" + b,
-                     ref_quarter_turns(ref_random(seed + 40, base, 0.0), seed, seed != 2)});
-        c.push_back(
-            {"quarter-turn chain" + b,
-             ref_quarter_turns(ref_random(seed + 50, base, 0.0, ref_chain(12)), seed, false)});
-        c.push_back({"quarter-turn prismatic tree" + b,
-                     ref_quarter_turns(ref_random(seed + 60, base, 0.4), seed, true)});
-      }
-      LinkParameters rrc7 = rrc7_parameters();
-      rrc7.base = base;
-      c.push_back({"rrc7" + b, rrc7});
-      rrc7.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-      c.push_back({"rrc7 gravity" + b, rrc7});
-    }
-    return c;
-  }();
+  static const std::vector<RefCase> cases =
+      test::random_cases({1u, 2u, 3u}, /*revolute_tree=*/true, /*rrc7_no_gravity=*/true);
   return cases;
-}
-
-ModelOptions ref_general() {
-  ModelOptions o;
-  o.fast_paths = false;
-  return o;
 }
 
 // the worst deviation |got - want| / max(1, max |want|) of one algorithm over all cases
@@ -121,22 +55,17 @@ struct RefWorst {
   }
 };
 
-// f(model, where) for every case, on the default model and on its general copy, 3 states
+// f(model, state, where, seed) for every case, on the default model and on its general copy,
+// 3 states
 template <class F>
 void ref_for_each(F&& f) {
-  for (const RefCase& c : ref_cases()) {
-    const Model fast(c.p), general(c.p, ref_general());
-    for (const Model* m : {&fast, &general})
-      for (unsigned seed : {5u, 6u, 7u})
-        f(*m, test::random_state(*m, seed),
-          c.name + (m == &fast ? "" : " (general copy)") + ", state " + std::to_string(seed), seed);
-  }
+  test::for_each_case(ref_cases(), {5u, 6u, 7u}, std::forward<F>(f));
 }
 
 TEST(Reference, CasesCoverEveryPath) {
   int quarter_turns = 0, signed_prismatic = 0, diagonal = 0, general = 0, fixed = 0, grav = 0;
   for (const RefCase& c : ref_cases()) {
-    const Model fast(c.p), slow(c.p, ref_general());
+    const Model fast(c.p), slow(c.p, test::general_options());
     quarter_turns += detail::cache(fast).revolute_quarter_turns;
     signed_prismatic += !detail::cache(fast).revolute_quarter_turns && fast.R_PJ_axes(1).valid;
     diagonal += fast.inertia_diagonal(1);

@@ -1,6 +1,6 @@
 #pragma once
-// Shared test helpers: random link trees and states (fixed seeds), rotation
-// maps, state motion for finite differences, the closed-form planar two-link
+// Shared test helpers: random link trees and states (fixed seeds), the shared lists of random
+// models, rotation maps, state motion for finite differences, the closed-form planar two-link
 // arm, and matrix comparisons with readable failure messages.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spacedyn/controllers/controller.hpp"
@@ -337,6 +339,109 @@ inline Loads random_loads(const Model& model, unsigned seed, double scale = 5.0)
   for (int k = 0; k < model.num_endpoints(); ++k)
     for (int r = 0; r < 6; ++r) l.wrench_E(r, k) = uniform(rng, -scale, scale);
   return l;
+}
+
+// ---------------------------------------------------------------------------
+// shared lists of random models
+
+/// Qi (and Qe) in multiples of pi/2 (quarter-turn mounts), optionally principal-axis
+/// (diagonal) inertias.
+inline LinkParameters quarter_turns(LinkParameters p, unsigned seed, bool diagonal) {
+  std::mt19937 rng(seed);
+  auto quarter = [&] {
+    Eigen::Vector3d q;
+    for (int i = 0; i < 3; ++i) q(i) = std::uniform_int_distribution<int>(-2, 2)(rng) * kPi / 2;
+    return q;
+  };
+  for (std::size_t k = 0; k < p.BB.size(); ++k) {
+    p.Qi[k] = quarter();
+    if (p.SE[k]) p.Qe[k] = quarter();
+    if (diagonal) p.inertia[k] = Eigen::Matrix3d(p.inertia[k].diagonal().asDiagonal());
+  }
+  if (diagonal) p.inertia0 = Eigen::Matrix3d(p.inertia0.diagonal().asDiagonal());
+  return p;
+}
+
+/// BB of a chain of n links (link i on link i - 1).
+inline std::vector<int> chain_parents(int n) {
+  std::vector<int> BB;
+  for (int i = 0; i < n; ++i) BB.push_back(i);
+  return BB;
+}
+
+/// random_parameters on `base` with a prismatic fraction, the parents BB (empty: a random tree of
+/// num_links), and a skew gravity for odd seeds, none for even ones.
+inline LinkParameters random_case_parameters(unsigned seed, BaseType base, double prismatic,
+                                             std::vector<int> BB = {}, int num_links = 8) {
+  RandomModelOptions o;
+  o.base = base;
+  o.prismatic_fraction = prismatic;
+  o.gravity = seed % 2 ? Eigen::Vector3d(0.3, -9.81, 1.2) : Eigen::Vector3d::Zero();
+  o.BB = std::move(BB);
+  o.num_links = num_links;
+  return random_parameters(seed, o);
+}
+
+/// A named model of random_cases.
+struct NamedParameters {
+  std::string name;
+  LinkParameters p;
+};
+
+/// The random cases of the fast-against-reference comparisons: for a free base and then a fixed
+/// one, for each seed, a random tree (30 % prismatic; seed), a chain of 10 (seed + 10), the
+/// two-arm tree (seed + 20), a revolute tree (seed + 30, if revolute_tree), quarter-turn
+/// revolute tree (seed + 40, diagonal inertias but for seed 2), quarter-turn revolute chain of
+/// 12 (seed + 50) and quarter-turn prismatic tree (40 %, diagonal; seed + 60); then rrc7
+/// without gravity (if rrc7_no_gravity) and rrc7 under gravity (0, 0, -9.81). Names end in
+/// " free" / " fixed".
+inline std::vector<NamedParameters> random_cases(const std::vector<unsigned>& seeds,
+                                                 bool revolute_tree, bool rrc7_no_gravity) {
+  std::vector<NamedParameters> c;
+  for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
+    const std::string b = base == BaseType::Free ? " free" : " fixed";
+    for (const unsigned seed : seeds) {
+      c.push_back({"random tree" + b, random_case_parameters(seed, base, 0.3)});
+      c.push_back({"chain" + b, random_case_parameters(seed + 10, base, 0.3, chain_parents(10))});
+      c.push_back({"two arms" + b, two_arm_parameters(seed + 20, base)});
+      if (revolute_tree)
+        c.push_back({"revolute tree" + b, random_case_parameters(seed + 30, base, 0.0)});
+      c.push_back({"quarter-turn revolute tree" + b,
+                   quarter_turns(random_case_parameters(seed + 40, base, 0.0), seed, seed != 2)});
+      c.push_back({"quarter-turn revolute chain" + b,
+                   quarter_turns(random_case_parameters(seed + 50, base, 0.0, chain_parents(12)),
+                                 seed, false)});
+      c.push_back({"quarter-turn prismatic tree" + b,
+                   quarter_turns(random_case_parameters(seed + 60, base, 0.4), seed, true)});
+    }
+    LinkParameters rrc7 = rrc7_parameters();
+    rrc7.base = base;
+    if (rrc7_no_gravity) c.push_back({"rrc7" + b, rrc7});
+    rrc7.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+    c.push_back({"rrc7 gravity" + b, rrc7});
+  }
+  return c;
+}
+
+/// Every structure fast path off: the general copy of a model, Model(p, general_options()).
+inline ModelOptions general_options() {
+  ModelOptions o;
+  o.fast_paths = false;
+  return o;
+}
+
+/// f(model, state, where, seed) for every case, on its default model and on its general copy,
+/// at random_state(model, seed) for each of `seeds`; where names the case, copy and state.
+template <class F>
+void for_each_case(const std::vector<NamedParameters>& cases, std::initializer_list<unsigned> seeds,
+                   F&& f) {
+  for (const NamedParameters& c : cases) {
+    const Model fast(c.p), general(c.p, general_options());
+    for (const Model* m : {&fast, &general})
+      for (const unsigned seed : seeds)
+        f(*m, random_state(*m, seed),
+          c.name + (m == &fast ? "" : " (general copy)") + ", state " + std::to_string(seed), seed);
+  }
 }
 
 // ---------------------------------------------------------------------------
