@@ -12,17 +12,7 @@ namespace {
 using test::near;
 
 // free and fixed random trees (30 % prismatic), the two-arm tree and rrc7
-std::vector<Model> centroid_jacobian_models() {
-  std::vector<Model> models;
-  for (BaseType base : {BaseType::Free, BaseType::Fixed}) {
-    test::RandomModelOptions o;
-    o.base = base;
-    models.emplace_back(test::random_parameters(base == BaseType::Free ? 31 : 32, o));
-    models.emplace_back(test::two_arm_parameters(33, base));
-  }
-  models.emplace_back(rrc7_parameters());
-  return models;
-}
+std::vector<Model> centroid_jacobian_models() { return test::tree_models(31); }
 
 // column i of J_G is d p_WG / dt along the motion with u = e_i (the base attitude moved by the
 // exponential map of w0 t, test::advance)

@@ -12,22 +12,10 @@ namespace {
 
 using test::near;
 
-// random trees (30 % prismatic) and the two-arm tree, free and fixed, under a skew gravity
+// random trees (30 % prismatic) and the two-arm tree, free and fixed, under a skew gravity,
+// and rrc7 under (0, 0, -9.81)
 std::vector<Model> gravity_models() {
-  std::vector<Model> models;
-  for (BaseType base : {BaseType::Free, BaseType::Fixed}) {
-    test::RandomModelOptions o;
-    o.base = base;
-    o.gravity = Eigen::Vector3d(0.3, -0.6, -9.81);
-    models.emplace_back(test::random_parameters(base == BaseType::Free ? 51 : 52, o));
-    LinkParameters p = test::two_arm_parameters(53, base);
-    p.gravity = o.gravity;
-    models.emplace_back(p);
-  }
-  LinkParameters rrc7 = rrc7_parameters();
-  rrc7.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-  models.emplace_back(rrc7);
-  return models;
+  return test::tree_models(51, Eigen::Vector3d(0.3, -0.6, -9.81), Eigen::Vector3d(0.0, 0.0, -9.81));
 }
 
 // the state at rest: zero base twist and joint rates
@@ -77,14 +65,9 @@ TEST(GravityCompensation, IsTheGradientOfThePotentialEnergy) {
 
 TEST(GravityCompensation, PlanarTwoLinkClosedForm) {
   const test::TwoLink arm;
-  const Model model(arm.parameters());
-  Data d(model);
-  State s(model);
-  for (const Eigen::Vector2d& q :
-       {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.4, -1.1), Eigen::Vector2d(-2.5, 2.0)}) {
-    s.q = q;
+  arm.at_configurations([&](const Model& model, Data& d, const State& s, const Eigen::Vector2d& q) {
     EXPECT_TRUE(near(gravity_compensation(model, d, s), arm.g(q), 1e-13)) << q.transpose();
-  }
+  });
 }
 
 TEST(GravityCompensation, ZeroInOrbit) {

@@ -16,17 +16,12 @@ using test::near;
 // U = g0 sum m_i y_i, y_i the height of centroid i (joint 1 at c0 = (0.2, 0.1, 0))
 TEST(PotentialEnergy, PlanarTwoLinkClosedForm) {
   const test::TwoLink arm;
-  const Model model(arm.parameters());
-  Data d(model);
-  State s(model);
-  for (const Eigen::Vector2d& q :
-       {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.4, -1.1), Eigen::Vector2d(-2.5, 2.0)}) {
-    s.q = q;
+  arm.at_configurations([&](const Model& model, Data& d, const State& s, const Eigen::Vector2d& q) {
     const double y1 = 0.1 + arm.lc1 * std::sin(q(0));
     const double y2 = 0.1 + arm.l1 * std::sin(q(0)) + arm.lc2 * std::sin(q(0) + q(1));
     const double U = arm.g0 * (arm.m1 * y1 + arm.m2 * y2);
     EXPECT_NEAR(momentum(model, d, s).potential_energy, U, 1e-13 * std::abs(U)) << q.transpose();
-  }
+  });
 }
 
 // U = -w g . r_g: zero with the system centroid at the origin, linear in its position

@@ -444,6 +444,28 @@ void for_each_case(const std::vector<NamedParameters>& cases, std::initializer_l
   }
 }
 
+/// A random tree (30 % prismatic) on a free base (seed) and on a fixed one (seed + 1), the
+/// two-arm tree on each base (seed + 2), all under `gravity`, then rrc7 on its free base under
+/// rrc7_gravity.
+inline std::vector<Model> tree_models(
+    unsigned seed, const Eigen::Vector3d& gravity = Eigen::Vector3d::Zero(),
+    const Eigen::Vector3d& rrc7_gravity = Eigen::Vector3d::Zero()) {
+  std::vector<Model> models;
+  for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
+    RandomModelOptions o;
+    o.base = base;
+    o.gravity = gravity;
+    models.emplace_back(random_parameters(base == BaseType::Free ? seed : seed + 1, o));
+    LinkParameters p = two_arm_parameters(seed + 2, base);
+    p.gravity = gravity;
+    models.emplace_back(p);
+  }
+  LinkParameters rrc7 = rrc7_parameters();
+  rrc7.gravity = rrc7_gravity;
+  models.emplace_back(rrc7);
+  return models;
+}
+
 // ---------------------------------------------------------------------------
 // motion of a state for finite differences
 
@@ -538,6 +560,20 @@ struct TwoLink {
   Eigen::Vector2d g(const Eigen::Vector2d& q) const {
     const double c1 = std::cos(q(0)), c12 = std::cos(q(0) + q(1));
     return {(m1 * lc1 + m2 * l1) * g0 * c1 + m2 * lc2 * g0 * c12, m2 * lc2 * g0 * c12};
+  }
+
+  /// f(model, data, state, q) at rest at three configurations q (stretched, bent, folded back)
+  /// of the arm's model (state.q = q).
+  template <class F>
+  void at_configurations(F&& f) const {
+    const Model model(parameters());
+    Data d(model);
+    State s(model);
+    for (const Eigen::Vector2d& q :
+         {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.4, -1.1), Eigen::Vector2d(-2.5, 2.0)}) {
+      s.q = q;
+      f(model, d, s, q);
+    }
   }
 };
 
