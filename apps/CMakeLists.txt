@@ -9,6 +9,7 @@ add_library(spacedyn_cli STATIC
   teleop_commands.cpp
   info.cpp
   convert.cpp
+  compose.cpp
   rt.cpp
   rt_loop.cpp
 )

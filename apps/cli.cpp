@@ -37,13 +37,15 @@ std::string usage() {
          "  teleop     one teleoperation simulation, trajectory as CSV\n"
          "  info       the link tree, masses and end points of a model (URDF, JSON, rrc7)\n"
          "  convert    a model between URDF, JSON link parameters and the built-in model\n"
+         "  compose    a robot from an assembly file: a bus and the arms mounted on it\n"
          "  rt         the teleoperation loop in real time (fixed rate, latency report)\n"
          "\nExit status: 0 on success, 2 on wrong usage or bad input (one line on stderr).\n";
 }
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
-    err << "spacedyn: error: no command (commands: eval, reproduce, teleop, info, convert, rt; "
+    err << "spacedyn: error: no command (commands: eval, reproduce, teleop, info, convert, "
+           "compose, rt; "
            "see spacedyn --help)\n";
     return 2;
   }
@@ -62,9 +64,10 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "teleop") return run_teleop_command(rest, out, err);
   if (command == "info") return run_info(rest, out, err);
   if (command == "convert") return run_convert(rest, out, err);
+  if (command == "compose") return run_compose(rest, out, err);
   if (command == "rt") return run_rt_command(rest, out, err);
   err << "spacedyn: error: unknown command " << quoted(command)
-      << " (commands: eval, reproduce, teleop, info, convert, rt; see spacedyn --help)\n";
+      << " (commands: eval, reproduce, teleop, info, convert, compose, rt; see spacedyn --help)\n";
   return 2;
 }
 

@@ -26,6 +26,26 @@ std::string convert_usage() {
          inertia_usage() + "  Warnings go to standard error, one line each.\n";
 }
 
+void write_model_file(const LinkParameters& parameters, const UrdfExportOptions& names,
+                      const std::string& output, const std::string& command, std::ostream& err) {
+  const bool to_urdf = has_extension(output, ".urdf");
+  const std::string text =
+      to_urdf ? export_urdf(parameters, names) : link_parameters_to_json(parameters);
+  // what is written must read back as a valid model, before OUT is replaced
+  try {
+    const Model check(to_urdf ? import_urdf_string(text, output).parameters
+                              : link_parameters_from_json(text, output));
+  } catch (const std::exception& e) {
+    throw ModelError("the written model does not read back, " + output +
+                     " not written: " + e.what());
+  }
+  io::write_file(output, text);
+  if (to_urdf && !parameters.frames.empty())
+    err << "spacedyn " << command << ": warning: the model's " << parameters.frames.size()
+        << " named frame" << (parameters.frames.size() == 1 ? " is" : "s are")
+        << " not written to URDF (not supported yet; JSON keeps them)\n";
+}
+
 int run_convert(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
     err << "spacedyn convert: error: " << one_line(problem)
@@ -53,27 +73,12 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
   if (files.size() != 2)
     return usage_error(files.size() < 2 ? "needs IN and OUT" : "too many arguments");
   const std::string& output = files[1];
-  const bool to_urdf = has_extension(output, ".urdf");
-  if (!to_urdf && !has_extension(output, ".json"))
+  if (!has_extension(output, ".urdf") && !has_extension(output, ".json"))
     return usage_error("OUT must end in .urdf or .json");
   try {
     const UrdfImport m = load_any_model(files[0], options);
-    const std::string text = to_urdf ? export_urdf(m.parameters, export_options(m))
-                                     : link_parameters_to_json(m.parameters);
-    // what is written must read back as a valid model, before OUT is replaced
-    try {
-      const Model check(to_urdf ? import_urdf_string(text, output).parameters
-                                : link_parameters_from_json(text, output));
-    } catch (const std::exception& e) {
-      throw ModelError("the converted model does not read back, " + output +
-                       " not written: " + e.what());
-    }
-    io::write_file(output, text);
+    write_model_file(m.parameters, export_options(m), output, "convert", err);
     print_warnings(m, "convert", err);
-    if (to_urdf && !m.parameters.frames.empty())
-      err << "spacedyn convert: warning: the model's " << m.parameters.frames.size()
-          << " named frame" << (m.parameters.frames.size() == 1 ? " is" : "s are")
-          << " not written to URDF (not supported yet; JSON keeps them)\n";
   } catch (const OutputError& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
     return 1;

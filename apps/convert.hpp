@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "spacedyn/io/urdf.hpp"
+
 namespace spacedyn::cli {
 
 /// `spacedyn convert IN OUT [--fixed-base] [--end-point NAME]...`: returns the exit status.
@@ -11,5 +13,18 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
 
 /// Usage text of `spacedyn convert`.
 std::string convert_usage();
+
+/// Writes `parameters` to `output` as URDF (with `names`) or JSON, by its extension (.urdf,
+/// else JSON), after checking that the text reads back as a valid model; the file is replaced
+/// atomically. Warnings go to err as "spacedyn COMMAND: warning: ...". Throws ModelError (the
+/// text does not read back) or OutputError.
+void write_model_file(const LinkParameters& parameters, const UrdfExportOptions& names,
+                      const std::string& output, const std::string& command, std::ostream& err);
+
+/// `spacedyn compose ASSEMBLY OUT`: returns the exit status.
+int run_compose(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// Usage text of `spacedyn compose`.
+std::string compose_usage();
 
 }  // namespace spacedyn::cli

@@ -15,6 +15,7 @@ add_library(spacedyn
   src/momentum.cpp
   src/centroid_jacobian.cpp
   src/integrator.cpp
+  src/compose.cpp
   src/reaction.cpp
   src/reference/kinematics.cpp
   src/reference/rnea.cpp
@@ -28,6 +29,7 @@ add_library(spacedyn
   src/io/model_json.cpp
   src/io/urdf_import.cpp
   src/io/urdf_export.cpp
+  src/io/assembly.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
 target_include_directories(spacedyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -23,9 +23,11 @@
 #include <kdl_parser/kdl_parser.hpp>
 #include <sstream>
 
+#include "assembly_support.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
+#include "spacedyn/io/assembly.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "test_support.hpp"
 
@@ -475,6 +477,33 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfThePublishedRobots) {
       const VectorXd crba = forward_dynamics_crba(model, data, s, loads);
       EXPECT_LE((aba - crba).cwiseAbs().maxCoeff(), 1e-8 * crba.cwiseAbs().maxCoeff()) << file;
     }
+  }
+}
+
+// A composed model (issue 18): two arm6 copies mounted on a bus by an assembly, against MuJoCo
+// reading the same robot written by hand as one URDF file (tests/assembly_support.hpp). MuJoCo
+// fuses the bus with both 50 kg arm bases; its base rotational block differs from ours by up to
+// 4e-9 of HH's largest entry (measured; the same pattern as Draco 3's root above, and not
+// explained), every other entry agrees to 1e-10. Our composition equals our URDF loader on that
+// file to 1e-12 (test_compose.cpp), so the 4e-9 is between MuJoCo and the URDF loader.
+TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfTheComposedDualArm) {
+  const std::string text = test::dual_arm_urdf();
+  const UrdfImport im = import_urdf_string(text, "dual_arm6.urdf");
+  const Assembly assembly = assembly_from_json(test::dual_arm_assembly_json(), "dual.json", "");
+  const Model model(assembly.parameters);
+  Data data(model);
+  ASSERT_EQ(model.num_q(), static_cast<int>(im.joints.size()));
+  for (int i = 1; i <= model.num_q(); ++i)
+    ASSERT_EQ(model.joint_name(i), im.joints[static_cast<std::size_t>(i - 1)].name);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const State s = test::random_state(model, seed);
+    const MatrixXd HH_mj = mujoco_free_mass_matrix(text, im, model, s, false);
+    ASSERT_GT(HH_mj.size(), 0);
+    const double scale = HH_mj.cwiseAbs().maxCoeff();
+    MatrixXd error = (inertia_matrix(model, data, s) - HH_mj).cwiseAbs();
+    EXPECT_LE(error.block(3, 3, 3, 3).maxCoeff(), 1e-8 * scale) << "seed " << seed;
+    error.block(3, 3, 3, 3).setZero();
+    EXPECT_LE(error.maxCoeff(), 1e-10 * scale) << "seed " << seed;
   }
 }
 

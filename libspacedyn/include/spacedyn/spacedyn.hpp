@@ -1,6 +1,7 @@
 #pragma once
 // Everything the library offers, in pipeline order.
 #include "spacedyn/centroid_jacobian.hpp"
+#include "spacedyn/compose.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/data.hpp"
 #include "spacedyn/errors.hpp"
@@ -10,6 +11,7 @@
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/integrator.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
+#include "spacedyn/io/assembly.hpp"
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "spacedyn/jacobians.hpp"
