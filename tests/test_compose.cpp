@@ -21,6 +21,7 @@
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "spacedyn/kinematics.hpp"
+#include "spacedyn/models/rrc7.hpp"
 #include "spacedyn/rotation.hpp"
 #include "test_support.hpp"
 
@@ -232,6 +233,45 @@ TEST(ComposeAssemblyErrors, EachBrokenFileGetsOneLine) {
   EXPECT_THROW(assembly_from_json("{\"bus\": " + bus + ", \"arms\": [{\"model\": \"no.urdf\"}]}",
                                   "x.json", "/nonexistent"),
                InputError);
+}
+
+// The C++ API refuses what the assembly reader cannot produce: a pose that is not a rotation,
+// a non-finite offset, a parent that does not exist, mis-sized parameters.
+TEST(ComposeAssemblyErrors, AppendModelChecksItsArguments) {
+  const LinkParameters host = rrc7_parameters(), arm = rrc7_parameters();
+  const auto message = [&](const Mount& m, const LinkParameters& a) {
+    try {
+      (void)append_model(host, a, m);
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  Mount m;
+  m.prefix = "b_";
+  m.R_PM = 2.0 * Matrix3d::Identity();
+  EXPECT_NE(message(m, arm).find("append_model: R_PM is not a rotation"), std::string::npos);
+  m.R_PM = Matrix3d::Identity();
+  m.R_PM(0, 0) = -1.0;  // a reflection
+  EXPECT_NE(message(m, arm).find("R_PM is not a rotation"), std::string::npos);
+  m.R_PM = Matrix3d::Identity();
+  m.p_AM.x() = test::kInf;
+  EXPECT_NE(message(m, arm).find("p_AM is not finite"), std::string::npos);
+  m.p_AM.setZero();
+  m.parent = "nowhere";
+  EXPECT_NE(message(m, arm).find("parent \"nowhere\" is not a body or frame of the host"),
+            std::string::npos);
+  m.parent = "";
+  LinkParameters short_arm = arm;
+  short_arm.m.pop_back();
+  EXPECT_NE(message(m, short_arm).find("per-link vectors do not all have 7 entries"),
+            std::string::npos);
+  // the good call: 14 joints, the second arm's first joint on the host's link 7
+  m.parent = "link7";
+  const LinkParameters both = append_model(host, arm, m);
+  EXPECT_EQ(both.num_q(), 14);
+  EXPECT_EQ(both.BB[7], 7);
+  EXPECT_NO_THROW(Model{both});
 }
 
 // The sum of the <mass> values of a URDF text: an independent parse.
