@@ -259,6 +259,39 @@ TEST_F(Rrc7, DynamicModeFollowsKinematicModeWithinServoLag) {
   }
 }
 
+// External wrenches in the dynamic mode: the joint torques are internal, so the linear momentum
+// changes at exactly the total external force, P(t) = P(0) + t sum F (RK4 integrates a constant
+// rate exactly), whatever the servo does; a torque alone leaves P unchanged.
+TEST_F(Rrc7, DynamicModeExternalWrenchesChangeTheMomentumAtTheirRate) {
+  TeleopOptions o = paper_options(ControlLaw::ScNullSpace, 0.2);
+  o.mode = TeleopMode::Dynamic;
+  o.max_joint_step = 0.0;
+  o.wrench_L = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, model.num_links() + 1);
+  o.wrench_L.col(0) << 20.0, -10.0, 5.0, 1.0, 2.0, -3.0;  // on the base
+  o.wrench_L.col(3) << -2.0, 4.0, 1.0, 0.5, 0.0, 0.2;     // on link 3
+  const TeleopResult r = run_teleop(model, o, initial_state(model, rrc7_q_init2()));
+  ASSERT_EQ(r.reason, StopReason::Time);
+  TeleopSimulation sim(model, o, initial_state(model, rrc7_q_init2()));
+  while (sim.step() == StopReason::None) {
+  }
+  const Vector6d PL = momentum_from_inertia_matrix(model, sim.state());
+  const Eigen::Vector3d expected = sim.sample().t * Eigen::Vector3d(18.0, -6.0, 6.0);
+  EXPECT_LT((PL.head<3>() - expected).norm(), 1e-10 * expected.norm()) << PL.transpose();
+  EXPECT_GE(sim.sample().momentum_error, expected.norm() * (1.0 - 1e-12));
+  EXPECT_NEAR(r.samples.back().momentum_error, sim.sample().momentum_error, 1e-12);
+  // the rules: dynamic mode only, one column per body, finite
+  const State good = initial_state(model, rrc7_q_init1());
+  TeleopOptions bad = o;
+  bad.mode = TeleopMode::Kinematic;
+  EXPECT_THROW(TeleopSimulation(model, bad, good), InputError);
+  bad = o;
+  bad.wrench_L.conservativeResize(6, 3);
+  EXPECT_THROW(TeleopSimulation(model, bad, good), InputError);
+  bad = o;
+  bad.wrench_L(4, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(TeleopSimulation(model, bad, good), InputError);
+}
+
 TEST_F(Rrc7, StopsAtMaxTravel) {
   TeleopOptions o = paper_options(ControlLaw::ScPseudoinverse, 10.0);
   o.max_travel = 0.005;

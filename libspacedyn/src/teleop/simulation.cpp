@@ -62,6 +62,10 @@ std::string check_teleop_options(const TeleopOptions& o) {
   if (static_cast<unsigned>(o.mode) > static_cast<unsigned>(TeleopMode::Dynamic))
     return bad("mode", static_cast<int>(o.mode), "", "Kinematic or Dynamic");
   if (!(std::isfinite(o.dt) && positive(o.dt))) return bad("dt", o.dt, " s", fpos);
+  if (o.wrench_L.cols() > 0 && o.mode == TeleopMode::Kinematic)
+    return "wrench_L: only the dynamic mode takes external wrenches (the kinematic mode "
+           "conserves the momentum)";
+  if (!o.wrench_L.allFinite()) return "wrench_L: an entry is NaN or infinite";
   if (!(std::isfinite(o.min_dt) && positive(o.min_dt))) return bad("min_dt", o.min_dt, " s", fpos);
   if (!(std::isfinite(o.max_joint_step) && (o.max_joint_step == 0.0 || positive(o.max_joint_step))))
     return bad("max_joint_step", o.max_joint_step, "", "finite, 0 (fixed step) or " + pos);
@@ -109,6 +113,10 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   const std::string bad_options = check_teleop_options(opt_);
   require(bad_options.empty(), bad_options);
   require(model.free_base() || opt_.momentum.isZero(0.0), "a fixed base has no conserved momentum");
+  require(opt_.wrench_L.cols() == 0 || opt_.wrench_L.cols() == model.num_links() + 1,
+          "wrench_L has " + std::to_string(opt_.wrench_L.cols()) + " columns, model has " +
+              std::to_string(model.num_links() + 1) + " bodies");
+  loads_.wrench_L = opt_.wrench_L;  // held by every dynamic step
   for (auto& k : k_) k = Eigen::VectorXd::Zero(7 + model.num_q());
   const Eigen::Vector3d Sv = opt_.command.S.head<3>();
   direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();

@@ -53,7 +53,14 @@ struct TeleopOptions {
   /// zero for the paper's scenarios.
   Vector6d momentum = Vector6d::Zero();  ///< finite
   double servo_gain = 200.0;  ///< dynamic mode: qdd = K (qd_cmd - qd) [1/s]; finite, positive
-  int record_every = 1;       ///< keep every k-th step in the trajectory; >= 1
+  /// Dynamic mode: external wrenches on the bodies, held constant in the inertial frame, as
+  /// Loads::wrench_L (6 x (num_links + 1), column b = (F [N]; T [N m]) on body b at its
+  /// centroid, column 0 the base); finite. The joint servo holds the commanded rates against
+  /// them; the momentum then changes at their rate (P' = sum of F), and
+  /// TeleopSample::momentum_error measures that change. Empty (the default): none. Kinematic
+  /// mode: must be empty (its momentum is conserved).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> wrench_L;
+  int record_every = 1;  ///< keep every k-th step in the trajectory; >= 1
 };
 
 /// The rules of TeleopOptions (the fields above, mode in range, the command: S a finite unit
@@ -80,7 +87,9 @@ struct TeleopSample {
   double coupling_momentum = 0.0;  ///< |Ht_wphi qd| [kg m^2/s]
   double travel = 0.0;             ///< end-point displacement along the commanded direction [m]
   double path_deviation = 0.0;     ///< distance of the end point from the commanded line [m]
-  double momentum_error = 0.0;     ///< |(P; L_origin) - momentum| of the simulated state
+  /// |(P; L_origin) - momentum| of the simulated state (its drift; with
+  /// TeleopOptions::wrench_L, the change the wrenches caused)
+  double momentum_error = 0.0;
   ControlCode code = ControlCode::Ok;
 };
 
