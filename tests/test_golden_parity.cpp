@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "eval.hpp"
+#include "test_support.hpp"
 
 namespace {
 

@@ -14,6 +14,7 @@
 
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/spacedyn.hpp"
+#include "test_support.hpp"
 
 namespace {
 
