@@ -17,6 +17,7 @@
 #include "spacedyn/centroid_jacobian.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/forward_dynamics.hpp"
+#include "spacedyn/frames.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/integrator.hpp"
@@ -255,6 +256,13 @@ void check_algorithms(const Model& model, unsigned seed) {
     EXPECT_NO_ALLOCATION(generalized_jacobian_drift(model, data, s, k, PL));
   }
   for (int l = 1; l <= b; ++l) EXPECT_NO_ALLOCATION(link_jacobian(model, data, s, l));
+  for (int f = 0; f < model.num_frames(); ++f) {
+    EXPECT_NO_ALLOCATION(frame_pose(model, data, s, f));
+    EXPECT_NO_ALLOCATION(frame_jacobian(model, data, s, f));
+    EXPECT_NO_ALLOCATION(frame_twist(model, data, s, f));
+    EXPECT_NO_ALLOCATION(frame_acceleration(model, data, s, acc, f));
+    EXPECT_NO_ALLOCATION(frame_generalized_jacobian(model, data, s, f));
+  }
   EXPECT_NO_ALLOCATION(base_jacobian(s.p_WB, data.p_WL[static_cast<std::size_t>(b)]));
   EXPECT_NO_ALLOCATION(inertia_matrix(model, data, s));
   EXPECT_NO_ALLOCATION(inverse_dynamics(model, data, s, acc));
@@ -288,6 +296,19 @@ TEST(NoAllocation, AlgorithmsOnRandomFreeTree) {
 
 TEST(NoAllocation, AlgorithmsOnFixedBaseTree) {
   check_algorithms(Model(test::two_arm_parameters(13, BaseType::Fixed)), 13);
+}
+
+// named frames on the base and on links (frame_pose, frame_jacobian, frame_twist,
+// frame_acceleration, frame_generalized_jacobian), free and fixed base
+TEST(NoAllocation, AlgorithmsWithNamedFrames) {
+  for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
+    LinkParameters p = test::two_arm_parameters(14, base);
+    for (int body : {0, 3, 5})
+      p.frames.push_back(FrameParameters{"frame" + std::to_string(body), body,
+                                         Eigen::Vector3d(0.1, -0.2, 0.3),
+                                         Eigen::Vector3d(0.3, 0.2, -0.1)});
+    check_algorithms(Model(p), 14);
+  }
 }
 
 using spacedyn::test::kAllLaws;

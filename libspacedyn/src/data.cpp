@@ -49,6 +49,7 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(
   J_L = Matrix6Xd::Zero(6, n);
   J_F = Matrix6Xd::Zero(6, n);
   J_GJ = Matrix6Xd::Zero(6, n);
+  J_GF = Matrix6Xd::Zero(6, n);
   H_bm = Matrix6Xd::Zero(6, n);
   X_bm = Matrix6Xd::Zero(6, n);
   Ht_wphi = Matrix3Xd::Zero(3, n);

@@ -1,4 +1,4 @@
-// Named frames: world pose and Jacobian.
+// Named frames: world pose, twist, acceleration, Jacobian and generalized Jacobian.
 #include "spacedyn/frames.hpp"
 
 #include <string>
@@ -28,6 +28,16 @@ void pose_of(const Model& model, Data& d, int f) {
 
 }  // namespace
 
+namespace detail {
+
+void frame_jacobian_pass(const Model& model, Data& d, int f, Eigen::Ref<Matrix6Xd> J) {
+  pose_of(model, d, f);
+  body_point_jacobian_pass(model, d, model.frames()[static_cast<std::size_t>(f)].body, d.p_WF[f],
+                           J);
+}
+
+}  // namespace detail
+
 void frame_pose(const Model& model, Data& data, const State& state, int f) {
   detail::check_call("frame_pose", model, data, state);
   check_frame("frame_pose", model, f);
@@ -39,21 +49,46 @@ const Matrix6Xd& frame_jacobian(const Model& model, Data& data, const State& sta
   detail::check_call("frame_jacobian", model, data, state);
   check_frame("frame_jacobian", model, f);
   detail::link_poses(model, data, state);
-  pose_of(model, data, f);
-  Matrix6Xd& J = data.J_F;
-  J.setZero();
-  const Eigen::Vector3d& p = data.p_WF[f];
-  // walk from the frame's body to the base over its ancestors
-  for (int a = model.frames()[static_cast<std::size_t>(f)].body; a != 0; a = model.parent(a)) {
-    const Eigen::Vector3d& z = data.z_WJ[a];
-    if (model.joint_type(a) == JointType::Revolute) {
-      J.col(a - 1).head<3>() = z.cross(p - data.p_WJ[a]);
-      J.col(a - 1).tail<3>() = z;
-    } else {
-      J.col(a - 1).head<3>() = z;
-    }
-  }
-  return J;
+  detail::frame_jacobian_pass(model, data, f, data.J_F);
+  return data.J_F;
+}
+
+const Vector6d& frame_twist(const Model& model, Data& d, const State& s, int f) {
+  detail::check_call("frame_twist", model, d, s);
+  check_frame("frame_twist", model, f);
+  detail::velocities(model, d, s);
+  pose_of(model, d, f);
+  // the body's velocity moved from its centroid to the frame origin
+  const std::size_t b = static_cast<std::size_t>(model.frames()[static_cast<std::size_t>(f)].body);
+  const Eigen::Vector3d& w = d.w_WL[b];
+  d.twist_WF << d.v_WL[b] + w.cross(d.p_WF[f] - d.p_WL[b]), w;
+  return d.twist_WF;
+}
+
+const Vector6d& frame_acceleration(const Model& model, Data& d, const State& s,
+                                   const Eigen::Ref<const Eigen::VectorXd>& acc, int f) {
+  detail::check_call("frame_acceleration", model, d, s);
+  check_frame("frame_acceleration", model, f);
+  detail::check_generalized("frame_acceleration", "acc", model, acc.size());
+  detail::velocities(model, d, s);
+  detail::accelerations(model, d, s, acc);
+  pose_of(model, d, f);
+  // a point fixed on the body: a_F = a_L + wd x r + w x (w x r), r = p_WF - p_WL
+  const std::size_t b = static_cast<std::size_t>(model.frames()[static_cast<std::size_t>(f)].body);
+  const Eigen::Vector3d r = d.p_WF[f] - d.p_WL[b];
+  const Eigen::Vector3d& w = d.w_WL[b];
+  const Eigen::Vector3d& wd = d.wd_WL[b];
+  d.accel_WF << d.vd_WL[b] + wd.cross(r) + w.cross(w.cross(r)), wd;
+  return d.accel_WF;
+}
+
+const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f) {
+  detail::check_call("frame_generalized_jacobian", model, d, s);
+  check_frame("frame_generalized_jacobian", model, f);
+  detail::link_poses(model, d, s);
+  detail::frame_jacobian_pass(model, d, f, d.J_GF);
+  detail::remove_base_reaction(model, d, s, d.p_WF[f], d.J_GF);
+  return d.J_GF;
 }
 
 }  // namespace spacedyn

@@ -24,6 +24,24 @@ void base_coupling_pass(const Model& model, Data& d) {
   }
 }
 
+void remove_base_reaction(const Model& model, Data& d, const State& s, const Eigen::Vector3d& p_W,
+                          Eigen::Ref<Matrix6Xd> J) {
+  if (!model.free_base()) return;
+  axes_pass(model, d, s);
+  inertia_pass(model, d, s);
+  base_coupling_pass(model, d);
+  // J -= J_b H_b^-1 H_bm. Column j of H_b^-1 H_bm is the base twist
+  // (v; w) that cancels joint j's momentum: w = Ht_w^-1 Ht_wphi_j,
+  // v = P_j / m + c x w; and J_b (v; w) = (v - r_P x w; w), so with r_GP = r_P - c
+  // the column is (P_j / m - r_GP x w; w).
+  const Eigen::Vector3d r_GP = p_W - s.p_WB - d.p_BG_W;
+  for (int j = 0; j < model.num_q(); ++j) {
+    const Eigen::Vector3d w = d.Ht_w_inv * d.Ht_wphi.col(j);
+    J.col(j).head<3>() -= d.inv_mass * d.H_bm.col(j).head<3>() - r_GP.cross(w);
+    J.col(j).tail<3>() -= w;
+  }
+}
+
 }  // namespace detail
 
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
@@ -31,20 +49,7 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
   detail::check_endpoint("generalized_jacobian", model, k);
   detail::kinematics_pass(model, d, s);
   detail::endpoint_jacobian_pass(model, d, k, d.J_GJ);
-  if (!model.free_base()) return d.J_GJ;
-  detail::axes_pass(model, d, s);
-  detail::inertia_pass(model, d, s);
-  detail::base_coupling_pass(model, d);
-  // J_GJ = J_m - J_b H_b^-1 H_bm. Column j of H_b^-1 H_bm is the base twist
-  // (v; w) that cancels joint j's momentum: w = Ht_w^-1 Ht_wphi_j,
-  // v = P_j / m + c x w; and J_b (v; w) = (v - r_E x w; w), so with r_GE = r_E - c
-  // the column is (P_j / m - r_GE x w; w).
-  const Eigen::Vector3d r_GE = d.p_WE[k] - s.p_WB - d.p_BG_W;
-  for (int j = 0; j < model.num_q(); ++j) {
-    const Eigen::Vector3d w = d.Ht_w_inv * d.Ht_wphi.col(j);
-    d.J_GJ.col(j).head<3>() -= d.inv_mass * d.H_bm.col(j).head<3>() - r_GE.cross(w);
-    d.J_GJ.col(j).tail<3>() -= w;
-  }
+  detail::remove_base_reaction(model, d, s, d.p_WE[k], d.J_GJ);
   return d.J_GJ;
 }
 

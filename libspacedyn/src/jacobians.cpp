@@ -8,17 +8,21 @@ namespace spacedyn {
 namespace detail {
 
 void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref<Matrix6Xd> J) {
+  // one column per joint on the chain from the base to the end point's link
+  body_point_jacobian_pass(model, d, model.endpoints()[k].link, d.p_WE[k], J);
+}
+
+void body_point_jacobian_pass(const Model& model, const Data& d, int b, const Eigen::Vector3d& p,
+                              Eigen::Ref<Matrix6Xd> J) {
   J.setZero();
-  const EndPoint& e = model.endpoints()[k];
-  const Eigen::Vector3d& pe = d.p_WE[k];
-  // one column per joint on the chain
-  for (int b : e.chain) {
-    const Eigen::Vector3d& z = d.z_WJ[b];
-    if (model.joint_type(b) == JointType::Revolute) {
-      J.col(b - 1).head<3>() = z.cross(pe - d.p_WJ[b]);
-      J.col(b - 1).tail<3>() = z;
+  // walk from body b to the base over its ancestors
+  for (int a = b; a != 0; a = model.parent(a)) {
+    const Eigen::Vector3d& z = d.z_WJ[a];
+    if (model.joint_type(a) == JointType::Revolute) {
+      J.col(a - 1).head<3>() = z.cross(p - d.p_WJ[a]);
+      J.col(a - 1).tail<3>() = z;
     } else {
-      J.col(b - 1).head<3>() = z;
+      J.col(a - 1).head<3>() = z;
     }
   }
 }
@@ -37,20 +41,8 @@ const Matrix6Xd& link_jacobian(const Model& model, Data& d, const State& s, int 
   detail::check_call("link_jacobian", model, d, s);
   detail::check_link("link_jacobian", model, b);
   detail::kinematics_pass(model, d, s);
-  Matrix6Xd& J = d.J_L;
-  J.setZero();
-  const Eigen::Vector3d& r = d.p_WL[b];
-  // walk from link b to the base over its ancestors
-  for (int a = b; a != 0; a = model.parent(a)) {
-    const Eigen::Vector3d& z = d.z_WJ[a];
-    if (model.joint_type(a) == JointType::Revolute) {
-      J.col(a - 1).head<3>() = z.cross(r - d.p_WJ[a]);
-      J.col(a - 1).tail<3>() = z;
-    } else {
-      J.col(a - 1).head<3>() = z;
-    }
-  }
-  return J;
+  detail::body_point_jacobian_pass(model, d, b, d.p_WL[b], d.J_L);
+  return d.J_L;
 }
 
 Matrix6d base_jacobian(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& p_W) {

@@ -203,16 +203,26 @@ std::string check_joints(const LinkParameters& p) {
   return {};
 }
 
-std::string check_frames(const LinkParameters& p) {
+namespace {
+
+// body names (as Model gives them: "base", "link<i>" by default) -> body
+std::unordered_map<std::string, int> body_names(const LinkParameters& p) {
   const int n = p.num_q();
   const bool named_links = static_cast<int>(p.link_names.size()) == n;
-  // body names (as Model gives them) -> body
   std::unordered_map<std::string, int> bodies;
   bodies.emplace(p.base_name.empty() ? std::string("base") : p.base_name, 0);
   for (int i = 1; i <= n; ++i)
     bodies.emplace(
         named_links ? p.link_names[static_cast<std::size_t>(i - 1)] : "link" + std::to_string(i),
         i);
+  return bodies;
+}
+
+}  // namespace
+
+std::string check_frames(const LinkParameters& p) {
+  const int n = p.num_q();
+  const std::unordered_map<std::string, int> bodies = body_names(p);
   std::unordered_map<std::string_view, std::size_t> seen;  // frame name -> frame
   for (std::size_t f = 0; f < p.frames.size(); ++f) {
     const FrameParameters& frame = p.frames[f];
@@ -231,6 +241,50 @@ std::string check_frames(const LinkParameters& p) {
     if (!frame.Qf.allFinite()) return label + ": Qf has a NaN or infinite entry";
   }
   return {};
+}
+
+LinkParameters with_end_points(const LinkParameters& parameters,
+                               const std::vector<std::string>& names) {
+  LinkParameters p = parameters;
+  const std::size_t n = p.BB.size();
+  p.SE.assign(n, 0);
+  p.ce.assign(n, Eigen::Vector3d::Zero());
+  p.Qe.assign(n, Eigen::Vector3d::Zero());
+  const std::unordered_map<std::string, int> bodies = body_names(p);
+  std::vector<const std::string*> chosen(n + 1, nullptr);  // the name that put link i's end point
+  for (const std::string& name : names) {
+    const std::string label = "end point " + quoted(name) + ": ";
+    int body = -1;
+    Eigen::Vector3d ce = Eigen::Vector3d::Zero(), Qe = Eigen::Vector3d::Zero();
+    const auto frame = std::find_if(p.frames.begin(), p.frames.end(),
+                                    [&](const FrameParameters& f) { return f.name == name; });
+    if (frame != p.frames.end()) {
+      body = frame->body;
+      ce = frame->p_LF;
+      Qe = frame->Qf;
+    } else if (const auto it = bodies.find(name); it != bodies.end()) {
+      // a link's own frame: on its joint, with the link axes (as the URDF export writes it)
+      body = it->second;
+      if (const auto cc = p.cc.find({body, body}); cc != p.cc.end()) ce = cc->second;
+    } else {
+      throw ModelError(label + "no frame or link of that name");
+    }
+    if (body < 0 || body > static_cast<int>(n))
+      throw ModelError(label + "body " + std::to_string(body) + " is not 0.." + std::to_string(n));
+    if (body == 0) throw ModelError(label + "is on the base; end points must be on moving links");
+    const std::size_t k = static_cast<std::size_t>(body - 1);
+    if (chosen[static_cast<std::size_t>(body)])
+      throw ModelError(
+          label + "link " +
+          quoted(p.link_names.size() == n ? p.link_names[k] : "link" + std::to_string(body)) +
+          " already carries end point " + quoted(*chosen[static_cast<std::size_t>(body)]) +
+          " (one end point per moving link)");
+    chosen[static_cast<std::size_t>(body)] = &name;
+    p.SE[k] = 1;
+    p.ce[k] = ce;
+    p.Qe[k] = Qe;
+  }
+  return p;
 }
 
 std::string InertiaWarning::text() const {

@@ -84,6 +84,12 @@ MomentumSums momentum_sums(const Model& model, const Data& data);
 /// subtree of every body (centroid_jacobian.cpp).
 void subtree_centroid_pass(const Model& model, Data& data, const State& state);
 
+/// After link_poses: the Jacobian (base held still) of the point p (inertial) fixed on body b
+/// into J: columns of the joints from the base to b, zero elsewhere (all zero for b = 0);
+/// link_jacobian's (p the centroid) and frame_jacobian's (p the frame origin).
+void body_point_jacobian_pass(const Model& model, const Data& data, int b, const Eigen::Vector3d& p,
+                              Eigen::Ref<Matrix6Xd> J);
+
 /// After kinematics_pass: end-point Jacobian J_m of end point k into J.
 void endpoint_jacobian_pass(const Model& model, const Data& data, int k, Eigen::Ref<Matrix6Xd> J);
 
@@ -93,6 +99,17 @@ void composite_pass(const Model& model, Data& data);
 /// After axes_pass and inertia_pass: data.H_b, its inverse through the centroid (base_inertia.hpp),
 /// data.H_bm (the base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
+
+/// After link_poses, with J the fixed-base Jacobian of the point p_W (inertial) on some body:
+/// J -= J_b H_b^-1 H_bm, the generalized Jacobian of that point (nothing for a fixed base; for
+/// a free base runs axes_pass, inertia_pass and base_coupling_pass first). The one routine of
+/// generalized_jacobian (end points) and frame_generalized_jacobian (named frames).
+void remove_base_reaction(const Model& model, Data& data, const State& state,
+                          const Eigen::Vector3d& p_W, Eigen::Ref<Matrix6Xd> J);
+
+/// After link_poses: named frame f's Jacobian J_F (base held still) into J, with its pose
+/// data.R_WF[f], data.p_WF[f] (frames.cpp).
+void frame_jacobian_pass(const Model& model, Data& data, int f, Eigen::Ref<Matrix6Xd> J);
 
 /// After joint_angles_pass (with wrench_E or wrench_L columns, also link_rotations or
 /// link_poses): Newton-Euler in body coordinates for the generalized acceleration acc into

@@ -63,6 +63,11 @@ struct Data {
   std::vector<Eigen::Matrix3d> R_WE;  ///< ORI_e: end point k frame -> inertial
   std::vector<Eigen::Vector3d> p_WF;  ///< frame_pose: named frame f's origin, inertial [m]
   std::vector<Eigen::Matrix3d> R_WF;  ///< frame_pose: named frame f's axes -> inertial
+  /// frame_twist: (v of the frame origin [m/s]; w of its body [rad/s]), inertial
+  Vector6d twist_WF = Vector6d::Zero();
+  /// frame_acceleration: (classical acceleration of the frame origin [m/s^2]; angular
+  /// acceleration of its body [rad/s^2]), inertial, without gravity
+  Vector6d accel_WF = Vector6d::Zero();
 
   // --- velocities / accelerations (forward_velocities, forward_accelerations) --
   std::vector<Eigen::Vector3d> v_WL;   ///< vv: body b centroid velocity, inertial [m/s]
@@ -121,6 +126,7 @@ struct Data {
   Matrix6Xd J_L;   ///< link_jacobian: link centroid Jacobian, rows (J_T; J_R)
   Matrix6Xd J_F;   ///< frame_jacobian: named frame Jacobian (base held still)
   Matrix6Xd J_GJ;  ///< generalized_jacobian: generalized Jacobian J_GJ
+  Matrix6Xd J_GF;  ///< frame_generalized_jacobian: named frame's generalized Jacobian
   /// generalized_jacobian_drift: end-point twist J_b H_b^-1 PL from the momentum, inertial
   /// [m/s; rad/s]
   Vector6d drift_E = Vector6d::Zero();

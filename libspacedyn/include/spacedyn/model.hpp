@@ -115,6 +115,19 @@ std::string check_joints(const LinkParameters& parameters);
 /// "frame 3: name \"camera\" is also the name of frame 1".
 std::string check_frames(const LinkParameters& parameters);
 
+/// `parameters` with its end points replaced by one at each name, in any order: a named frame
+/// (LinkParameters::frames: the end point takes its body, p_LF and Qf as SE, ce, Qe) or a
+/// link's name (link_names, default "link<i>": the end point sits on the link's joint point,
+/// ce = cc(i, i), with the link axes, Qe = 0, as the URDF export writes a link's frame). At most
+/// one per link, none on the base. Other fields are copied; the result is validated by Model.
+/// Throws ModelError with one line naming the end point and the rule, e.g.
+/// "end point \"cam\": no frame or link of that name",
+/// "end point \"bus\": is on the base; end points must be on moving links" or
+/// "end point \"tool0\": link \"wrist\" already carries end point \"flange\" (one end point
+/// per moving link)".
+LinkParameters with_end_points(const LinkParameters& parameters,
+                               const std::vector<std::string>& names);
+
 /// A rotation made of quarter turns (a signed permutation): column j is
 /// sign[j] times unit axis axis[j]. Lets kinematics compose R_A R by reordering
 /// the columns of R_A instead of multiplying.
