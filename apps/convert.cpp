@@ -21,8 +21,10 @@ std::string convert_usage() {
          "  IN: \"rrc7\", a .urdf file or a JSON model file; OUT: a .urdf or .json file\n"
          "  (the format follows the extension). URDF has no base type or gravity:\n"
          "  --fixed-base loads the base as fixed (JSON output records it).\n"
-         "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
-         "                    every leaf link)\n" +
+         "  --end-point NAME  frame or link carrying an end point, one per moving link\n"
+         "                    (repeatable; replaces the model's end points). URDF: a\n"
+         "                    link name, default every leaf link; JSON and rrc7: a\n"
+         "                    named frame or a link (its joint point, link axes)\n" +
          inertia_usage() + "  Warnings go to standard error, one line each.\n";
 }
 

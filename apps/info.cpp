@@ -91,8 +91,10 @@ std::string info_usage() {
          "                    end_points, notes, warnings[] (source, line, link, rule,\n"
          "                    detail, repaired, moments, repaired_moments, text)\n"
          "  --fixed-base      load the base as fixed (default: free-floating)\n"
-         "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
-         "                    every leaf link)\n" +
+         "  --end-point NAME  frame or link carrying an end point, one per moving link\n"
+         "                    (repeatable; replaces the model's end points). URDF: a\n"
+         "                    link name, default every leaf link; JSON and rrc7: a\n"
+         "                    named frame or a link (its joint point, link axes)\n" +
          inertia_usage();
 }
 

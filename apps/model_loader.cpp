@@ -23,13 +23,18 @@ bool has_extension(const std::string& path, const std::string& extension) {
 
 UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   if (has_extension(spec, ".urdf")) return import_urdf_file(spec, options);
-  if (!options.end_points.empty())
-    throw InputError("--end-point applies to URDF models only ('" + spec +
-                     "' is not a .urdf file)");
   UrdfImport m;
   m.source = spec;
   m.parameters = spec == "rrc7" ? rrc7_parameters() : read_link_parameters(spec);
   if (options.fixed_base) m.parameters.base = BaseType::Fixed;
+  // --end-point: the model's end points replaced by ones at the named frames or links
+  if (!options.end_points.empty()) {
+    try {
+      m.parameters = with_end_points(m.parameters, options.end_points);
+    } catch (const ModelError& e) {
+      throw ModelError(spec + ": " + e.what());
+    }
+  }
   ModelOptions model_options;
   model_options.inertia = options.inertia;
   const Model model = [&] {
@@ -67,7 +72,17 @@ UrdfImport load_any_model(const std::string& spec, const UrdfOptions& options) {
   // named frames, listed as frames on their bodies (as a URDF's merged links)
   for (const Frame& f : model.frames())
     m.frames.push_back({f.name, f.body, true, 0.0, f.R_LF, f.p_LF, 0});
-  for (const EndPoint& e : model.endpoints()) m.end_points.push_back(model.body_name(e.link));
+  // end points by the names that chose them (--end-point), else by their links
+  for (const EndPoint& e : model.endpoints()) {
+    std::string name = model.body_name(e.link);
+    for (const std::string& given : options.end_points) {
+      const int f = model.frame_index(given);
+      if ((f >= 0 ? model.frames()[static_cast<std::size_t>(f)].body : model.body_index(given)) ==
+          e.link)
+        name = given;
+    }
+    m.end_points.push_back(name);
+  }
   return m;
 }
 
@@ -107,12 +122,13 @@ bool parse_model_option(const std::vector<std::string>& args, std::size_t& k,
   if (arg == "--end-point" || arg.rfind("--end-point=", 0) == 0) {
     std::string name;
     if (arg == "--end-point") {
-      if (k + 1 >= args.size()) throw std::invalid_argument("--end-point needs a link name");
+      if (k + 1 >= args.size())
+        throw std::invalid_argument("--end-point needs a frame or link name");
       name = args[++k];
     } else {
       name = arg.substr(12);
     }
-    if (name.empty()) throw std::invalid_argument("--end-point needs a link name");
+    if (name.empty()) throw std::invalid_argument("--end-point needs a frame or link name");
     options.end_points.push_back(name);
     return true;
   }
