@@ -72,10 +72,6 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     io::write_file(output, text);
     print_warnings(m, "convert", err);
-    if (to_urdf && !m.parameters.frames.empty())
-      err << "spacedyn convert: warning: the model's " << m.parameters.frames.size()
-          << " named frame" << (m.parameters.frames.size() == 1 ? " is" : "s are")
-          << " not written to URDF (not supported yet; JSON keeps them)\n";
   } catch (const OutputError& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";
     return 1;

@@ -17,6 +17,10 @@
 #include "cli.hpp"
 #include "eval.hpp"
 #include "spacedyn/errors.hpp"
+#include "spacedyn/io/model_json.hpp"
+#include "spacedyn/io/urdf.hpp"
+#include "spacedyn/kinematics.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -346,6 +350,52 @@ TEST(CliInProcess, RunWritesOneErrorLine) {
   EXPECT_EQ(spacedyn::cli::run({"eval", golden_path("tree6_prismatic.json").string()}, out2, err2),
             0);
   EXPECT_EQ(Json::parse(out2.str())["cases"][0]["output"]["endpoints"].size(), 2u);
+}
+
+// --end-point NAME on a JSON model: a frame (URDF's merged tool0) gives the end point the URDF
+// import gives; a link name its joint point; bad names one line, exit 2.
+TEST_F(Cli, EndPointByNameOnAJsonModelIsTheUrdfsEndPoint) {
+  const std::string urdf = std::string(SPACEDYN_TEST_DATA_DIR) + "/urdf/arm6.urdf";
+  const std::string json = (dir_ / "arm6.json").string();
+  ASSERT_EQ(run({"convert", urdf, json}).status, 0);
+  const std::string chosen = (dir_ / "arm6_link3_tool0.json").string();
+  const RunResult r =
+      run({"convert", json, chosen, "--end-point", "tool0", "--end-point", "link3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  spacedyn::UrdfOptions o;
+  o.end_points = {"tool0", "link3"};
+  const spacedyn::Model from_json(spacedyn::read_link_parameters(chosen));
+  const spacedyn::Model from_urdf(spacedyn::import_urdf_file(urdf, o).parameters);
+  ASSERT_EQ(from_json.num_endpoints(), 2);
+  ASSERT_EQ(from_urdf.num_endpoints(), 2);
+  spacedyn::Data dj(from_json), du(from_urdf);
+  const spacedyn::State s = spacedyn::test::random_state(from_urdf, 91);
+  spacedyn::forward_kinematics(from_json, dj, s);
+  spacedyn::forward_kinematics(from_urdf, du, s);
+  // end point 1 (link 6): tool0, the whole pose; end point 0 (link 3): its origin, the joint
+  EXPECT_TRUE(spacedyn::test::near(dj.p_WE[1], du.p_WE[1], 1e-12));
+  EXPECT_TRUE(spacedyn::test::near(dj.R_WE[1], du.R_WE[1], 1e-12));
+  EXPECT_TRUE(spacedyn::test::near(dj.p_WE[0], du.p_WE[0], 1e-12));
+  // info names the end points as chosen
+  const RunResult info = run({"info", json, "--json", "--end-point", "tool0"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(Json::parse(info.out)["end_points"], Json::array({"tool0"}));
+  // the built-in model: a link name
+  const RunResult builtin = run({"info", "rrc7", "--json", "--end-point", "link5"});
+  ASSERT_EQ(builtin.status, 0) << builtin.err;
+  EXPECT_EQ(Json::parse(builtin.out)["end_points"], Json::array({"link5"}));
+  // errors: one line, exit 2
+  const RunResult bad = run({"info", json, "--end-point", "tool0", "--end-point", "tool"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(count_lines(bad.err), 1);
+  EXPECT_NE(bad.err.find("end point \"tool\": link \"link6\" already carries end point "
+                         "\"tool0\" (one end point per moving link)"),
+            std::string::npos)
+      << bad.err;
+  const RunResult base = run({"convert", json, chosen, "--end-point", "base_link"});
+  EXPECT_EQ(base.status, 2);
+  EXPECT_NE(base.err.find("is on the base"), std::string::npos) << base.err;
 }
 
 }  // namespace

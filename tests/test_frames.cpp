@@ -264,7 +264,7 @@ TEST(FramesJson, RoundTripFieldByFieldAndBadValues) {
 
 // --- the tool ---------------------------------------------------------------------------------
 
-TEST(FramesCli, InfoListsAJsonModelsFramesAndConvertToUrdfSaysItDropsThem) {
+TEST(FramesCli, InfoListsAJsonModelsFramesAndConvertToUrdfKeepsThem) {
   const std::filesystem::path dir = test::temp_dir("frames_cli");
   LinkParameters p = rrc7_parameters();
   p.frames = {frame("tool0", 7, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d::Zero()),
@@ -278,9 +278,11 @@ TEST(FramesCli, InfoListsAJsonModelsFramesAndConvertToUrdfSaysItDropsThem) {
   EXPECT_EQ(j["links"][6]["frames"], nlohmann::json::array({"tool0"}));
   std::ostringstream out2, err2;
   ASSERT_EQ(cli::run({"convert", model, (dir / "arm.urdf").string()}, out2, err2), 0) << err2.str();
-  EXPECT_EQ(err2.str(),
-            "spacedyn convert: warning: the model's 2 named frames are not written to URDF (not "
-            "supported yet; JSON keeps them)\n");
+  EXPECT_EQ(err2.str(), "");  // the frames are written as links on fixed joints
+  std::ostringstream out4, err4;
+  ASSERT_EQ(cli::run({"info", (dir / "arm.urdf").string(), "--json"}, out4, err4), 0) << err4.str();
+  const nlohmann::json u = nlohmann::json::parse(out4.str());
+  EXPECT_EQ(u["base_link"]["frames"], nlohmann::json::array({"camera"}));
   std::ostringstream out3, err3;
   ASSERT_EQ(cli::run({"convert", model, (dir / "copy.json").string()}, out3, err3), 0);
   EXPECT_EQ(err3.str(), "");

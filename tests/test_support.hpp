@@ -24,6 +24,7 @@
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/data.hpp"
 #include "spacedyn/errors.hpp"
+#include "spacedyn/io/urdf.hpp"
 #include "spacedyn/model.hpp"
 #include "spacedyn/models/rrc7.hpp"
 #include "spacedyn/rotation.hpp"
@@ -70,6 +71,23 @@ inline const std::filesystem::path kCorpusDir =
 /// The second shared corpus (../shared/urdf-corpus-2, its SOURCES.md), third-party too.
 inline const std::filesystem::path kCorpus2Dir =
     std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus-2";
+
+/// The .urdf files of `dir` that import with default options, each as (file name, import), in
+/// directory order; none when dir is absent. Refused files are skipped (test_urdf checks their
+/// messages).
+inline std::vector<std::pair<std::string, UrdfImport>> loadable_urdfs(
+    const std::filesystem::path& dir) {
+  std::vector<std::pair<std::string, UrdfImport>> found;
+  if (!std::filesystem::is_directory(dir)) return found;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".urdf") continue;
+    try {
+      found.emplace_back(entry.path().filename().string(), import_urdf_file(entry.path().string()));
+    } catch (const ModelError&) {
+    }
+  }
+  return found;
+}
 
 /// Bytes of a file ("" if it cannot be read).
 inline std::string read_text(const std::filesystem::path& path) {

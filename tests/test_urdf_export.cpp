@@ -89,19 +89,9 @@ TEST(UrdfExport, RoundTripOfOwnFiles) {
 
 TEST(UrdfExport, RoundTripOfTheCorpus) {
   if (!fs::is_directory(kCorpusDir)) GTEST_SKIP() << kCorpusDir << " is absent";
-  int loaded = 0;
-  for (const auto& entry : fs::directory_iterator(kCorpusDir)) {
-    if (entry.path().extension() != ".urdf") continue;
-    UrdfImport im;
-    try {
-      im = import_urdf_file(entry.path().string());
-    } catch (const ModelError&) {
-      continue;  // refused files: test_urdf checks their messages
-    }
-    ++loaded;
-    expect_round_trip(im, entry.path().filename().string());
-  }
-  EXPECT_EQ(loaded, 6);
+  const auto loaded = test::loadable_urdfs(kCorpusDir);
+  for (const auto& [file, im] : loaded) expect_round_trip(im, file);
+  EXPECT_EQ(loaded.size(), 6u);
 }
 
 TEST(UrdfExport, ModelToUrdfToModelForRandomTreesAndTheBuiltInModel) {

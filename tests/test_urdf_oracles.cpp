@@ -24,9 +24,11 @@
 #include <sstream>
 
 #include "spacedyn/forward_dynamics.hpp"
+#include "spacedyn/frames.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 #include "spacedyn/inverse_dynamics.hpp"
 #include "spacedyn/io/urdf.hpp"
+#include "spacedyn/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -476,6 +478,83 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfThePublishedRobots) {
       EXPECT_LE((aba - crba).cwiseAbs().maxCoeff(), 1e-8 * crba.cwiseAbs().maxCoeff()) << file;
     }
   }
+}
+
+// --- named frames: the links merged by fixed joints, against KDL's forward kinematics ---------
+
+// KDL's TreeFkSolverPos_recursive pose of every frame (a merged URDF link) and every end point
+// against frame_pose and forward_kinematics, with a fixed base placed where KDL's root puts the
+// base link; joints matched by name.
+void expect_frame_poses_match_kdl(const std::string& path, const std::string& label) {
+  UrdfOptions o;
+  o.fixed_base = true;
+  const UrdfImport im = import_urdf_file(path, o);
+  const Model model(im.parameters);
+  const int n = model.num_q();
+  KDL::Tree tree;
+  ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << label;
+  std::map<std::string, int> qnr_of_joint;
+  for (const auto& entry : tree.getSegments())
+    qnr_of_joint[GetTreeElementSegment(entry.second).getJoint().getName()] =
+        static_cast<int>(GetTreeElementQNr(entry.second));
+  KDL::TreeFkSolverPos_recursive solver(tree);
+  const auto kdl_pose = [&](const KDL::JntArray& q, const std::string& link, Eigen::Matrix3d& R,
+                            Vector3d& p) {
+    KDL::Frame F;
+    const int status = solver.JntToCart(q, F, link);
+    R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(F.M.data);
+    p = Vector3d(F.p.x(), F.p.y(), F.p.z());
+    return status >= 0;
+  };
+  // the base's own URDF frame in the base frame (UrdfImport::frames lists it with p_LF, R_LF)
+  const auto own = std::find_if(im.frames.begin(), im.frames.end(), [&](const UrdfFrame& f) {
+    return f.name == im.parameters.base_name;
+  });
+  ASSERT_NE(own, im.frames.end()) << label;
+  Data data(model);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    State s = test::random_state(model, 300 + seed);
+    KDL::JntArray q(tree.getNrOfJoints());
+    for (int i = 0; i < n; ++i) q(qnr_of_joint.at(im.joints[i].name)) = s.q(i);
+    // base: R_WB R_LF(own) = R of the base link in KDL, p_WB + R_WB p_LF(own) = its origin
+    Eigen::Matrix3d R_base;
+    Vector3d p_base;
+    ASSERT_TRUE(kdl_pose(q, im.parameters.base_name, R_base, p_base)) << label;
+    const Eigen::Matrix3d R_WB = R_base * own->R_LF.transpose();
+    s.q_WB = Eigen::Quaterniond(R_WB);
+    s.p_WB = p_base - R_WB * own->p_LF;
+    forward_kinematics(model, data, s);
+    for (int f = 0; f < model.num_frames(); ++f) {
+      frame_pose(model, data, s, f);
+      Eigen::Matrix3d R;
+      Vector3d p;
+      ASSERT_TRUE(kdl_pose(q, model.frames()[f].name, R, p))
+          << label << " " << model.frames()[f].name;
+      const double scale = std::max(1.0, p.norm());
+      EXPECT_TRUE(near(data.p_WF[f], p, 1e-12 * scale)) << label << " " << model.frames()[f].name;
+      EXPECT_TRUE(near(data.R_WF[f], R, 1e-12)) << label << " " << model.frames()[f].name;
+    }
+    // end points at merged links: the same KDL poses
+    for (int k = 0; k < model.num_endpoints(); ++k) {
+      const int f = model.frame_index(im.end_points[k]);
+      if (f < 0) continue;
+      EXPECT_TRUE(near(data.p_WE[k], data.p_WF[f], 1e-14)) << label;
+      EXPECT_TRUE(near(data.R_WE[k], data.R_WF[f], 1e-14)) << label;
+    }
+  }
+}
+
+TEST(UrdfOracleKdlFrames, FramePosesOfArm6AndTheCorpora) {
+  expect_frame_poses_match_kdl(kDir + "arm6.urdf", "arm6.urdf");
+  expect_frame_poses_match_kdl(kDir + "two_arm_satellite.urdf", "two_arm_satellite.urdf");
+  if (!std::filesystem::is_directory(kOracleCorpus) ||
+      !std::filesystem::is_directory(test::kCorpusDir))
+    GTEST_SKIP() << "../shared corpora absent";
+  for (const char* file : kOracleFiles)
+    expect_frame_poses_match_kdl((kOracleCorpus / file).string(), file);
+  // the first corpus: the files that load
+  for (const auto& loaded : test::loadable_urdfs(test::kCorpusDir))
+    expect_frame_poses_match_kdl((test::kCorpusDir / loaded.first).string(), loaded.first);
 }
 
 }  // namespace

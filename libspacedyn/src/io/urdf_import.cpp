@@ -1097,7 +1097,9 @@ void list_joints(const Tree& t, UrdfImport& out) {
   }
 }
 
-// Every URDF link as a frame on its body: R_LF = C' R_UF, p_LF = C' (p_UF - c).
+// Every URDF link as a frame on its body: R_LF = C' R_UF, p_LF = C' (p_UF - c). The merged
+// ones are the model's named frames (parameters.frames), except the export's own end-point
+// link "<link>_end_point" carrying its body's end point (an end point, not a frame).
 void list_frames(const Tree& t, UrdfImport& out) {
   for (int l = 0; l < static_cast<int>(t.robot.links.size()); ++l) {
     if (t.body_of[l] < 0) continue;
@@ -1111,6 +1113,10 @@ void list_frames(const Tree& t, UrdfImport& out) {
     f.p_LF = b.C.transpose() * (t.in_body[l].p - b.c);
     f.line = t.robot.links[l].line;
     out.frames.push_back(f);
+    const bool exported_end_point =
+        t.end_link[f.body] == l && f.name == t.robot.links[b.link].name + "_end_point";
+    if (f.merged && !exported_end_point)
+      out.parameters.frames.push_back({f.name, f.body, f.p_LF, urdf_detail::spacedyn_rpy(f.R_LF)});
   }
 }
 
