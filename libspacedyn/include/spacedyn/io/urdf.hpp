@@ -52,7 +52,8 @@ struct UrdfFrame {
 
 /// The result of importing a URDF file.
 struct UrdfImport {
-  LinkParameters parameters;            ///< passes Model's validation
+  /// passes Model's validation; its frames are the links merged by fixed joints (file order)
+  LinkParameters parameters;
   std::string source;                   ///< file name (or the source name given)
   std::string robot_name;               ///< <robot name>
   std::vector<UrdfJoint> joints;        ///< joint i at [i-1]
@@ -95,8 +96,10 @@ UrdfExportOptions export_options(const UrdfImport& import);
 
 /// URDF text of `parameters` (TinyXML2): the base link at the base centroid
 /// with the base axes, each link frame at its joint point with SpaceDyn's link
-/// axes (axis "0 0 1"), inertials at the centroids, each end point a massless
-/// link on a fixed joint. Importing it gives the same parameters (to rounding).
+/// axes (axis "0 0 1"), inertials at the centroids, each end point and each named frame a
+/// massless link on a fixed joint (per body one chain, the end point last; an end point with a
+/// frame's pose is that frame's link; docs/urdf.md, "Export"). Importing it gives the same
+/// parameters, frames and end points (to rounding).
 /// The base type and gravity are not part of URDF. Throws ModelError if the
 /// parameters are invalid or names collide.
 std::string export_urdf(const LinkParameters& parameters, const UrdfExportOptions& options = {});
