@@ -57,7 +57,7 @@ int run_compose(const std::vector<std::string>& args, std::ostream& out, std::os
     const Assembly assembly = read_assembly_file(files[0], options.inertia);
     UrdfExportOptions names;
     names.robot_name = assembly.parameters.name;
-    write_model_file(assembly.parameters, names, output, "compose", err);
+    write_model_file(assembly.parameters, names, output);
     for (const InertiaWarning& w : assembly.warnings)
       err << "spacedyn compose: warning: " << one_line(w.text()) << "\n";
     for (const std::string& note : assembly.notes) out << note << "\n";

@@ -21,13 +21,15 @@ std::string convert_usage() {
          "  IN: \"rrc7\", a .urdf file or a JSON model file; OUT: a .urdf or .json file\n"
          "  (the format follows the extension). URDF has no base type or gravity:\n"
          "  --fixed-base loads the base as fixed (JSON output records it).\n"
-         "  --end-point NAME  URDF link carrying an end point (repeatable; default:\n"
-         "                    every leaf link)\n" +
+         "  --end-point NAME  frame or link carrying an end point, one per moving link\n"
+         "                    (repeatable; replaces the model's end points). URDF: a\n"
+         "                    link name, default every leaf link; JSON and rrc7: a\n"
+         "                    named frame or a link (its joint point, link axes)\n" +
          inertia_usage() + "  Warnings go to standard error, one line each.\n";
 }
 
 void write_model_file(const LinkParameters& parameters, const UrdfExportOptions& names,
-                      const std::string& output, const std::string& command, std::ostream& err) {
+                      const std::string& output) {
   const bool to_urdf = has_extension(output, ".urdf");
   const std::string text =
       to_urdf ? export_urdf(parameters, names) : link_parameters_to_json(parameters);
@@ -40,10 +42,6 @@ void write_model_file(const LinkParameters& parameters, const UrdfExportOptions&
                      " not written: " + e.what());
   }
   io::write_file(output, text);
-  if (to_urdf && !parameters.frames.empty())
-    err << "spacedyn " << command << ": warning: the model's " << parameters.frames.size()
-        << " named frame" << (parameters.frames.size() == 1 ? " is" : "s are")
-        << " not written to URDF (not supported yet; JSON keeps them)\n";
 }
 
 int run_convert(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -77,7 +75,7 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
     return usage_error("OUT must end in .urdf or .json");
   try {
     const UrdfImport m = load_any_model(files[0], options);
-    write_model_file(m.parameters, export_options(m), output, "convert", err);
+    write_model_file(m.parameters, export_options(m), output);
     print_warnings(m, "convert", err);
   } catch (const OutputError& e) {
     err << "spacedyn convert: error: " << one_line(e.what()) << "\n";

@@ -16,10 +16,9 @@ std::string convert_usage();
 
 /// Writes `parameters` to `output` as URDF (with `names`) or JSON, by its extension (.urdf,
 /// else JSON), after checking that the text reads back as a valid model; the file is replaced
-/// atomically. Warnings go to err as "spacedyn COMMAND: warning: ...". Throws ModelError (the
-/// text does not read back) or OutputError.
+/// atomically. Throws ModelError (the text does not read back) or OutputError.
 void write_model_file(const LinkParameters& parameters, const UrdfExportOptions& names,
-                      const std::string& output, const std::string& command, std::ostream& err);
+                      const std::string& output);
 
 /// `spacedyn compose ASSEMBLY OUT`: returns the exit status.
 int run_compose(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
