@@ -54,6 +54,12 @@ void fail_endpoint(const char* function, long long k, int n) {
                    " out of range (model has " + count(n, "end point") + ")");
 }
 
+void fail_frame(const char* function, int f, int num_frames) {
+  throw InputError(std::string(function) + ": frame " + std::to_string(f) +
+                   " out of range (model has " + std::to_string(num_frames) +
+                   (num_frames == 1 ? " frame)" : " frames)"));
+}
+
 void fail_link(const char* function, long long b, int n) {
   throw InputError(std::string(function) + ": link " + std::to_string(b) +
                    " out of range (model has " +

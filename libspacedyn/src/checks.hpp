@@ -22,6 +22,7 @@ namespace spacedyn::detail {
                                                        const Eigen::Ref<const Matrix6Xd>& wrench_L);
 [[noreturn]] SPACEDYN_COLD void fail_endpoint(const char* function, long long k, int count);
 [[noreturn]] SPACEDYN_COLD void fail_link(const char* function, long long b, int n);
+[[noreturn]] SPACEDYN_COLD void fail_frame(const char* function, int f, int num_frames);
 /// check_call's failure: finds the argument that is wrong and throws
 [[noreturn]] SPACEDYN_COLD void fail_call(const char* function, const Model& model,
                                           const Data& data, const State& state);
@@ -99,6 +100,12 @@ inline void check_loads_sizes(const char* function, const Model& model, const Lo
 inline void check_endpoint(const char* function, const Model& model, int k) {
   if (SPACEDYN_UNLIKELY(k < 0 || k >= model.num_endpoints()))
     fail_endpoint(function, k, model.num_endpoints());
+}
+
+/// Named frame f in [0, num_frames).
+inline void check_frame(const char* function, const Model& model, int f) {
+  if (SPACEDYN_UNLIKELY(f < 0 || f >= model.num_frames()))
+    fail_frame(function, f, model.num_frames());
 }
 
 /// Link b in [1, n].

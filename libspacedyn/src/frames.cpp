@@ -11,13 +11,6 @@ namespace spacedyn {
 
 namespace {
 
-void check_frame(const char* function, const Model& model, int f) {
-  if (SPACEDYN_UNLIKELY(f < 0 || f >= model.num_frames()))
-    throw InputError(std::string(function) + ": frame " + std::to_string(f) +
-                     " out of range (model has " + std::to_string(model.num_frames()) +
-                     (model.num_frames() == 1 ? " frame)" : " frames)"));
-}
-
 // after the link poses: frame f's pose into data
 void pose_of(const Model& model, Data& d, int f) {
   const Frame& frame = model.frames()[static_cast<std::size_t>(f)];
@@ -40,14 +33,14 @@ void frame_jacobian_pass(const Model& model, Data& d, int f, Eigen::Ref<Matrix6X
 
 void frame_pose(const Model& model, Data& data, const State& state, int f) {
   detail::check_call("frame_pose", model, data, state);
-  check_frame("frame_pose", model, f);
+  detail::check_frame("frame_pose", model, f);
   detail::link_poses(model, data, state);
   pose_of(model, data, f);
 }
 
 const Matrix6Xd& frame_jacobian(const Model& model, Data& data, const State& state, int f) {
   detail::check_call("frame_jacobian", model, data, state);
-  check_frame("frame_jacobian", model, f);
+  detail::check_frame("frame_jacobian", model, f);
   detail::link_poses(model, data, state);
   detail::frame_jacobian_pass(model, data, f, data.J_F);
   return data.J_F;
@@ -55,7 +48,7 @@ const Matrix6Xd& frame_jacobian(const Model& model, Data& data, const State& sta
 
 const Vector6d& frame_twist(const Model& model, Data& d, const State& s, int f) {
   detail::check_call("frame_twist", model, d, s);
-  check_frame("frame_twist", model, f);
+  detail::check_frame("frame_twist", model, f);
   detail::velocities(model, d, s);
   pose_of(model, d, f);
   // the body's velocity moved from its centroid to the frame origin
@@ -68,7 +61,7 @@ const Vector6d& frame_twist(const Model& model, Data& d, const State& s, int f) 
 const Vector6d& frame_acceleration(const Model& model, Data& d, const State& s,
                                    const Eigen::Ref<const Eigen::VectorXd>& acc, int f) {
   detail::check_call("frame_acceleration", model, d, s);
-  check_frame("frame_acceleration", model, f);
+  detail::check_frame("frame_acceleration", model, f);
   detail::check_generalized("frame_acceleration", "acc", model, acc.size());
   detail::velocities(model, d, s);
   detail::accelerations(model, d, s, acc);
@@ -80,15 +73,6 @@ const Vector6d& frame_acceleration(const Model& model, Data& d, const State& s,
   const Eigen::Vector3d& wd = d.wd_WL[b];
   d.accel_WF << d.vd_WL[b] + wd.cross(r) + w.cross(w.cross(r)), wd;
   return d.accel_WF;
-}
-
-const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f) {
-  detail::check_call("frame_generalized_jacobian", model, d, s);
-  check_frame("frame_generalized_jacobian", model, f);
-  detail::link_poses(model, d, s);
-  detail::frame_jacobian_pass(model, d, f, d.J_GF);
-  detail::remove_base_reaction(model, d, s, d.p_WF[f], d.J_GF);
-  return d.J_GF;
 }
 
 }  // namespace spacedyn

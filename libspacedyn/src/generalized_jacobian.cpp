@@ -1,9 +1,11 @@
-// Generalized Jacobian J_GJ = J_m - J_b H_b^-1 H_bm and its momentum drift.
+// Generalized Jacobian J_GJ = J_m - J_b H_b^-1 H_bm of an end point or a named frame, and its
+// momentum drift.
 #include "spacedyn/generalized_jacobian.hpp"
 
 #include "base_inertia.hpp"
 #include "checks.hpp"
 #include "passes.hpp"
+#include "spacedyn/frames.hpp"
 
 namespace spacedyn {
 namespace detail {
@@ -24,16 +26,21 @@ void base_coupling_pass(const Model& model, Data& d) {
   }
 }
 
-void remove_base_reaction(const Model& model, Data& d, const State& s, const Eigen::Vector3d& p_W,
-                          Eigen::Ref<Matrix6Xd> J) {
+}  // namespace detail
+
+namespace {
+
+// J -= J_b H_b^-1 H_bm for the point p_W (inertial) whose fixed-base Jacobian is J: the
+// generalized Jacobian of an end point or of a named frame (nothing for a fixed base).
+SPACEDYN_ALWAYS_INLINE inline void remove_base_reaction(const Model& model, Data& d, const State& s,
+                                                        const Eigen::Vector3d& p_W, Matrix6Xd& J) {
   if (!model.free_base()) return;
-  axes_pass(model, d, s);
-  inertia_pass(model, d, s);
-  base_coupling_pass(model, d);
-  // J -= J_b H_b^-1 H_bm. Column j of H_b^-1 H_bm is the base twist
-  // (v; w) that cancels joint j's momentum: w = Ht_w^-1 Ht_wphi_j,
-  // v = P_j / m + c x w; and J_b (v; w) = (v - r_P x w; w), so with r_GP = r_P - c
-  // the column is (P_j / m - r_GP x w; w).
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
+  detail::base_coupling_pass(model, d);
+  // Column j of H_b^-1 H_bm is the base twist (v; w) that cancels joint j's momentum:
+  // w = Ht_w^-1 Ht_wphi_j, v = P_j / m + c x w; and J_b (v; w) = (v - r_P x w; w), so with
+  // r_GP = r_P - c the column is (P_j / m - r_GP x w; w).
   const Eigen::Vector3d r_GP = p_W - s.p_WB - d.p_BG_W;
   for (int j = 0; j < model.num_q(); ++j) {
     const Eigen::Vector3d w = d.Ht_w_inv * d.Ht_wphi.col(j);
@@ -42,15 +49,25 @@ void remove_base_reaction(const Model& model, Data& d, const State& s, const Eig
   }
 }
 
-}  // namespace detail
+}  // namespace
 
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
   detail::check_call("generalized_jacobian", model, d, s);
   detail::check_endpoint("generalized_jacobian", model, k);
   detail::kinematics_pass(model, d, s);
   detail::endpoint_jacobian_pass(model, d, k, d.J_GJ);
-  detail::remove_base_reaction(model, d, s, d.p_WE[k], d.J_GJ);
+  remove_base_reaction(model, d, s, d.p_WE[k], d.J_GJ);
   return d.J_GJ;
+}
+
+// The generalized Jacobian of a named frame (frames.hpp), by the same base correction.
+const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f) {
+  detail::check_call("frame_generalized_jacobian", model, d, s);
+  detail::check_frame("frame_generalized_jacobian", model, f);
+  detail::link_poses(model, d, s);
+  detail::frame_jacobian_pass(model, d, f, d.J_GF);
+  remove_base_reaction(model, d, s, d.p_WF[f], d.J_GF);
+  return d.J_GF;
 }
 
 const Vector6d& generalized_jacobian_drift(const Model& model, Data& d, const State& s, int k,

@@ -7,24 +7,34 @@
 namespace spacedyn {
 namespace detail {
 
+namespace {
+
+// Column a of the Jacobian of the point p: (z_a x (p - p_WJ_a); z_a) for a revolute joint a,
+// (z_a; 0) for a prismatic one.
+inline void point_column(const Model& model, const Data& d, int a, const Eigen::Vector3d& p,
+                         Eigen::Ref<Matrix6Xd>& J) {
+  const Eigen::Vector3d& z = d.z_WJ[a];
+  if (model.joint_type(a) == JointType::Revolute) {
+    J.col(a - 1).head<3>() = z.cross(p - d.p_WJ[a]);
+    J.col(a - 1).tail<3>() = z;
+  } else {
+    J.col(a - 1).head<3>() = z;
+  }
+}
+
+}  // namespace
+
 void endpoint_jacobian_pass(const Model& model, const Data& d, int k, Eigen::Ref<Matrix6Xd> J) {
-  // one column per joint on the chain from the base to the end point's link
-  body_point_jacobian_pass(model, d, model.endpoints()[k].link, d.p_WE[k], J);
+  J.setZero();
+  // the end point's stored chain: its bodies load independently (a walk up the parents would
+  // wait for each parent index in turn)
+  for (int a : model.endpoints()[k].chain) point_column(model, d, a, d.p_WE[k], J);
 }
 
 void body_point_jacobian_pass(const Model& model, const Data& d, int b, const Eigen::Vector3d& p,
                               Eigen::Ref<Matrix6Xd> J) {
   J.setZero();
-  // walk from body b to the base over its ancestors
-  for (int a = b; a != 0; a = model.parent(a)) {
-    const Eigen::Vector3d& z = d.z_WJ[a];
-    if (model.joint_type(a) == JointType::Revolute) {
-      J.col(a - 1).head<3>() = z.cross(p - d.p_WJ[a]);
-      J.col(a - 1).tail<3>() = z;
-    } else {
-      J.col(a - 1).head<3>() = z;
-    }
-  }
+  for (int a = b; a != 0; a = model.parent(a)) point_column(model, d, a, p, J);
 }
 
 }  // namespace detail

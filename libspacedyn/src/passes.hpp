@@ -100,13 +100,6 @@ void composite_pass(const Model& model, Data& data);
 /// data.H_bm (the base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
-/// After link_poses, with J the fixed-base Jacobian of the point p_W (inertial) on some body:
-/// J -= J_b H_b^-1 H_bm, the generalized Jacobian of that point (nothing for a fixed base; for
-/// a free base runs axes_pass, inertia_pass and base_coupling_pass first). The one routine of
-/// generalized_jacobian (end points) and frame_generalized_jacobian (named frames).
-void remove_base_reaction(const Model& model, Data& data, const State& state,
-                          const Eigen::Vector3d& p_W, Eigen::Ref<Matrix6Xd> J);
-
 /// After link_poses: named frame f's Jacobian J_F (base held still) into J, with its pose
 /// data.R_WF[f], data.p_WF[f] (frames.cpp).
 void frame_jacobian_pass(const Model& model, Data& data, int f, Eigen::Ref<Matrix6Xd> J);

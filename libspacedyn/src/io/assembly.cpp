@@ -57,7 +57,8 @@ std::string body_name(const LinkParameters& p, int b) {
 // Bodies (centroid frames) and named frames of parameters that passed Model's checks.
 Poses model_poses(const LinkParameters& p) {
   Poses poses;
-  for (int b = 0; b <= p.num_q(); ++b) poses[body_name(p, b)] = Pose{b, Matrix3d::Identity(), Vector3d::Zero()};
+  for (int b = 0; b <= p.num_q(); ++b)
+    poses[body_name(p, b)] = Pose{b, Matrix3d::Identity(), Vector3d::Zero()};
   for (const FrameParameters& f : p.frames)
     poses[f.name] = Pose{f.body, rpy_to_rotation(f.Qf), f.p_LF};
   return poses;
