@@ -1,7 +1,6 @@
 // `spacedyn compose ASSEMBLY OUT`: the robot of an assembly file (a bus and the models mounted
 // on it, docs/composition.md), written as URDF or JSON link parameters.
 #include <ostream>
-#include <stdexcept>
 
 #include "convert.hpp"
 #include "info.hpp"
@@ -27,32 +26,20 @@ int run_compose(const std::vector<std::string>& args, std::ostream& out, std::os
            "[--strict])\n";
     return 2;
   };
+  bool help = false;
   std::vector<std::string> files;
   UrdfOptions options;
-  try {
-    for (std::size_t k = 0; k < args.size(); ++k) {
-      const std::string& arg = args[k];
-      if (arg == "--help" || arg == "-h") {
-        out << compose_usage();
-        return 0;
-      }
-      if (arg == "--fixed-base" || arg == "--end-point" || arg.rfind("--end-point=", 0) == 0)
-        return usage_error("'" + arg.substr(0, 80) +
-                           "' is not an option of compose (the assembly file names the base "
-                           "type; choose end points where the model is used)");
-      if (parse_model_option(args, k, options)) continue;
-      if (arg.size() > 1 && arg[0] == '-')
-        return usage_error("unknown option '" + arg.substr(0, 80) + "'");
-      files.push_back(arg);
-    }
-  } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+  const std::string problem = parse_in_out(args, "ASSEMBLY", help, files, options);
+  if (help) {
+    out << compose_usage();
+    return 0;
   }
-  if (files.size() != 2)
-    return usage_error(files.size() < 2 ? "needs ASSEMBLY and OUT" : "too many arguments");
+  if (!problem.empty()) return usage_error(problem);
+  if (options.fixed_base || !options.end_points.empty())
+    return usage_error(
+        "--fixed-base and --end-point are not options of compose (the assembly file names the "
+        "base type; choose end points where the model is used)");
   const std::string& output = files[1];
-  if (!has_extension(output, ".urdf") && !has_extension(output, ".json"))
-    return usage_error("OUT must end in .urdf or .json");
   try {
     const Assembly assembly = read_assembly_file(files[0], options.inertia);
     UrdfExportOptions names;

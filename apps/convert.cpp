@@ -44,6 +44,29 @@ void write_model_file(const LinkParameters& parameters, const UrdfExportOptions&
   io::write_file(output, text);
 }
 
+std::string parse_in_out(const std::vector<std::string>& args, const std::string& in_name,
+                         bool& help, std::vector<std::string>& files, UrdfOptions& options) {
+  try {
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      const std::string& arg = args[k];
+      if (arg == "--help" || arg == "-h") {
+        help = true;
+        return {};
+      }
+      if (parse_model_option(args, k, options)) continue;
+      if (arg.size() > 1 && arg[0] == '-') return "unknown option '" + arg.substr(0, 80) + "'";
+      files.push_back(arg);
+    }
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  if (files.size() != 2)
+    return files.size() < 2 ? "needs " + in_name + " and OUT" : "too many arguments";
+  if (!has_extension(files[1], ".urdf") && !has_extension(files[1], ".json"))
+    return "OUT must end in .urdf or .json";
+  return {};
+}
+
 int run_convert(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const auto usage_error = [&](const std::string& problem) {
     err << "spacedyn convert: error: " << one_line(problem)
@@ -51,28 +74,16 @@ int run_convert(const std::vector<std::string>& args, std::ostream& out, std::os
            "[--inertia warn|repair|strict] [--strict])\n";
     return 2;
   };
+  bool help = false;
   std::vector<std::string> files;
   UrdfOptions options;
-  try {
-    for (std::size_t k = 0; k < args.size(); ++k) {
-      const std::string& arg = args[k];
-      if (arg == "--help" || arg == "-h") {
-        out << convert_usage();
-        return 0;
-      }
-      if (parse_model_option(args, k, options)) continue;
-      if (arg.size() > 1 && arg[0] == '-')
-        return usage_error("unknown option '" + arg.substr(0, 80) + "'");
-      files.push_back(arg);
-    }
-  } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+  const std::string problem = parse_in_out(args, "IN", help, files, options);
+  if (help) {
+    out << convert_usage();
+    return 0;
   }
-  if (files.size() != 2)
-    return usage_error(files.size() < 2 ? "needs IN and OUT" : "too many arguments");
+  if (!problem.empty()) return usage_error(problem);
   const std::string& output = files[1];
-  if (!has_extension(output, ".urdf") && !has_extension(output, ".json"))
-    return usage_error("OUT must end in .urdf or .json");
   try {
     const UrdfImport m = load_any_model(files[0], options);
     write_model_file(m.parameters, export_options(m), output);

@@ -20,6 +20,13 @@ std::string convert_usage();
 void write_model_file(const LinkParameters& parameters, const UrdfExportOptions& names,
                       const std::string& output);
 
+/// The arguments of `spacedyn convert IN OUT` and `spacedyn compose ASSEMBLY OUT` with the
+/// model options (parse_model_option): fills files (the two paths) and options and returns an
+/// empty string, or returns the usage problem ("needs IN and OUT", "OUT must end in .urdf or
+/// .json", ...); help is set (and nothing else read) by --help or -h.
+std::string parse_in_out(const std::vector<std::string>& args, const std::string& in_name,
+                         bool& help, std::vector<std::string>& files, UrdfOptions& options);
+
 /// `spacedyn compose ASSEMBLY OUT`: returns the exit status.
 int run_compose(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
