@@ -21,9 +21,11 @@
 #include <cstring>
 #include <memory>
 #include <ostream>
+#include <stdexcept>
 #include <thread>
 
 #include "io/files.hpp"
+#include "model_loader.hpp"
 #include "options.hpp"
 #include "rt_loop.hpp"
 #include "spacedyn/errors.hpp"
@@ -41,6 +43,11 @@ struct RtArgs {
   std::string telemetry;
   int telemetry_every = 1;
   int configuration = 2;
+  bool configuration_given = false;
+  std::string model = "rrc7";
+  UrdfOptions model_options;  // --end-point, --inertia, --strict
+  std::vector<double> q;      // --q
+
   double max_joint_speed = 10.0;
   int priority = 80;
   bool realtime = true;
@@ -254,10 +261,12 @@ std::string distribution(const rt::Histogram& h) {
 
 std::string rt_usage() {
   return "usage: spacedyn rt [--rate HZ] [--duration S] [--law LAW] [--input SOURCE]\n"
-         "                   [--telemetry FILE.csv] [--telemetry-every K] [--config 1|2]\n"
-         "                   [--max-joint-speed W] [--priority P] [--no-realtime]\n"
-         "  Runs the teleoperation controller and the free-floating rrc7 simulation at a\n"
-         "  fixed rate (absolute deadlines on CLOCK_MONOTONIC; mlockall and SCHED_FIFO\n"
+         "                   [--telemetry FILE.csv] [--telemetry-every K]\n"
+         "                   [--model MODEL] [--end-point NAME] [--inertia POLICY] [--strict]\n"
+         "                   [--config 1|2 | --q q1,...,qn] [--max-joint-speed W]\n"
+         "                   [--priority P] [--no-realtime]\n"
+         "  Runs the teleoperation controller and the free-floating simulation of MODEL at\n"
+         "  a fixed rate (absolute deadlines on CLOCK_MONOTONIC; mlockall and SCHED_FIFO\n"
          "  where permitted) and prints the tick-cost and wake-up latency distribution.\n"
          "  --rate HZ            ticks per second, 1..100000 (default 1000); dt = 1/HZ\n"
          "  --duration S         stop after S seconds of ticks, 0 < S <= 1e9 (default: until\n"
@@ -267,7 +276,14 @@ std::string rt_usage() {
          "                       of lines '<t> <protocol line>' (t: simulation time [s])\n"
          "  --telemetry FILE     telemetry CSV (docs/realtime.md); none if omitted\n"
          "  --telemetry-every K  one row every K ticks, an integer >= 1 (default 1)\n"
-         "  --config 1|2         initial configuration (the paper's; default 2)\n"
+         "  --model MODEL        rrc7 (default), a .urdf file or a JSON model file\n"
+         "  --end-point NAME     the commanded end point: the frame or link NAME (a URDF\n"
+         "                       link); default the model's first end point\n"
+         "  --inertia POLICY     warn (default), repair or strict: a non-physical inertia\n"
+         "                       (--strict: strict; warnings on stderr)\n"
+         "  --config 1|2         rrc7's initial configuration (the paper's; default 2)\n"
+         "  --q q1,...,qn        initial joint coordinates [rad or m] (default: --config\n"
+         "                       for rrc7, zero for other models)\n"
          "  --max-joint-speed W  stop when a joint rate exceeds W > 0 [rad/s] (default 10)\n"
          "  --priority P         SCHED_FIFO priority 1..99 (default 80)\n"
          "  --no-realtime        skip mlockall and SCHED_FIFO\n"
@@ -292,9 +308,17 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         a.realtime = false;
         continue;
       }
-      static const char* valued[] = {"--rate",   "--duration",        "--law",
-                                     "--input",  "--telemetry",       "--telemetry-every",
-                                     "--config", "--max-joint-speed", "--priority"};
+      if (k == "--strict" || k == "--inertia" || k == "--end-point") {
+        try {
+          parse_model_option(args, i, a.model_options);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(e.what());
+        }
+        continue;
+      }
+      static const char* valued[] = {"--rate",      "--duration",        "--law",     "--input",
+                                     "--telemetry", "--telemetry-every", "--config",  "--model",
+                                     "--q",         "--max-joint-speed", "--priority"};
       if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
         throw InputError("unknown option " + quoted(k) + " (see spacedyn rt --help)");
       if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
@@ -319,6 +343,12 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         a.telemetry_every = static_cast<int>(parse_integer(k, v, 1, INT_MAX));
       } else if (k == "--config") {
         a.configuration = static_cast<int>(parse_integer(k, v, 1, 2));
+        a.configuration_given = true;
+      } else if (k == "--model") {
+        if (v.empty()) throw InputError("--model: empty (rrc7, a .urdf or a JSON model file)");
+        a.model = v;
+      } else if (k == "--q") {
+        a.q = parse_real_list(k, v);
       } else if (k == "--max-joint-speed") {
         a.max_joint_speed = positive_real(k, v, DBL_MAX, "a positive number");
       } else {
@@ -345,10 +375,23 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
 
     // the simulation: the paper's command direction held at zero speed until told
     // heap-held: a reader thread still blocked on stdin at the end keeps them (see below)
-    auto model_owner = std::make_unique<const Model>(rrc7_parameters());
+    UrdfImport loaded = load_any_model(a.model, a.model_options);
+    print_warnings(loaded, "rt", err);
+    auto model_owner = std::make_unique<const Model>(std::move(loaded.parameters));
     const Model& model = *model_owner;
     State initial(model);
-    initial.q = a.configuration == 1 ? rrc7_q_init1() : rrc7_q_init2();
+    if (a.configuration_given && a.model != "rrc7")
+      throw InputError("--config: only for the built-in rrc7 (use --q)");
+    if (!a.q.empty()) {
+      if (static_cast<int>(a.q.size()) != model.num_q())
+        throw InputError("--q: has " + std::to_string(a.q.size()) + " values, model has " +
+                         std::to_string(model.num_q()) + " joints");
+      initial.q = Eigen::Map<const Eigen::VectorXd>(a.q.data(), model.num_q());
+    } else if (a.model == "rrc7") {
+      initial.q = a.configuration == 1 ? rrc7_q_init1() : rrc7_q_init2();
+    }
+    if (model.num_endpoints() == 0)
+      throw InputError(a.model + ": the model has no end point (name one with --end-point)");
     rt::LoopOptions lo;
     lo.teleop.controller.law = rt::parse_law_name(a.law);
     lo.teleop.command.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;

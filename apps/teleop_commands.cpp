@@ -436,13 +436,16 @@ std::string teleop_usage() {
          "         [--inertia warn|repair|strict] [--strict]\n"
          "         [--config 1|2 | --q q1,...,qn] [--S s1,...,s6] [--l L] [--epsilon E]\n"
          "         [--sigma-rule clamped|literal] [--null-vector unit|cofactor] [--d-ref D]\n"
-         "         [--dls-threshold S] [--dls-lambda L] [--endpoint K] [--mode kinematic|dynamic]\n"
+         "         [--dls-threshold S] [--dls-lambda L] [--end-point NAME] [--endpoint K]\n"
+         "         [--mode kinematic|dynamic]\n"
          "         [--dt DT] [--max-joint-step H] [--t-max T] [--max-travel X] [--blowup W]\n"
          "         [--servo-gain K] [--out FILE.csv]\n"
          "  Simulates one teleoperation run and writes its trajectory CSV (stdout without\n"
-         "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls. MODEL: rrc7 (default)\n"
-         "  or a JSON model file. --inertia warn|repair|strict (--strict: strict): what\n"
-         "  loading does with a non-physical inertia (default warn: a warning on stderr).\n"
+         "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls. MODEL: rrc7 (default),\n"
+         "  a .urdf file or a JSON model file. --inertia warn|repair|strict (--strict:\n"
+         "  strict): what loading does with a non-physical inertia (default warn: a warning\n"
+         "  on stderr). --end-point NAME: the model's end points replaced by one at the\n"
+         "  frame or link NAME (a URDF link), which --endpoint K then counts (K = 0).\n"
          "  A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
          "  Defaults are the paper's: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, epsilon = "
@@ -453,27 +456,11 @@ std::string teleop_usage() {
 namespace {
 
 // The keys of a scenario file (the options without their dashes, '-' as '_').
-const std::set<std::string> kTeleopKeys = {"model",
-                                           "inertia",
-                                           "law",
-                                           "config",
-                                           "q",
-                                           "S",
-                                           "l",
-                                           "epsilon",
-                                           "sigma_rule",
-                                           "null_vector",
-                                           "d_ref",
-                                           "dls_threshold",
-                                           "dls_lambda",
-                                           "endpoint",
-                                           "mode",
-                                           "dt",
-                                           "max_joint_step",
-                                           "t_max",
-                                           "max_travel",
-                                           "blowup",
-                                           "servo_gain"};
+const std::set<std::string> kTeleopKeys = {
+    "model",      "inertia",    "law",        "config",      "q",     "S",
+    "l",          "epsilon",    "sigma_rule", "null_vector", "d_ref", "dls_threshold",
+    "dls_lambda", "endpoint",   "end_point",  "mode",        "dt",    "max_joint_step",
+    "t_max",      "max_travel", "blowup",     "servo_gain"};
 
 // Adds a scenario's keys to `settings` (those already set, by options, win).
 void add_scenario(const Json& file, const std::string& source,
@@ -500,6 +487,11 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
       throw InputError(e.what());
     }
   }
+  if (const auto it = settings.find("end_point"); it != settings.end()) {
+    const std::string name = setting_string(it->second);
+    if (name.empty()) throw InputError(it->second.name + ": empty (a frame or link name)");
+    model_options.end_points.push_back(name);
+  }
   UrdfImport loaded = load_any_model(model_spec, model_options);
   setup.warnings = std::move(loaded.warnings);
   setup.model = std::make_shared<const Model>(std::move(loaded.parameters));
@@ -523,7 +515,7 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     throw InputError(v.name + ": " + quoted(r) + " is not " + list);
   };
   for (const auto& [key, v] : settings) {
-    if (key == "model" || key == "inertia") {
+    if (key == "model" || key == "inertia" || key == "end_point") {
       continue;
     } else if (key == "law") {
       o.controller.law = parse_law(v.name, setting_string(v));

@@ -25,6 +25,7 @@
 #include "process_runner.hpp"
 #include "rt_loop.hpp"
 #include "spacedyn/inertia_matrix.hpp"
+#include "spacedyn/io/urdf.hpp"
 #include "test_support.hpp"
 
 namespace spacedyn {
@@ -163,6 +164,46 @@ TEST(RtCommand, ScriptedProfile) {
   }
   int steps = 0;
   expect_commanded_motion(csv, 1e-9, steps);
+  fs::remove_all(dir);
+}
+
+// Any model: rrc7 read from its URDF file, the end point named by its end_effector link,
+// the initial configuration given by --q, commanded by the pseudoinverse law, moves its end
+// point at the commanded twist and conserves momentum.
+TEST(RtCommand, AUrdfModelWithANamedEndPoint) {
+  const fs::path dir = temp_dir("rt_model");
+  const fs::path tel = dir / "telemetry.csv";
+  const std::string urdf = test::kRrc7Urdf;
+  std::ofstream(dir / "profile.txt") << "0 law pinv\n0 cmd 0 0 1 0 0 0 0.05\n0.1 stop\n";
+  std::ostringstream q;
+  q.precision(17);
+  for (int i = 0; i < 7; ++i) q << (i ? "," : "") << rrc7_q_init2()(i);
+  const int status = run_rt(
+      dir,
+      {"--rate", "1000", "--no-realtime", "--model", urdf, "--end-point", "end_effector", "--q",
+       q.str(), "--input", (dir / "profile.txt").string(), "--telemetry", tel.string()},
+      {}, 0);
+  ASSERT_EQ(status, 0) << read_text(dir / "err.txt");
+  const Csv csv = read_csv(tel);
+  ASSERT_NEAR(static_cast<double>(csv.rows.size()), 100.0, 1.0);
+  int steps = 0;
+  expect_commanded_motion(csv, 1e-9, steps);
+  EXPECT_GT(steps, 90);
+  const Model model(import_urdf_file(urdf).parameters);
+  EXPECT_LT(momentum_norm(model, csv, csv.rows.size() - 1), 1e-9);
+  const std::string arm6 = std::string(SPACEDYN_TEST_DATA_DIR) + "/urdf/arm6.urdf";
+  // a model's options are checked where they enter: exit 2, one line
+  const std::vector<std::vector<std::string>> bad = {{"--model", arm6, "--config", "1"},
+                                                     {"--q", "1,2"},
+                                                     {"--model", arm6, "--end-point", "nowhere"},
+                                                     {"--model", "/nonexistent/arm.urdf"},
+                                                     {"--inertia", "lenient"}};
+  for (const std::vector<std::string>& args : bad) {
+    EXPECT_EQ(run_rt(dir, args, {}, 0), 2) << args[0] << " " << args[1];
+    const std::string err = read_text(dir / "err.txt");
+    EXPECT_EQ(err.rfind("spacedyn rt: error: ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
   fs::remove_all(dir);
 }
 

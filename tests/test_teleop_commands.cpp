@@ -13,6 +13,11 @@
 #include <sstream>
 #include <string>
 
+#include "cli.hpp"
+#include "spacedyn/frames.hpp"
+#include "spacedyn/io/urdf.hpp"
+#include "test_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -81,6 +86,39 @@ TEST(TeleopCommand, BadOptionsExitWithStatus2AndOneLine) {
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
     EXPECT_TRUE(r.out.empty()) << args;
   }
+}
+
+// --end-point NAME on a URDF model: the trajectory's end point is the tool0 frame, whose pose
+// frame_pose gives at the initial state (base at the origin, q given).
+TEST(TeleopCommand, EndPointByNameOnAUrdfModel) {
+  const fs::path d = fresh_dir("teleop_end_point");
+  const std::string arm6 = std::string(SPACEDYN_TEST_DATA_DIR) + "/urdf/arm6.urdf";
+  const std::string csv = (d / "run.csv").string();
+  std::ostringstream out, err;
+  ASSERT_EQ(spacedyn::cli::run({"teleop", "--model", arm6, "--end-point", "tool0", "--law", "pinv",
+                                "--q", "0.1,0.5,-0.4,0.3,0.6,-0.2", "--S", "0,0,1,0,0,0", "--l",
+                                "0.05", "--t-max", "0.01", "--out", csv},
+                               out, err),
+            0)
+      << err.str();
+  const spacedyn::test::Csv run = spacedyn::test::read_csv(csv);
+  const spacedyn::UrdfImport im = spacedyn::import_urdf_file(arm6);
+  const spacedyn::Model model(im.parameters);
+  spacedyn::Data data(model);
+  spacedyn::State s(model);
+  s.q << 0.1, 0.5, -0.4, 0.3, 0.6, -0.2;
+  const int f = model.frame_index("tool0");
+  ASSERT_GE(f, 0);
+  spacedyn::frame_pose(model, data, s, f);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(run.at(0, std::string("pe_") + "xyz"[k]), data.p_WF[f](k), 1e-12) << k;
+  // 10 steps of the pseudoinverse law at 0.05 m/s along z
+  EXPECT_NEAR(run.at(run.rows.size() - 1, "pe_z") - run.at(0, "pe_z"), 0.05 * 0.01, 1e-9);
+  std::ostringstream out2, err2;
+  EXPECT_EQ(spacedyn::cli::run({"teleop", "--model", arm6, "--end-point", "nowhere"}, out2, err2),
+            2);
+  const std::string error = err2.str();
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
 }
 
 TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
