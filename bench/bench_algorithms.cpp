@@ -104,12 +104,16 @@ void LinkJacobian(benchmark::State& st) {
 }
 BENCHMARK(LinkJacobian);
 
+// base_jacobian returns its 6x6 result by value: it is kept in the loop body, where a caller's
+// local would be (time_samples' body returns a pointer, which would make it outlive the call)
 void BaseJacobian(benchmark::State& st) {
-  Matrix6d J;
-  time_samples(st, [&](Fixture&, const bench::Sample& s) {
-    J = base_jacobian(s.state.p_WB, s.state.v_WB);
-    return J.data();
-  });
+  Fixture& f = fixture();
+  for (auto _ : st) {
+    const State& s = f.next().state;
+    Matrix6d J = base_jacobian(s.p_WB, s.v_WB);
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+  }
 }
 BENCHMARK(BaseJacobian);
 
