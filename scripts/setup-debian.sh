@@ -24,6 +24,10 @@ packages=(
   libclang-rt-14-dev  # clang's sanitizer and fuzzer runtimes
   clang-format        # formatting check
   gnuplot-nox         # plots of the paper reproduction
+  python3-dev         # the Python module (python/): headers of Debian's python3,
+  pybind11-dev        # pybind11,
+  python3-numpy       # numpy
+  python3-pytest      # and its tests
 )
 
 if [ "$(id -u)" -eq 0 ]; then
