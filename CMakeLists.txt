@@ -16,6 +16,7 @@ option(BUILD_SHARED_LIBS "Build libspacedyn as a shared library (default: static
 option(SPACEDYN_INSTALL "Generate the install rules (cmake --install)" ${PROJECT_IS_TOP_LEVEL})
 option(SPACEDYN_EIGEN_NO_MALLOC_CHECK "Build with EIGEN_RUNTIME_NO_MALLOC (test_no_alloc then forbids Eigen heap use; Debug)" OFF)
 option(SPACEDYN_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+option(SPACEDYN_BUILD_PYTHON "Build the Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)" ON)
 option(SPACEDYN_PORTABLE "Build the plain C++ fallbacks of libspacedyn/src/compiler.hpp (no vector extension, builtins or attributes)" OFF)
 
 # Warnings are errors in every target of this project.
@@ -53,4 +54,8 @@ endif()
 
 if(SPACEDYN_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+if(SPACEDYN_BUILD_PYTHON)
+  add_subdirectory(python)  # skips itself (a STATUS message says why) if it cannot be built
 endif()
