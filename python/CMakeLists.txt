@@ -62,6 +62,11 @@ if(SPACEDYN_INSTALL)
   set(SPACEDYN_INSTALL_PYTHONDIR "lib/python3/dist-packages" CACHE STRING
       "Where cmake --install puts the spacedyn package, relative to the prefix")
   install(TARGETS _spacedyn LIBRARY DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn)
+  if(BUILD_SHARED_LIBS)  # the installed module finds the installed libspacedyn.so
+    include(GNUInstallDirs)
+    file(RELATIVE_PATH SPACEDYN_PYTHON_TO_LIB /${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn /${CMAKE_INSTALL_LIBDIR})
+    set_target_properties(_spacedyn PROPERTIES INSTALL_RPATH "$ORIGIN/${SPACEDYN_PYTHON_TO_LIB}")
+  endif()
   install(FILES spacedyn/__init__.py DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn)
 endif()
 
