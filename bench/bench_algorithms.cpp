@@ -13,19 +13,10 @@ namespace {
 
 using namespace spacedyn;
 
-struct Fixture {
-  Model model{rrc7_parameters()};
-  Data data{model};
-  std::vector<bench::Sample> pool = bench::sample_pool(model);
-  std::size_t i = 0;
-  const bench::Sample& next() {
-    i = (i + 1) % pool.size();
-    return pool[i];
-  }
-};
+using bench::Fixture;
 
 Fixture& fixture() {
-  static Fixture f;
+  static Fixture f(rrc7_parameters());
   return f;
 }
 

@@ -17,18 +17,9 @@ namespace {
 
 using namespace spacedyn;
 
-struct Robot {
-  explicit Robot(std::string label, const LinkParameters& p)
-      : name(std::move(label)), model(p), data(model), pool(bench::sample_pool(model)) {}
+struct Robot : bench::Fixture {
+  Robot(std::string label, const LinkParameters& p) : Fixture(p), name(std::move(label)) {}
   std::string name;
-  Model model;
-  Data data;
-  std::vector<bench::Sample> pool;
-  std::size_t i = 0;
-  const bench::Sample& next() {
-    i = (i + 1) % pool.size();
-    return pool[i];
-  }
 };
 
 // The robots named in issue 22's table, and the corpus humanoid with the most joints.

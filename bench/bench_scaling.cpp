@@ -14,23 +14,12 @@ namespace {
 
 using namespace spacedyn;
 
-struct Fixture {
-  explicit Fixture(int n, bool tree)
-      : model(bench::synthetic_parameters(n, tree)), data(model), pool(bench::sample_pool(model)) {}
-  Model model;
-  Data data;
-  std::vector<bench::Sample> pool;
-  std::size_t i = 0;
-  const bench::Sample& next() {
-    i = (i + 1) % pool.size();
-    return pool[i];
-  }
-};
+using bench::Fixture;
 
 Fixture& fixture(int n, bool tree) {
   static std::map<std::pair<int, bool>, std::unique_ptr<Fixture>> cache;
   auto& f = cache[{n, tree}];
-  if (!f) f = std::make_unique<Fixture>(n, tree);
+  if (!f) f = std::make_unique<Fixture>(bench::synthetic_parameters(n, tree));
   return *f;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "spacedyn/data.hpp"
 #include "spacedyn/model.hpp"
 #include "spacedyn/state.hpp"
 
@@ -108,5 +109,19 @@ inline LinkParameters synthetic_parameters(int n, bool tree, unsigned seed = 7) 
   }
   return p;
 }
+
+/// A model, its workspace and a pool of random samples, which next() cycles through.
+struct Fixture {
+  explicit Fixture(const LinkParameters& parameters)
+      : model(parameters), data(model), pool(sample_pool(model)) {}
+  Model model;
+  Data data;
+  std::vector<Sample> pool;
+  std::size_t i = 0;
+  const Sample& next() {
+    i = (i + 1) % pool.size();
+    return pool[i];
+  }
+};
 
 }  // namespace spacedyn::bench

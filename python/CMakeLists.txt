@@ -52,6 +52,7 @@ pybind11_add_module(_spacedyn MODULE NO_EXTRAS
   src/model.cpp
   src/state.cpp
   src/algorithms.cpp
+  src/compose.cpp
 )
 target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn)
 set_target_properties(_spacedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SPACEDYN_PYTHON_PACKAGE_DIR})

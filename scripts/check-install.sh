@@ -6,7 +6,8 @@
 #      installed model file, and checks that it reports its checks passed;
 #      the same project built with -fsanitize=address,undefined against the Release package;
 #   3. compiles the README's quick-start snippet with the installed pkg-config file and runs it;
-#   4. runs the installed tool (spacedyn --version).
+#   4. runs the installed tool (spacedyn --version);
+#   5. if the build made the Python module, imports the installed copy and evaluates rrc7 with it.
 # usage: scripts/check-install.sh [BUILD_DIR]   (default: build; it must be built already)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -60,4 +61,21 @@ echo "quick start: $(wc -l <"$work/quickstart.out") lines of output"
 
 echo "== installed tool"
 "$prefix/bin/spacedyn" --version
+
+if [ -d "$build/python/spacedyn" ]; then
+  echo "== installed Python module"
+  pydir=$prefix/lib/python3/dist-packages
+  [ -d "$pydir/spacedyn" ] || { echo "check-install.sh: no $pydir/spacedyn installed" >&2; exit 1; }
+  (cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c '
+import sys, numpy as np, spacedyn as sd
+assert sd.__file__.startswith(sys.argv[1]), sd.__file__
+model = sd.Model(sd.rrc7_parameters())
+data, state = sd.Data(model), sd.State(model)
+state.q = sd.rrc7_q_init1()
+HH = sd.inertia_matrix(model, data, state)
+assert HH.shape == (13, 13) and np.isfinite(HH).all() and np.allclose(HH, HH.T)
+J = sd.generalized_jacobian(model, data, state, 0)
+print("python:", repr(model), "J_GJ", J.shape)
+' "$pydir")
+fi
 echo "check-install.sh: ok"

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -274,12 +273,12 @@ TEST(ComposeAssemblyErrors, AppendModelChecksItsArguments) {
   EXPECT_NO_THROW(Model{both});
 }
 
-// The sum of the <mass> values of a URDF text: an independent parse.
+// The sum of the <mass value="..."> values of a URDF text: an independent parse.
 double urdf_mass(const std::string& xml) {
-  const std::regex mass("<mass value=\"([^\"]+)\"");
+  const std::string tag = "<mass value=\"";
   double total = 0.0;
-  for (std::sregex_iterator it(xml.begin(), xml.end(), mass), end; it != end; ++it)
-    total += std::stod((*it)[1].str());
+  for (std::size_t at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1))
+    total += std::stod(xml.substr(at + tag.size()));
   return total;
 }
 

@@ -54,5 +54,6 @@ void require_valid_loads(const Model& model, const Loads& loads, const char* fun
 void bind_model(py::module_& m);
 void bind_state(py::module_& m);
 void bind_algorithms(py::module_& m);
+void bind_compose(py::module_& m);
 
 }  // namespace spacedyn::python

@@ -1,5 +1,6 @@
 // The compiled part of the `spacedyn` Python package (python/spacedyn/__init__.py re-exports
-// it): exceptions here, the rest by topic in model.cpp, state.cpp and algorithms.cpp.
+// it): exceptions here, the rest by topic in model.cpp, state.cpp, algorithms.cpp and
+// compose.cpp.
 #include "convert.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/version.hpp"
@@ -18,4 +19,5 @@ PYBIND11_MODULE(_spacedyn, m) {
   spacedyn::python::bind_model(m);
   spacedyn::python::bind_state(m);
   spacedyn::python::bind_algorithms(m);
+  spacedyn::python::bind_compose(m);
 }
