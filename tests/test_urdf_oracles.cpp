@@ -443,7 +443,7 @@ std::string with_balanced_link(std::string xml, const std::string& link) {
 // Draco 3 with its knee balanced by hand and its root torso_link made isotropic too: with the
 // torso's full inertia (ixz = 0.027) as given, MuJoCo 2.2's HH differs by 6e-9 of its largest
 // entry in the base's rotational block only: MuJoCo keeps a body inertia by its principal axes,
-// which it finds to about 1e-7 rad (see the composed dual arm below; KDL, which never sees a
+// which it finds to a few 1e-7 rad (see the composed dual arm below; KDL, which never sees a
 // root's inertia, agrees with the rest of Draco 3 to 1e-10 above).
 TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfThePublishedRobots) {
   if (!std::filesystem::is_directory(kOracleCorpus)) GTEST_SKIP() << kOracleCorpus << " absent";
@@ -486,9 +486,10 @@ TEST(UrdfOracleMujoco, FreeFloatingMassMatrixOfThePublishedRobots) {
 // A composed model (issue 18): two arm6 copies mounted on a bus by an assembly, against MuJoCo
 // reading the same robot written by hand as one URDF file (tests/assembly_support.hpp). MuJoCo
 // fuses the bus with both 50 kg arm bases and keeps the joined inertia as principal moments and
-// a principal-axes quaternion, whose axes its eigensolver gives to about 1e-7 rad (measured on a
-// bus with one fixed child and no rotation: MuJoCo's moments equal ours to 1e-12, its inertia
-// rebuilt from them and the quaternion differs by 1.5e-5 of 235 kg m^2). So the base's
+// a principal-axes quaternion, whose axes its eigensolver gives to a few 1e-7 rad (measured on a
+// bus with one fixed child: 1.6e-7 rad unrotated, 3.8e-7 rad rotated; unrotated, MuJoCo's
+// moments equal ours to 1e-12 while the inertia rebuilt with its axes differs by 1.5e-5 of
+// 235 kg m^2). So the base's
 // rotational block differs by up to 4e-9 of HH's largest entry, as Draco 3's full root inertia
 // does above; every other entry agrees to 1e-10. Our composition equals our URDF loader on that
 // file to 1e-12 (test_compose.cpp).
