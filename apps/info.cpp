@@ -3,6 +3,7 @@
 #include "info.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -51,6 +52,24 @@ std::string limits_text(const Model& model, int i) {
          ", velocity " + number(l->velocity) + (prismatic ? " m/s" : " rad/s");
 }
 
+// A mimic joint for the text listing: ", mimics 'x' (q = m q_x + o)", nothing for an
+// independent joint.
+std::string mimic_text(const Model& model, int i) {
+  const std::optional<Mimic>& m = model.mimic(i);
+  if (!m) return "";
+  return ", mimics " + model.joint_name(m->joint) + " (q = " + number(m->multiplier) + " q_" +
+         model.joint_name(m->joint) + (m->offset < 0 ? " - " : " + ") +
+         number(std::abs(m->offset)) + ")";
+}
+
+// A mimic joint for --json: null, or {joint (its name), multiplier, offset}.
+nlohmann::ordered_json mimic_json(const Model& model, int i) {
+  const std::optional<Mimic>& m = model.mimic(i);
+  if (!m) return nullptr;
+  return {
+      {"joint", model.joint_name(m->joint)}, {"multiplier", m->multiplier}, {"offset", m->offset}};
+}
+
 // System centroid at q = 0, base at the origin with identity attitude: in the base frame,
 // measured from the base centroid [m]. One pass down the tree in O(n) memory (no Data: its
 // num_v x num_v matrices would be gigabytes on a long chain). At q = 0 every joint rotation
@@ -87,7 +106,8 @@ std::string info_usage() {
          "  --json            one JSON object: name, source, base (\"free\"/\"fixed\"),\n"
          "                    base_link, total_mass [kg], num_q, num_v, centroid [m],\n"
          "                    links[] (name, parent, joint, joint_type, limits (null\n"
-         "                    or lower, upper, effort, velocity), axis, mass, frames),\n"
+         "                    or lower, upper, effort, velocity), mimic (null or\n"
+         "                    joint, multiplier, offset), axis, mass, frames),\n"
          "                    end_points, notes, warnings[] (source, line, link, rule,\n"
          "                    detail, repaired, moments, repaired_moments, text)\n"
          "  --fixed-base      load the base as fixed (default: free-floating)\n"
@@ -165,6 +185,7 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
                               {"joint", model.joint_name(i)},
                               {"joint_type", model.joint_type_name(i)},
                               {"limits", limits},
+                              {"mimic", mimic_json(model, i)},
                               {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}},
                               {"mass", model.mass(i)},
                               {"frames", merged[i]}});
@@ -194,7 +215,10 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
          << ")\n"
          << "base: " << (model.free_base() ? "free-floating" : "fixed") << ", '"
          << model.body_name(0) << "', " << number(model.mass(0)) << " kg\n"
-         << "joints: " << model.num_q() << " (generalized velocities: " << model.num_v() << ")\n"
+         << "joints: " << model.num_q()
+         << (model.has_mimic() ? " independent, " + std::to_string(n - model.num_q()) + " mimic"
+                               : std::string())
+         << " (generalized velocities: " << model.num_v() << ")\n"
          << "tree (joint, type, axis in the child link's frame, mass; + frames merged by fixed "
             "joints):\n";
       std::vector<std::vector<int>> children(n + 1);
@@ -211,7 +235,7 @@ int run_info(const std::vector<std::string>& args, std::ostream& out, std::ostre
         } else {
           const UrdfJoint& jt = m.joints[b - 1];
           os << "  <- " << model.joint_name(b) << " (" << model.joint_type_name(b) << ", axis "
-             << vec(jt.axis) << limits_text(model, b) << ")";
+             << vec(jt.axis) << limits_text(model, b) << mimic_text(model, b) << ")";
         }
         os << "  " << number(model.mass(b)) << " kg";
         for (const std::string& f : merged[b]) os << "  +" << f;

@@ -4,6 +4,7 @@ add_library(spacedyn
   src/rotation.cpp
   src/state.cpp
   src/data.cpp
+  src/mimic.cpp
   src/checks.cpp
   src/kinematics.cpp
   src/jacobians.cpp

@@ -386,6 +386,18 @@ ToolRun run_spacedyn(const std::vector<std::string>& args) {
   return ::testing::AssertionSuccess();
 }
 
+// The model JSON with each frame's Qf replaced by its rotation's nine entries: near pitch
+// +-pi/2 two (roll, pitch, yaw) triples of one rotation differ by much more than the rotation.
+nlohmann::json frames_as_rotations(nlohmann::json j) {
+  if (!j.contains("frames")) return j;
+  for (auto& f : j["frames"]) {
+    const Eigen::Matrix3d R = rpy_to_rotation(Eigen::Vector3d(
+        f["Qf"][0].get<double>(), f["Qf"][1].get<double>(), f["Qf"][2].get<double>()));
+    f["Qf"] = std::vector<double>(R.data(), R.data() + 9);
+  }
+  return j;
+}
+
 // URDF -> JSON -> URDF -> JSON with `spacedyn convert`: the two JSON files agree (same_json;
 // the metadata exactly), and names, types and limits are those of the first import (urdfdom's
 // reading of the file).
@@ -405,20 +417,21 @@ void expect_convert_round_trip(const fs::path& urdf, const fs::path& dir) {
     const ToolRun r = run_spacedyn({"convert", in, out});
     ASSERT_EQ(r.status, 0) << label << ": " << r.err;
   }
-  EXPECT_TRUE(same_json(nlohmann::json::parse(read_text(json2)),
-                        nlohmann::json::parse(read_text(json1)), 1e-12))
+  EXPECT_TRUE(same_json(frames_as_rotations(nlohmann::json::parse(read_text(json2))),
+                        frames_as_rotations(nlohmann::json::parse(read_text(json1))), 1e-12))
       << label;
   // a second pass through URDF changes nothing more than the first did
   const std::string urdf3 = (dir / (label + ".3.urdf")).string();
   const std::string json3 = (dir / (label + ".3.json")).string();
   ASSERT_EQ(run_spacedyn({"convert", json2, urdf3}).status, 0) << label;
   ASSERT_EQ(run_spacedyn({"convert", urdf3, json3}).status, 0) << label;
-  EXPECT_TRUE(same_json(nlohmann::json::parse(read_text(json3)),
-                        nlohmann::json::parse(read_text(json1)), 1e-12))
+  EXPECT_TRUE(same_json(frames_as_rotations(nlohmann::json::parse(read_text(json3))),
+                        frames_as_rotations(nlohmann::json::parse(read_text(json1))), 1e-12))
       << label;
   const Model model(read_link_parameters(json2));
-  ASSERT_EQ(model.num_q(), static_cast<int>(first.joints.size())) << label;
-  for (int i = 1; i <= model.num_q(); ++i) {
+  ASSERT_EQ(model.num_links(), static_cast<int>(first.joints.size())) << label;
+  EXPECT_EQ(model.parameters().mimic, first.parameters.mimic) << label;
+  for (int i = 1; i <= model.num_links(); ++i) {
     const UrdfJoint& j = first.joints[static_cast<std::size_t>(i - 1)];
     EXPECT_EQ(model.joint_name(i), j.name) << label;
     EXPECT_EQ(model.joint_type_name(i), j.type) << label << " " << j.name;

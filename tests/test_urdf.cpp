@@ -313,9 +313,8 @@ struct CorpusFact {
   std::vector<std::string> refusal;            // parts of the message when refused
   std::vector<std::string> warned;             // links whose (merged) inertia is not physical
   std::vector<std::string> free_refusal = {};  // refused with a free base only
+  int mimic = 0;                               // of the num_q joints, mimic joints
 };
-
-const std::vector<std::string> kMimic = {"mimic joints are not supported yet"};
 
 const std::vector<CorpusFact> kCorpus = {
     {"ur5_robot.urdf", 6, 20.9939, {}, {}},
@@ -324,20 +323,10 @@ const std::vector<CorpusFact> kCorpus = {
     {"solo12.urdf", 12, 2.97784899, {}, {}},
     {"hextilt_flying_arm_5.urdf", 5, 1.686413, {}, {}},
     {"double_pendulum_continuous.urdf", 2, 0.701, {}, {}},
-    {"baxter.urdf",
-     0,
-     0.0,
-     {"joint 'l_gripper_r_finger_joint': mimic joints are not supported yet (mimics "
-      "'l_gripper_l_finger_joint')",
-      "joint 'r_gripper_r_finger_joint': mimic joints are not supported yet"},
-     {}},
-    {"panda.urdf",
-     0,
-     0.0,
-     {"joint 'panda_finger_joint2': mimic joints are not supported yet (mimics "
-      "'panda_finger_joint1')",
-      "panda.urdf: <robot>: the system has no mass (every mass is 0)"},
-     {}},
+    // each gripper's right finger mirrors its left one (multiplier -1)
+    {"baxter.urdf", 19, 137.3326104, {}, {}, {}, 2},
+    // no <inertial> anywhere
+    {"panda.urdf", 0, 0.0, {"panda.urdf: <robot>: the system has no mass (every mass is 0)"}, {}},
 };
 
 // Corpus 2: joint counts (R + C + P) and masses from SOURCES.md (its summarize.py; the masses
@@ -378,11 +367,12 @@ const std::vector<CorpusFact> kCorpus2 = {
      0.0,
      {"rby1a.urdf:641: joint 'right_wheel': <limit> has no effort attribute (urdfdom"},
      {}},
-    {"robotiq_arg85_description.urdf", 0, 0.0, kMimic, {}},
-    {"eve_r3.urdf", 0, 0.0, kMimic, {}},
-    {"yumi.urdf", 0, 0.0, kMimic, {}},
-    {"jvrc1.urdf", 0, 0.0, kMimic, {}},
-    {"h1_with_hand.urdf", 0, 0.0, kMimic, {}},
+    {"robotiq_arg85_description.urdf", 6, 0.41413685180504234, {}, {}, {}, 5},
+    // its 66 mimic elements sit on fixed joints (ignored with a note); 21 effort limits of -1
+    {"eve_r3.urdf", 0, 0.0, {"eve_r3.urdf:38: joint 'j_hip_z': effort limit -1 is negative"}, {}},
+    {"yumi.urdf", 18, 43.44, {}, {}, {}, 2},
+    {"jvrc1.urdf", 44, 62.4, {}, {}, {}, 10},
+    {"h1_with_hand.urdf", 45, 55.4125873, {}, {}, {}, 12},
 };
 
 // Every file of a corpus loads with its mass, joints and warnings, fixed and free, or is
@@ -401,9 +391,10 @@ void expect_corpus(const fs::path& dir, const std::vector<CorpusFact>& facts) {
       }
       const UrdfImport im = import_urdf_file(path, o);
       const Model model(im.parameters);
-      EXPECT_EQ(model.num_q(), fact.num_q) << fact.file;
+      EXPECT_EQ(model.num_links(), fact.num_q) << fact.file;
+      EXPECT_EQ(model.num_q(), fact.num_q - fact.mimic) << fact.file;
       EXPECT_NEAR(model.total_mass(), fact.total_mass, 1e-6 * fact.total_mass + 5e-5) << fact.file;
-      EXPECT_EQ(model.num_v(), fact.num_q + (fixed ? 0 : 6)) << fact.file;
+      EXPECT_EQ(model.num_v(), fact.num_q - fact.mimic + (fixed ? 0 : 6)) << fact.file;
       EXPECT_GE(model.num_endpoints(), 1) << fact.file;
       std::vector<std::string> warned;
       for (const InertiaWarning& w : im.warnings) {

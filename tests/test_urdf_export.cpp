@@ -91,7 +91,7 @@ TEST(UrdfExport, RoundTripOfTheCorpus) {
   if (!fs::is_directory(kCorpusDir)) GTEST_SKIP() << kCorpusDir << " is absent";
   const auto loaded = test::loadable_urdfs(kCorpusDir);
   for (const auto& [file, im] : loaded) expect_round_trip(im, file);
-  EXPECT_EQ(loaded.size(), 6u);
+  EXPECT_EQ(loaded.size(), 7u);
 }
 
 TEST(UrdfExport, ModelToUrdfToModelForRandomTreesAndTheBuiltInModel) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 #include <unistd.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,103 @@ TEST(UrdfOracleKdl, TreeInverseDynamicsOfThePublishedRobots) {
   }
 }
 
+// The published robots with mimic joints: KDL reads every joint as independent (kdl_parser
+// ignores <mimic>), so its inverse dynamics at q_body = G q + b, qd_body = G qd and
+// qdd_body = G qdd, projected by G', must be ours in the independent coordinates. G and b come
+// from urdfdom's reading of each <mimic>, resolved along the chains here.
+TEST(UrdfOracleKdl, InverseDynamicsWithMimicJointsExpandedByHand) {
+  const std::filesystem::path corpus1 =
+      std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus";
+  const std::vector<std::filesystem::path> files = {
+      corpus1 / "baxter.urdf", kOracleCorpus / "yumi.urdf", kOracleCorpus / "jvrc1.urdf",
+      kOracleCorpus / "h1_with_hand.urdf", kOracleCorpus / "robotiq_arg85_description.urdf"};
+  int checked = 0;
+  for (const std::filesystem::path& file : files) {
+    if (!std::filesystem::exists(file)) continue;
+    const std::string path = file.string();
+    const Vector3d g(0.3, -0.4, -9.81);
+    UrdfOptions o;
+    o.fixed_base = true;
+    o.gravity = g;
+    const UrdfImport im = import_urdf_file(path, o);
+    const Model model(im.parameters);
+    ASSERT_TRUE(model.has_mimic()) << path;
+    const int n = model.num_links(), nq = model.num_q();
+    // G, b from urdfdom: joint i = multiplier * joint(mimic) + offset, chains followed
+    const urdf::ModelInterfaceSharedPtr um = urdf::parseURDFFile(path);
+    ASSERT_TRUE(um) << path;
+    std::map<std::string, int> joint_of;
+    for (int i = 0; i < n; ++i) joint_of[im.joints[i].name] = i;
+    MatrixXd G = MatrixXd::Zero(n, nq);
+    VectorXd b = VectorXd::Zero(n);
+    std::vector<int> independent;
+    for (int i = 0; i < n; ++i)
+      if (!um->getJoint(im.joints[i].name)->mimic) independent.push_back(i);
+    ASSERT_EQ(static_cast<int>(independent.size()), nq) << path;
+    for (int i = 0; i < n; ++i) {
+      double a = 1.0, off = 0.0;
+      std::string name = im.joints[i].name;
+      for (urdf::JointMimicSharedPtr m = um->getJoint(name)->mimic; m;
+           m = um->getJoint(name)->mimic) {
+        off += a * m->offset;
+        a *= m->multiplier;
+        name = m->joint_name;
+      }
+      const int root = joint_of.at(name);
+      const int k = static_cast<int>(std::find(independent.begin(), independent.end(), root) -
+                                     independent.begin());
+      G(i, k) = a;
+      b(i) = off;
+    }
+    // KDL's joint numbering, by name
+    KDL::Tree tree;
+    ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << path;
+    ASSERT_EQ(static_cast<int>(tree.getNrOfJoints()), n) << path;
+    std::vector<int> kdl_index(n, -1);
+    for (const auto& [name, element] : tree.getSegments()) {
+      const KDL::Segment& seg = GetTreeElementSegment(element);
+      if (seg.getJoint().getType() == KDL::Joint::None) continue;
+      const auto it = joint_of.find(seg.getJoint().getName());
+      if (it != joint_of.end())
+        kdl_index[it->second] = static_cast<int>(GetTreeElementQNr(element));
+    }
+    for (int i = 0; i < n; ++i) ASSERT_GE(kdl_index[i], 0) << path << " " << im.joints[i].name;
+    KDL::TreeFkSolverPos_recursive fk(tree);
+    KDL::Frame root_to_base = KDL::Frame::Identity();
+    if (im.parameters.base_name != tree.getRootSegment()->first) {
+      KDL::JntArray zero(n);
+      ASSERT_GE(fk.JntToCart(zero, root_to_base, im.parameters.base_name), 0) << path;
+    }
+    const Eigen::Matrix3d R(
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(root_to_base.M.data));
+    const Vector3d g_root = R * g;
+    KDL::TreeIdSolver_RNE rne(tree, KDL::Vector(g_root.x(), g_root.y(), g_root.z()));
+    Data data(model);
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      State s = test::random_state(model, seed);
+      s.q_WB = Eigen::Quaterniond::Identity();
+      const VectorXd qdd = test::random_vector(nq, 200 + seed, 2.0);
+      const VectorXd q_b = G * s.q + b, qd_b = G * s.qd, qdd_b = G * qdd;
+      KDL::JntArray q(n), qd(n), a(n), tau(n);
+      for (int i = 0; i < n; ++i) {
+        q(kdl_index[i]) = q_b(i);
+        qd(kdl_index[i]) = qd_b(i);
+        a(kdl_index[i]) = qdd_b(i);
+      }
+      ASSERT_GE(rne.CartToJnt(q, qd, a, KDL::WrenchMap(), tau), 0) << path;
+      VectorXd tau_kdl(n);
+      for (int i = 0; i < n; ++i) tau_kdl(i) = tau(kdl_index[i]);
+      const VectorXd expected = G.transpose() * tau_kdl;
+      const VectorXd ours = inverse_dynamics(model, data, s, qdd);
+      const double scale = expected.cwiseAbs().maxCoeff();
+      EXPECT_GT(scale, 0.0) << path;
+      EXPECT_LE((ours - expected).cwiseAbs().maxCoeff(), 1e-10 * scale) << path << " seed " << seed;
+    }
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "the corpora are absent";
+}
+
 // The text without <visual> and <collision> elements (MuJoCo would open their meshes).
 std::string without_geometry(std::string xml) {
   for (const std::string tag : {"visual", "collision"}) {
@@ -524,7 +622,7 @@ void expect_frame_poses_match_kdl(const std::string& path, const std::string& la
   o.fixed_base = true;
   const UrdfImport im = import_urdf_file(path, o);
   const Model model(im.parameters);
-  const int n = model.num_q();
+  const int n = model.num_links();
   KDL::Tree tree;
   ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << label;
   std::map<std::string, int> qnr_of_joint;
@@ -549,7 +647,10 @@ void expect_frame_poses_match_kdl(const std::string& path, const std::string& la
   for (unsigned seed = 1; seed <= 3; ++seed) {
     State s = test::random_state(model, 300 + seed);
     KDL::JntArray q(tree.getNrOfJoints());
-    for (int i = 0; i < n; ++i) q(qnr_of_joint.at(im.joints[i].name)) = s.q(i);
+    // every joint's position, mimic joints by their coupling
+    for (int i = 1; i <= n; ++i)
+      q(qnr_of_joint.at(im.joints[i - 1].name)) =
+          model.joint_multiplier(i) * s.q(model.joint_coordinate(i)) + model.joint_offset(i);
     // base: R_WB R_LF(own) = R of the base link in KDL, p_WB + R_WB p_LF(own) = its origin
     Eigen::Matrix3d R_base;
     Vector3d p_base;

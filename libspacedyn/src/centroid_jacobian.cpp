@@ -2,6 +2,7 @@
 #include "spacedyn/centroid_jacobian.hpp"
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "spacedyn/rotation.hpp"
 
@@ -26,6 +27,7 @@ void subtree_centroid_pass(const Model& model, Data& d, const State& s) {
 
 const Matrix3Xd& centroid_jacobian(const Model& model, Data& d, const State& s) {
   detail::check_call("centroid_jacobian", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::centroid_jacobian(model, d, s);
   detail::link_poses(model, d, s);
   detail::subtree_centroid_pass(model, d, s);
   const double inv_mass = 1.0 / model.total_mass();

@@ -66,4 +66,10 @@ void fail_link(const char* function, long long b, int n) {
                    (n == 0 ? std::string("no links") : "links 1.." + std::to_string(n)) + ")");
 }
 
+void fail_mimic(const char* function) {
+  throw InputError(std::string(function) +
+                   ": the model has mimic joints; the reference algorithms take one coordinate "
+                   "per joint: pass model.body_model() and the state of every joint");
+}
+
 }  // namespace spacedyn::detail

@@ -41,6 +41,12 @@ inline void check_state_sizes(const char* function, const Model& model, const St
     fail_entries(function, "state.qd", state.qd.size(), n, "joint");
 }
 
+/// A model without mimic joints (the reference algorithms take one coordinate per joint).
+[[noreturn]] SPACEDYN_COLD void fail_mimic(const char* function);
+inline void check_no_mimic(const char* function, const Model& model) {
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) fail_mimic(function);
+}
+
 /// The checks of every algorithm that takes (model, data, state): one branch on the success
 /// path (the conditions or-ed without short-circuit).
 inline void check_call(const char* function, const Model& model, const Data& data,

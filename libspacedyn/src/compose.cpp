@@ -200,6 +200,15 @@ LinkParameters detail::append_model(const LinkParameters& host, const LinkParame
       p.joint_limits.push_back(
           a.joint_limits.empty() ? std::nullopt : a.joint_limits[static_cast<std::size_t>(i - 1)]);
   }
+  if (!a.mimic.empty() || !p.mimic.empty()) {
+    p.mimic.resize(static_cast<std::size_t>(n_host));
+    for (int i = 1; i <= n_arm; ++i) {
+      std::optional<Mimic> m =
+          a.mimic.empty() ? std::nullopt : a.mimic[static_cast<std::size_t>(i - 1)];
+      if (m) m->joint += n_host;
+      p.mimic.push_back(m);
+    }
+  }
 
   for (const std::string& bad : {check_names(p), check_joints(p), check_frames(p)})
     if (!bad.empty())

@@ -58,6 +58,14 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(
   subtree_mass.assign(nb, 0.0);
   subtree_moment.assign(nb, Eigen::Vector3d::Zero());
   for (auto& k : rk_k) k = Eigen::VectorXd::Zero(13 + 2 * n);
+  if (model.has_mimic()) {
+    const Model& bodies = model.body_model();
+    body.emplace_back(bodies);
+    body_state = State(bodies);
+    body_v = Eigen::VectorXd::Zero(bodies.num_v());
+    coupled_LD = Eigen::MatrixXd::Zero(nv, nv);
+    coupled_inv_d = Eigen::VectorXd::Zero(nv);
+  }
 }
 
 }  // namespace spacedyn

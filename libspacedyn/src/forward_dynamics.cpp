@@ -4,6 +4,7 @@
 #include "base_inertia.hpp"
 #include "checks.hpp"
 #include "cholesky.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 
@@ -13,6 +14,8 @@ const Eigen::VectorXd& forward_dynamics(const Model& model, Data& d, const State
                                         const Loads& loads) {
   detail::check_call("forward_dynamics", model, d, s);
   detail::check_loads_sizes("forward_dynamics", model, loads);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::forward_dynamics(model, d, s, loads);
   return detail::articulated_body(model, d, s, loads);
 }
 
@@ -83,6 +86,8 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
                                              const Loads& loads) {
   detail::check_call("forward_dynamics_crba", model, d, s);
   detail::check_loads_sizes("forward_dynamics_crba", model, loads);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::forward_dynamics(model, d, s, loads);
   inertia_matrix(model, d, s);
   const int nb = model.base_dofs();
   // bias = r_ne at zero acceleration with the end-point and link wrenches (the joint angles

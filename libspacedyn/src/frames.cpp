@@ -4,6 +4,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "spacedyn/errors.hpp"
 
@@ -34,6 +35,7 @@ void frame_jacobian_pass(const Model& model, Data& d, int f, Eigen::Ref<Matrix6X
 void frame_pose(const Model& model, Data& data, const State& state, int f) {
   detail::check_call("frame_pose", model, data, state);
   detail::check_frame("frame_pose", model, f);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::frame_pose(model, data, state, f);
   detail::link_poses(model, data, state);
   pose_of(model, data, f);
 }
@@ -41,6 +43,8 @@ void frame_pose(const Model& model, Data& data, const State& state, int f) {
 const Matrix6Xd& frame_jacobian(const Model& model, Data& data, const State& state, int f) {
   detail::check_call("frame_jacobian", model, data, state);
   detail::check_frame("frame_jacobian", model, f);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::frame_jacobian(model, data, state, f);
   detail::link_poses(model, data, state);
   detail::frame_jacobian_pass(model, data, f, data.J_F);
   return data.J_F;
@@ -49,6 +53,7 @@ const Matrix6Xd& frame_jacobian(const Model& model, Data& data, const State& sta
 const Vector6d& frame_twist(const Model& model, Data& d, const State& s, int f) {
   detail::check_call("frame_twist", model, d, s);
   detail::check_frame("frame_twist", model, f);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::frame_twist(model, d, s, f);
   detail::velocities(model, d, s);
   pose_of(model, d, f);
   // the body's velocity moved from its centroid to the frame origin
@@ -63,6 +68,8 @@ const Vector6d& frame_acceleration(const Model& model, Data& d, const State& s,
   detail::check_call("frame_acceleration", model, d, s);
   detail::check_frame("frame_acceleration", model, f);
   detail::check_generalized("frame_acceleration", "acc", model, acc.size());
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::frame_acceleration(model, d, s, acc, f);
   detail::velocities(model, d, s);
   detail::accelerations(model, d, s, acc);
   pose_of(model, d, f);

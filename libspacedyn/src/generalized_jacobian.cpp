@@ -4,6 +4,7 @@
 
 #include "base_inertia.hpp"
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "spacedyn/frames.hpp"
 
@@ -54,6 +55,8 @@ SPACEDYN_ALWAYS_INLINE inline void remove_base_reaction(const Model& model, Data
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
   detail::check_call("generalized_jacobian", model, d, s);
   detail::check_endpoint("generalized_jacobian", model, k);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::generalized_jacobian(model, d, s, k);
   detail::kinematics_pass(model, d, s);
   detail::endpoint_jacobian_pass(model, d, k, d.J_GJ);
   remove_base_reaction(model, d, s, d.p_WE[k], d.J_GJ);
@@ -64,6 +67,8 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
 const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f) {
   detail::check_call("frame_generalized_jacobian", model, d, s);
   detail::check_frame("frame_generalized_jacobian", model, f);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::frame_generalized_jacobian(model, d, s, f);
   detail::link_poses(model, d, s);
   detail::frame_jacobian_pass(model, d, f, d.J_GF);
   remove_base_reaction(model, d, s, d.p_WF[f], d.J_GF);
@@ -74,6 +79,8 @@ const Vector6d& generalized_jacobian_drift(const Model& model, Data& d, const St
                                            const Vector6d& PL) {
   detail::check_call("generalized_jacobian_drift", model, d, s);
   detail::check_endpoint("generalized_jacobian_drift", model, k);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::generalized_jacobian_drift(model, d, s, k, PL);
   if (!model.free_base()) {
     d.drift_E.setZero();
     return d.drift_E;

@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 
 namespace spacedyn {
@@ -234,6 +235,7 @@ void crba(const Model& model, Data& d, const State& s) {
 
 const Eigen::MatrixXd& inertia_matrix(const Model& model, Data& d, const State& s) {
   detail::check_call("inertia_matrix", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::inertia_matrix(model, d, s);
   if (detail::cache(model).revolute_quarter_turns)
     crba<detail::RevoluteQuarterTurn>(model, d, s);
   else

@@ -7,6 +7,7 @@
 
 #include "base_inertia.hpp"
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "rk4.hpp"
 #include "spacedyn/errors.hpp"
@@ -22,7 +23,9 @@ constexpr int kR0 = 0, kQuat = 3, kV0 = 7, kW0 = 10, kQ = 13;
 void derivative(const Model& model, Data& d, const State& x, const Loads& loads, double dt,
                 Eigen::VectorXd& k) {
   const int n = model.num_q();
-  const Eigen::VectorXd& acc = detail::articulated_body(model, d, x, loads);
+  const Eigen::VectorXd& acc = model.has_mimic()
+                                   ? detail::mimic::forward_dynamics(model, d, x, loads)
+                                   : detail::articulated_body(model, d, x, loads);
   k.setZero();
   if (model.free_base()) {
     k.segment<3>(kR0) = dt * x.v_WB;
@@ -66,6 +69,12 @@ void kinematic_rates(const Model& model, Data& d, State& x,
   if (!model.free_base()) {
     x.v_WB.setZero();
     x.w_WB.setZero();
+    return;
+  }
+  if (model.has_mimic()) {
+    const Vector6d& twist = detail::mimic::base_twist_from_momentum(model, d, x, qd, PL);
+    x.v_WB = twist.head<3>();
+    x.w_WB = twist.tail<3>();
     return;
   }
   detail::link_poses(model, d, x);

@@ -3,6 +3,7 @@
 #include "spacedyn/inverse_dynamics.hpp"
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 
 namespace spacedyn {
@@ -183,6 +184,8 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
   detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
   detail::check_wrenches("inverse_dynamics", "wrench_E", model, wrench_E.cols(), true);
   detail::check_link_wrenches("inverse_dynamics", "wrench_L", model, wrench_L);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::inverse_dynamics(model, d, s, acc, wrench_E, wrench_L);
   // link axes are needed only to bring inertial wrenches into body coordinates
   detail::joint_angles_pass(model, d, s);
   if (wrench_E.cols() > 0 || wrench_L.cols() > 0) detail::link_rotations(model, d, s);
@@ -194,6 +197,8 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
                                         const Eigen::Ref<const Eigen::VectorXd>& acc) {
   detail::check_call("inverse_dynamics", model, d, s);
   detail::check_generalized("inverse_dynamics", "acc", model, acc.size());
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::inverse_dynamics(model, d, s, acc, Matrix6Xd(6, 0), Matrix6Xd(6, 0));
   detail::joint_angles_pass(model, d, s);
   detail::rnea_pass(model, d, s, acc, Matrix6Xd(6, 0), Matrix6Xd(6, 0));
   return d.tau;
@@ -201,6 +206,7 @@ const Eigen::VectorXd& inverse_dynamics(const Model& model, Data& d, const State
 
 const Eigen::VectorXd& gravity_compensation(const Model& model, Data& d, const State& s) {
   detail::check_call("gravity_compensation", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::gravity_compensation(model, d, s);
   detail::link_poses(model, d, s);
   detail::subtree_centroid_pass(model, d, s);
   const Eigen::Vector3d& g = model.gravity();

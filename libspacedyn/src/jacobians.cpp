@@ -2,6 +2,7 @@
 #include "spacedyn/jacobians.hpp"
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 
 namespace spacedyn {
@@ -42,6 +43,8 @@ void body_point_jacobian_pass(const Model& model, const Data& d, int b, const Ei
 const Matrix6Xd& endpoint_jacobian(const Model& model, Data& data, const State& state, int k) {
   detail::check_call("endpoint_jacobian", model, data, state);
   detail::check_endpoint("endpoint_jacobian", model, k);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::endpoint_jacobian(model, data, state, k);
   detail::kinematics_pass(model, data, state);
   detail::endpoint_jacobian_pass(model, data, k, data.J_m);
   return data.J_m;
@@ -50,6 +53,7 @@ const Matrix6Xd& endpoint_jacobian(const Model& model, Data& data, const State& 
 const Matrix6Xd& link_jacobian(const Model& model, Data& d, const State& s, int b) {
   detail::check_call("link_jacobian", model, d, s);
   detail::check_link("link_jacobian", model, b);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::link_jacobian(model, d, s, b);
   detail::kinematics_pass(model, d, s);
   detail::body_point_jacobian_pass(model, d, b, d.p_WL[b], d.J_L);
   return d.J_L;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "sin_cos.hpp"
 
@@ -110,11 +111,14 @@ void inertia_pass(const Model& model, Data& d, const State& s) {
 
 void forward_kinematics(const Model& model, Data& data, const State& state) {
   detail::check_call("forward_kinematics", model, data, state);
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::forward_kinematics(model, data, state);
   detail::kinematics_pass(model, data, state);
 }
 
 void forward_velocities(const Model& model, Data& d, const State& s) {
   detail::check_call("forward_velocities", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::forward_velocities(model, d, s);
   detail::velocities(model, d, s);
 }
 
@@ -122,6 +126,8 @@ void forward_accelerations(const Model& model, Data& d, const State& s,
                            const Eigen::Ref<const Eigen::VectorXd>& acc) {
   detail::check_call("forward_accelerations", model, d, s);
   detail::check_generalized("forward_accelerations", "acc", model, acc.size());
+  if (SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::forward_accelerations(model, d, s, acc);
   detail::velocities(model, d, s);
   detail::accelerations(model, d, s, acc);
 }

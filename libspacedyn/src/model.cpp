@@ -176,6 +176,39 @@ std::string check_joint_limits(const JointLimits& l) {
   return {};
 }
 
+namespace {
+
+// mimic: n entries or none; each follows another joint with finite numbers, and following the
+// chain from any joint ends at an independent joint within n steps (else a cycle)
+std::string check_mimic(const LinkParameters& p) {
+  const std::size_t n = p.BB.size();
+  if (p.mimic.empty()) return {};
+  if (p.mimic.size() != n)
+    return "model: mimic has " + std::to_string(p.mimic.size()) + " entries but BB has " +
+           std::to_string(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!p.mimic[k]) continue;
+    const Mimic& m = *p.mimic[k];
+    const std::string where = "joint " + std::to_string(k + 1) + ": mimic: ";
+    if (m.joint < 1 || static_cast<std::size_t>(m.joint) > n)
+      return where + "follows joint " + std::to_string(m.joint) + ", not 1.." + std::to_string(n);
+    if (static_cast<std::size_t>(m.joint) == k + 1) return where + "follows itself";
+    if (!std::isfinite(m.multiplier)) return where + "multiplier is NaN or infinite";
+    if (!std::isfinite(m.offset)) return where + "offset is NaN or infinite";
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t j = k, steps = 0;
+    while (p.mimic[j] && steps <= n) j = static_cast<std::size_t>(p.mimic[j]->joint - 1), ++steps;
+    if (steps > n)
+      return "joint " + std::to_string(k + 1) + ": mimic: follows joint " +
+             std::to_string(p.mimic[k]->joint) + ", and the chain of mimics from it comes back " +
+             "(a cycle)";
+  }
+  return {};
+}
+
+}  // namespace
+
 std::string check_joints(const LinkParameters& p) {
   const std::size_t n = p.BB.size();
   for (const auto& [field, size] : {std::make_pair("joint_names", p.joint_names.size()),
@@ -200,7 +233,7 @@ std::string check_joints(const LinkParameters& p) {
     const std::string bad = check_joint_limits(*p.joint_limits[k]);
     if (!bad.empty()) return "joint " + std::to_string(k + 1) + ": limits: " + bad;
   }
-  return {};
+  return check_mimic(p);
 }
 
 namespace {
@@ -320,6 +353,7 @@ Model::Model(LinkParameters p, ModelOptions options)
     : params_(std::move(p)), options_(options), id_(g_next_model_id.fetch_add(1)) {
   const LinkParameters& lp = params_;
   n_ = lp.num_q();
+  nq_ = n_;
   base_ = lp.base;
   nv_ = n_ + (free_base() ? 6 : 0);
 
@@ -534,6 +568,43 @@ Model::Model(LinkParameters p, ModelOptions options)
     inertia_diagonal_[b] =
         options_.fast_paths && I(0, 1) == 0.0 && I(0, 2) == 0.0 && I(1, 2) == 0.0;
   }
+  couple_mimic_joints();
+}
+
+// Joint i's coordinate, multiplier and offset through its chain of mimics (checked acyclic by
+// check_joints); with mimic joints the independent joints keep their order as coordinates and
+// the model without the mimic data is built for the algorithms to run on.
+void Model::couple_mimic_joints() {
+  const LinkParameters& lp = params_;
+  mimic_.assign(n_ + 1, std::nullopt);
+  coordinate_.assign(n_ + 1, -1);
+  multiplier_.assign(n_ + 1, 1.0);
+  offset_.assign(n_ + 1, 0.0);
+  coordinate_joint_.clear();
+  for (int i = 1; i <= n_; ++i) {
+    if (!lp.mimic.empty()) mimic_[i] = lp.mimic[i - 1];
+    if (mimic_[i]) continue;
+    coordinate_[i] = static_cast<int>(coordinate_joint_.size());
+    coordinate_joint_.push_back(i);
+  }
+  nq_ = static_cast<int>(coordinate_joint_.size());
+  if (nq_ == n_) return;
+  // q_i = a q_j + b with q_j = a' q_r + b': q_i = (a a') q_r + (a b' + b)
+  for (int i = 1; i <= n_; ++i) {
+    double a = 1.0, b = 0.0;
+    int j = i;
+    for (; mimic_[j]; j = mimic_[j]->joint) {
+      b += a * mimic_[j]->offset;
+      a *= mimic_[j]->multiplier;
+    }
+    coordinate_[i] = coordinate_[j];
+    multiplier_[i] = a;
+    offset_[i] = b;
+  }
+  nv_ = nq_ + (free_base() ? 6 : 0);
+  LinkParameters independent = lp;
+  independent.mimic.clear();
+  body_ = std::make_shared<const Model>(std::move(independent), options_);
 }
 
 int Model::body_index(const std::string& name) const {

@@ -2,6 +2,7 @@
 #include "spacedyn/momentum.hpp"
 
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 
 namespace spacedyn {
@@ -24,6 +25,7 @@ MomentumSums momentum_sums(const Model& model, const Data& d) {
 
 const Momentum& momentum(const Model& model, Data& d, const State& s) {
   detail::check_call("momentum", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::momentum(model, d, s);
   detail::kinematics_pass(model, d, s);
   detail::axes_pass(model, d, s);
   detail::velocity_pass(model, d, s);

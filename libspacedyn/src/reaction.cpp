@@ -6,12 +6,14 @@
 
 #include "base_inertia.hpp"
 #include "checks.hpp"
+#include "mimic.hpp"
 #include "passes.hpp"
 #include "spacedyn/errors.hpp"
 
 namespace spacedyn {
 void reaction_inertia(const Model& model, Data& d, const State& s) {
   detail::check_call("reaction_inertia", model, d, s);
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) return detail::mimic::reaction_inertia(model, d, s);
   d.Ht_w.setZero();
   d.Ht_wphi.setZero();
   if (!model.free_base()) return;
@@ -39,6 +41,8 @@ const Vector6d& base_twist_from_momentum(const Model& model, Data& d, const Stat
                                          const Vector6d& PL) {
   detail::check_call("base_twist_from_momentum", model, d, s);
   detail::check_joint_vector("base_twist_from_momentum", "qd", model, qd.size());
+  if (model.free_base() && SPACEDYN_UNLIKELY(model.has_mimic()))
+    return detail::mimic::base_twist_from_momentum(model, d, s, qd, PL);
   if (!model.free_base()) {
     if (!PL.isZero(0.0))
       throw InputError(

@@ -161,6 +161,17 @@ struct Data {
   State rk_state;           ///< the stage state
   State rk_base;            ///< rk4_kinematic_step: the step's start with its rates
   Eigen::VectorXd rk_k[4];  ///< stage derivatives of (R0, quat, v0, w0, q, qd): size 13 + 2n
+
+  // --- mimic joints (Model::has_mimic; empty otherwise) --------------------
+  /// The workspace of Model::body_model() that every algorithm runs in (one entry). Each call
+  /// copies its results per body (poses, velocities, frames, momentum, the base block) into this
+  /// Data and projects its generalized results onto the num_q coordinates (docs/algorithms.md,
+  /// "Mimic joints"); the internal spatial fields above stay in body[0].
+  std::vector<Data> body;
+  State body_state;            ///< the state with every joint's coordinate (q_i, qd_i of joint i)
+  Eigen::VectorXd body_v;      ///< a generalized vector of the body model (size 6 + n or n)
+  Eigen::MatrixXd coupled_LD;  ///< forward dynamics: the factors of the projected HH
+  Eigen::VectorXd coupled_inv_d;  ///< ... and the reciprocals of their pivots
 };
 
 }  // namespace spacedyn

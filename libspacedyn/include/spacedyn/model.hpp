@@ -27,6 +27,19 @@ struct JointLimits {
   bool operator!=(const JointLimits& o) const { return !(*this == o); }
 };
 
+/// A mimic joint (URDF's <mimic>): joint i is driven by joint `joint` as
+/// q_i = multiplier q_joint + offset, so it has no coordinate of its own (Model::num_q counts
+/// the independent joints only). Chains (a mimic of a mimic) are allowed, cycles are not.
+struct Mimic {
+  int joint = 0;            ///< the joint followed, 1..n, not i itself
+  double multiplier = 1.0;  ///< finite [1, or m/rad, rad/m between a prismatic and a revolute]
+  double offset = 0.0;      ///< finite [rad or m]
+  bool operator==(const Mimic& o) const {
+    return joint == o.joint && multiplier == o.multiplier && offset == o.offset;
+  }
+  bool operator!=(const Mimic& o) const { return !(*this == o); }
+};
+
 /// A named frame fixed on a body (a tool flange, a camera, a URDF link merged by a fixed
 /// joint): frame F of docs/conventions.md, given in the body frame L as an end point is.
 struct FrameParameters {
@@ -80,7 +93,11 @@ struct LinkParameters {
   std::vector<std::optional<JointLimits>> joint_limits;
   /// Named frames (optional), any number per body, in any order (Model::frames keeps it).
   std::vector<FrameParameters> frames;
+  /// Mimic joints (optional): size n or empty; entry i-1 holds joint i's Mimic, or no value
+  /// for an independent joint (docs/conventions.md, "Mimic joints").
+  std::vector<std::optional<Mimic>> mimic;
 
+  /// Joints (one per link), mimic joints included; Model::num_q counts the independent ones.
   int num_q() const { return static_cast<int>(BB.size()); }
 };
 
@@ -101,10 +118,12 @@ std::string check_joint_limits(const JointLimits& limits);
 /// import check the same rules where the values enter): joint_names and joint_limits have n
 /// entries or none; every joint name is non-empty, valid UTF-8 without control characters
 /// and differs from the other joints' names (as check_names; joints and bodies are named
-/// apart, as in URDF); every limit passes check_joint_limits. Returns an empty string if
-/// valid, else one line naming the joint and the rule, e.g. "joint 3: name is empty",
-/// "joint 2: name \"elbow\" is also the name of joint 1" or
-/// "joint 4: limits: effort = -1 is negative".
+/// apart, as in URDF); every limit passes check_joint_limits; mimic has n entries or none, and
+/// each Mimic follows another joint 1..n with a finite multiplier and offset, without a cycle.
+/// Returns an empty string if valid, else one line naming the joint and the rule, e.g.
+/// "joint 3: name is empty", "joint 2: name \"elbow\" is also the name of joint 1",
+/// "joint 4: limits: effort = -1 is negative" or
+/// "joint 5: mimic: follows joint 6, which follows joint 5 (a cycle)".
 std::string check_joints(const LinkParameters& parameters);
 
 /// The frames' rule, checked by Model's constructor: every frame's name is non-empty, valid
@@ -207,7 +226,7 @@ struct ModelOptions {
 
 /// An immutable, validated link tree. Bodies are indexed 0..n: body 0 is the
 /// base (SpaceDyn's link 0), body i >= 1 is link i, moved by joint i whose
-/// coordinate is q(i-1).
+/// coordinate is q(i-1) (q(joint_coordinate(i)) with mimic joints).
 class Model {
  public:
   /// Validates the parameters and builds the model. Throws ModelError naming
@@ -227,10 +246,12 @@ class Model {
   /// made for, and every algorithm checks it (InputError "... was made for another model").
   std::uint64_t id() const { return id_; }
 
-  int num_links() const { return n_; }        ///< n (joints = links besides the base)
-  int num_q() const { return n_; }            ///< joint coordinates
-  int num_v() const { return nv_; }           ///< generalized velocities: 6 + n (free) or n (fixed)
-  int base_dofs() const { return nv_ - n_; }  ///< 6 (free) or 0 (fixed)
+  int num_links() const { return n_; }  ///< n (joints = links besides the base)
+  /// Joint coordinates: the independent joints, n minus the mimic joints (n without them).
+  int num_q() const { return nq_; }
+  /// Generalized velocities: 6 + num_q (free) or num_q (fixed).
+  int num_v() const { return nv_; }
+  int base_dofs() const { return free_base() ? 6 : 0; }  ///< 6 (free) or 0 (fixed)
   BaseType base_type() const { return base_; }
   bool free_base() const { return base_ == BaseType::Free; }
   int num_endpoints() const { return static_cast<int>(endpoints_.size()); }
@@ -289,6 +310,23 @@ class Model {
   /// (the base included) or it carries none. O(n) string comparisons, as body_index.
   int endpoint_index(const std::string& link_name) const;
 
+  /// Mimic joints (LinkParameters::mimic). Joint i's position is
+  /// q_i = joint_multiplier(i) q(joint_coordinate(i)) + joint_offset(i): for an independent
+  /// joint its own coordinate with multiplier 1 and offset 0, for a mimic joint the coordinate
+  /// of the independent joint its chain of mimics ends at, with the chain's multiplier and
+  /// offset composed. Without mimic joints joint_coordinate(i) = i - 1.
+  bool has_mimic() const { return body_ != nullptr; }
+  const std::optional<Mimic>& mimic(int i) const { return mimic_[i]; }  ///< as given, i = 1..n
+  int joint_coordinate(int i) const { return coordinate_[i]; }
+  double joint_multiplier(int i) const { return multiplier_[i]; }
+  double joint_offset(int i) const { return offset_[i]; }
+  /// The independent joint (1..n) whose coordinate is q(k), k = 0..num_q-1.
+  int coordinate_joint(int k) const { return coordinate_joint_[k]; }
+  /// The same bodies and joints with every joint independent (the mimic data dropped): the
+  /// model the algorithms run on for a model with mimic joints (docs/algorithms.md, "Mimic
+  /// joints"); *this when there are none.
+  const Model& body_model() const { return body_ ? *body_ : *this; }
+
   /// The parameters the model was built from (for writing it back out); with
   /// InertiaPolicy::Repair, the repaired inertias.
   const LinkParameters& parameters() const { return params_; }
@@ -302,7 +340,9 @@ class Model {
   LinkParameters params_;
   ModelOptions options_;
   std::uint64_t id_ = 0;
+  void couple_mimic_joints();
   int n_ = 0;
+  int nq_ = 0;
   int nv_ = 0;
   BaseType base_ = BaseType::Free;
   double total_mass_ = 0.0;
@@ -322,6 +362,11 @@ class Model {
   std::vector<Frame> frames_;
   std::vector<int> endpoint_of_link_;
   std::vector<InertiaWarning> warnings_;
+  std::vector<std::optional<Mimic>> mimic_;  // [0] unused
+  std::vector<int> coordinate_;              // [0] unused
+  std::vector<double> multiplier_, offset_;  // [0] unused
+  std::vector<int> coordinate_joint_;
+  std::shared_ptr<const Model> body_;                // the model without mimic joints (null: none)
   std::shared_ptr<const detail::ModelCache> cache_;  // shared by copies (immutable)
 };
 

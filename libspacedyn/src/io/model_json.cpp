@@ -29,12 +29,16 @@ using json::Json;
 
 // Keys a bare model object may hold (besides "_comment..." keys).
 const std::set<std::string> kModelKeys = {
-    "name",   "base", "gravity", "base_name", "link_names",  "num_q",        "BB",
-    "J_type", "SE",   "m0",      "inertia0",  "m",           "inertia",      "c0",
-    "ce",     "Qi",   "Qe",      "cc",        "joint_names", "joint_limits", "frames"};
+    "name",        "base",         "gravity", "base_name", "link_names", "num_q",
+    "BB",          "J_type",       "SE",      "m0",        "inertia0",   "m",
+    "inertia",     "c0",           "ce",      "Qi",        "Qe",         "cc",
+    "joint_names", "joint_limits", "frames",  "mimic"};
 
 // Keys of one frames entry (besides "_comment..." keys), all required.
 const std::set<std::string> kFrameKeys = {"name", "body", "p_LF", "Qf"};
+
+// Keys of one mimic entry (besides "_comment..." keys): joint required, the others optional.
+const std::set<std::string> kMimicKeys = {"joint", "multiplier", "offset"};
 
 // Keys of one joint_limits entry (besides "_comment..." keys), all required.
 const std::set<std::string> kLimitKeys = {"lower", "upper", "effort", "velocity"};
@@ -208,8 +212,32 @@ LinkParameters read_model(Reader reader, const Json& model,
           return l;
         });
   }
-  // limits are checked above, so only the names can still break Model's rule here
-  if (const std::string bad = check_joints(p); !bad.empty()) reader.fail("joint_names", bad);
+  // Mimic joints: null (independent) or {joint (1..n), multiplier (1), offset (0)}.
+  if (model.contains("mimic")) {
+    p.mimic = per_link<std::optional<Mimic>>(
+        reader, model, "mimic", n, "null or {joint, multiplier, offset} objects",
+        [&](const Json& j, const std::string& f) -> std::optional<Mimic> {
+          if (j.is_null()) return std::nullopt;
+          if (!j.is_object())
+            reader.fail(f,
+                        "expected null (an independent joint) or an object {joint, "
+                        "multiplier, offset}, got " +
+                            describe(j));
+          reader.check_keys(j, kMimicKeys, f + ".");
+          Mimic m;
+          m.joint = reader.integer(reader.require(j, "joint", f + "."), f + ".joint");
+          if (j.contains("multiplier"))
+            m.multiplier = reader.number(j["multiplier"], f + ".multiplier");
+          if (j.contains("offset")) m.offset = reader.number(j["offset"], f + ".offset");
+          return m;
+        });
+  }
+  // limits are checked above, so the names and the mimic joints can still break Model's rule
+  if (const std::string bad = check_joints(p); !bad.empty())
+    reader.fail(bad.find(": mimic") != std::string::npos || bad.rfind("model: mimic", 0) == 0
+                    ? "mimic"
+                    : "joint_names",
+                bad);
 
   // Named frames: a list of {name, body, p_LF, Qf}; names and bodies by Model's rule.
   if (model.contains("frames")) {
@@ -371,6 +399,21 @@ std::string link_parameters_to_json(const LinkParameters& p) {
       limits.push_back(std::move(entry));
     }
     items.emplace_back("joint_limits", limits);
+  }
+  if (!p.mimic.empty()) {
+    Json mimic = Json::array();
+    for (std::size_t k = 0; k < p.mimic.size(); ++k) {
+      const std::optional<Mimic>& m = p.mimic[k];
+      if (!m) {
+        mimic.push_back(nullptr);
+        continue;
+      }
+      const std::string field = Reader::index("mimic", k);
+      mimic.push_back(Json{{"joint", m->joint},
+                           {"multiplier", finite_number(m->multiplier, field + ".multiplier")},
+                           {"offset", finite_number(m->offset, field + ".offset")}});
+    }
+    items.emplace_back("mimic", mimic);
   }
   if (!p.frames.empty()) {
     Json frames = Json::array();

@@ -239,6 +239,12 @@ std::string export_urdf(const LinkParameters& parameters, const UrdfExportOption
       lim->SetAttribute("effort", limited ? number(limits.effort).c_str() : "0");
       lim->SetAttribute("velocity", limited ? number(limits.velocity).c_str() : "0");
     }
+    if (const std::optional<Mimic>& m = model.mimic(i)) {
+      XMLElement* mimic = child(j, "mimic");
+      mimic->SetAttribute("joint", joint_name[m->joint].c_str());
+      mimic->SetAttribute("multiplier", number(m->multiplier).c_str());
+      mimic->SetAttribute("offset", number(m->offset).c_str());
+    }
     // end point and frames: massless links on fixed joints (write_chain)
     write_chain(i);
   }

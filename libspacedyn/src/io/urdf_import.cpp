@@ -118,6 +118,9 @@ struct XJoint {
   Vector3d axis = Vector3d::UnitX();  // unit (normalised scale-safely), URDF's default
   std::string axis_text;              // the xyz attribute as written
   bool axis_normalised = false;       // the file's axis did not have length 1 (1e-9)
+  int mimic_line = 0;                 // line of its <mimic> (0: none)
+  std::string mimic_of;               // the joint it follows
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;
 };
 
 struct XRobot {
@@ -453,12 +456,16 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
       r.add(limit->GetLineNum(), os.str(), true);
     }
   }
+  // mimic: q = multiplier q_joint + offset (URDF's defaults 1 and 0), resolved with the tree
   if (const XMLElement* mimic = r.single("mimic")) {
     const char* of = mimic->Attribute("joint");
-    r.add(mimic->GetLineNum(),
-          "mimic joints are not supported yet (mimics " + named(of ? of : "?") +
-              "); remove <mimic> to load it as an independent joint",
-          true);
+    joint.mimic_line = mimic->GetLineNum();
+    if (!of || !*of)
+      r.add(mimic->GetLineNum(), "<mimic> has no joint attribute");
+    else
+      joint.mimic_of = of;
+    joint.mimic_multiplier = r.number(*mimic, "multiplier", false, 1.0);
+    joint.mimic_offset = r.number(*mimic, "offset", false, 0.0);
   }
   joint.has_dynamics = e.FirstChildElement("dynamics") != nullptr;
   robot.joints.push_back(std::move(joint));
@@ -1068,6 +1075,64 @@ LinkParameters link_parameters(const Tree& t) {
   return p;
 }
 
+// Mimic joints: each moving joint's <mimic> follows another moving joint (parameters.mimic);
+// on a fixed joint (merged away) it is ignored with a note. A chain of mimics must end at an
+// independent joint.
+void couple_mimics(const Tree& t, UrdfImport& out, Problems& problems) {
+  const XRobot& robot = t.robot;
+  std::vector<int> body_of_joint(robot.joints.size(), -1);
+  for (std::size_t i = 1; i < t.bodies.size(); ++i)
+    body_of_joint[static_cast<std::size_t>(t.bodies[i].joint)] = static_cast<int>(i);
+  const int n = static_cast<int>(t.bodies.size()) - 1;
+  std::vector<std::optional<Mimic>> mimic(static_cast<std::size_t>(n));
+  bool any = false;
+  for (std::size_t j = 0; j < robot.joints.size(); ++j) {
+    const XJoint& xj = robot.joints[j];
+    if (xj.mimic_line == 0 || xj.mimic_of.empty()) continue;
+    const std::string element = "joint " + named(xj.name);
+    if (body_of_joint[j] < 0) {
+      out.notes.push_back(element + ": <mimic> ignored on a " + xj.type + " joint");
+      continue;
+    }
+    const auto target = robot.joint_index.find(xj.mimic_of);
+    if (target == robot.joint_index.end()) {
+      problems.add(xj.mimic_line, element,
+                   "<mimic joint=\"" + shown(xj.mimic_of) + "\">: no joint of that name");
+      continue;
+    }
+    const int followed = body_of_joint[static_cast<std::size_t>(target->second)];
+    if (followed < 0) {
+      problems.add(xj.mimic_line, element,
+                   "<mimic joint=\"" + shown(xj.mimic_of) + "\">: follows a " +
+                       robot.joints[static_cast<std::size_t>(target->second)].type +
+                       " joint; a mimic joint follows a revolute, continuous or prismatic one");
+      continue;
+    }
+    if (followed == body_of_joint[j]) {
+      problems.add(xj.mimic_line, element, "<mimic> follows its own joint");
+      continue;
+    }
+    mimic[static_cast<std::size_t>(body_of_joint[j] - 1)] =
+        Mimic{followed, xj.mimic_multiplier, xj.mimic_offset};
+    any = true;
+  }
+  if (!any) return;
+  // a chain that comes back to a joint on it is a cycle
+  for (int i = 1; i <= n; ++i) {
+    int j = i, steps = 0;
+    while (mimic[static_cast<std::size_t>(j - 1)] && steps <= n)
+      j = mimic[static_cast<std::size_t>(j - 1)]->joint, ++steps;
+    if (steps > n) {
+      const XJoint& xj = robot.joints[static_cast<std::size_t>(t.bodies[i].joint)];
+      problems.add(xj.mimic_line, "joint " + named(xj.name),
+                   "<mimic joint=\"" + shown(xj.mimic_of) +
+                       "\">: the chain of mimics from it comes back (a cycle)");
+      return;
+    }
+  }
+  out.parameters.mimic = std::move(mimic);
+}
+
 // Each moving body's URDF joint (limits as urdfdom read them) and end-point link.
 void list_joints(const Tree& t, UrdfImport& out) {
   for (std::size_t i = 1; i < t.bodies.size(); ++i) {
@@ -1151,6 +1216,7 @@ UrdfImport build(const XRobot& robot, const urdf::ModelInterface& um, const Urdf
   choose_end_points(t, out.notes, problems);
   out.parameters = link_parameters(t);
   check_mass_distribution(t, out.parameters, problems);
+  couple_mimics(t, out, problems);
   problems.throw_if_any();
   // the result: joints, frames
   list_joints(t, out);

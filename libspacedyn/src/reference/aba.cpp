@@ -9,6 +9,7 @@ namespace spacedyn::reference {
 
 Eigen::VectorXd forward_dynamics(const Model& model, const State& s, const Loads& loads) {
   spacedyn::detail::check_state_sizes("reference::forward_dynamics", model, s);
+  spacedyn::detail::check_no_mimic("reference::forward_dynamics", model);
   spacedyn::detail::check_loads_sizes("reference::forward_dynamics", model, loads);
   using namespace detail;
   const int n = model.num_links(), nb = model.base_dofs();

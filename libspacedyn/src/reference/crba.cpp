@@ -7,6 +7,7 @@ namespace spacedyn::reference {
 
 Eigen::MatrixXd inertia_matrix(const Model& model, const State& s) {
   spacedyn::detail::check_state_sizes("reference::inertia_matrix", model, s);
+  spacedyn::detail::check_no_mimic("reference::inertia_matrix", model);
   using namespace detail;
   const int n = model.num_links(), nb = model.base_dofs();
   const Poses P = forward_kinematics(model, s);

@@ -8,6 +8,7 @@ namespace spacedyn::reference {
 
 Matrix6Xd generalized_jacobian(const Model& model, const State& s, int k) {
   spacedyn::detail::check_state_sizes("reference::generalized_jacobian", model, s);
+  spacedyn::detail::check_no_mimic("reference::generalized_jacobian", model);
   spacedyn::detail::check_endpoint("reference::generalized_jacobian", model, k);
   const Matrix6Xd J_m = endpoint_jacobian(model, s, k);
   if (!model.free_base()) return J_m;

@@ -9,6 +9,7 @@ namespace spacedyn::reference {
 
 Poses forward_kinematics(const Model& model, const State& s) {
   spacedyn::detail::check_state_sizes("reference::forward_kinematics", model, s);
+  spacedyn::detail::check_no_mimic("reference::forward_kinematics", model);
   const int n = model.num_links();
   Poses P;
   P.R_WL.assign(n + 1, s.q_WB.toRotationMatrix());
@@ -38,6 +39,7 @@ Poses forward_kinematics(const Model& model, const State& s) {
 
 Matrix6Xd endpoint_jacobian(const Model& model, const State& s, int k) {
   spacedyn::detail::check_state_sizes("reference::endpoint_jacobian", model, s);
+  spacedyn::detail::check_no_mimic("reference::endpoint_jacobian", model);
   spacedyn::detail::check_endpoint("reference::endpoint_jacobian", model, k);
   const Poses P = forward_kinematics(model, s);
   const Eigen::Vector3d& p_E = P.p_WE[static_cast<std::size_t>(k)];

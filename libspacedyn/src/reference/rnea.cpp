@@ -9,6 +9,7 @@ Eigen::VectorXd inverse_dynamics(const Model& model, const State& s, const Eigen
                                  const Matrix6Xd& wrench_E, const Matrix6Xd& wrench_L) {
   const char* const fn = "reference::inverse_dynamics";
   spacedyn::detail::check_state_sizes(fn, model, s);
+  spacedyn::detail::check_no_mimic(fn, model);
   spacedyn::detail::check_generalized(fn, "acc", model, acc.size());
   spacedyn::detail::check_wrenches(fn, "wrench_E", model, wrench_E.cols(), true);
   spacedyn::detail::check_link_wrenches(fn, "wrench_L", model, wrench_L);

@@ -1,4 +1,4 @@
-<!-- expect: joint 'j2': mimic joints are not supported yet (mimics 'j1') -->
+<!-- expect: joint 'j1': <mimic joint="j2">: the chain of mimics from it comes back (a cycle) -->
 <robot name="bad">
   <link name="base">
     <inertial>
@@ -26,6 +26,7 @@
     <child link="a"/>
     <origin xyz="0 0 0.2" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
+    <mimic joint="j2"/>
   </joint>
   <joint name="j2" type="continuous">
     <parent link="a"/>
