@@ -47,9 +47,12 @@ std::string limits_text(const Model& model, int i) {
   const std::optional<JointLimits>& l = model.joint_limits(i);
   if (!l) return "";
   const bool prismatic = model.joint_type(i) == JointType::Prismatic;
+  const std::string effort =
+      l->effort < 0 ? "not enforced" : number(l->effort) + (prismatic ? " N" : " N m");
+  const std::string velocity =
+      l->velocity < 0 ? "not enforced" : number(l->velocity) + (prismatic ? " m/s" : " rad/s");
   return ", limits [" + number(l->lower) + ", " + number(l->upper) + "] " +
-         (prismatic ? "m" : "rad") + ", effort " + number(l->effort) + (prismatic ? " N" : " N m") +
-         ", velocity " + number(l->velocity) + (prismatic ? " m/s" : " rad/s");
+         (prismatic ? "m" : "rad") + ", effort " + effort + ", velocity " + velocity;
 }
 
 // A mimic joint for the text listing: ", mimics 'x' (q = m q_x + o)", nothing for an

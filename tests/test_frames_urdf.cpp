@@ -78,13 +78,26 @@ void expect_frames_survive(const UrdfImport& first, const std::string& label) {
   const UrdfImport second = import_urdf_string(export_urdf(json, o), label + " (exported)", read);
   EXPECT_TRUE(same_frames(second.parameters, first.parameters, 1e-12)) << label;
   expect_same_model(second.parameters, first.parameters, label);
-  // an end point at a merged link (a frame) comes back at that link
+  // an end point at a merged link (a frame) comes back at that link, or at another frame of the
+  // same pose on the same body (Eve r3's palm and its virtual tendon link coincide)
   ASSERT_EQ(second.end_points.size(), first.end_points.size()) << label;
+  const auto frame_named = [](const LinkParameters& p, const std::string& name) {
+    return std::find_if(p.frames.begin(), p.frames.end(),
+                        [&](const FrameParameters& f) { return f.name == name; });
+  };
   for (std::size_t k = 0; k < first.end_points.size(); ++k) {
     const std::string& name = first.end_points[k];
-    const bool frame = std::any_of(first.parameters.frames.begin(), first.parameters.frames.end(),
-                                   [&](const FrameParameters& f) { return f.name == name; });
-    EXPECT_EQ(second.end_points[k], frame ? name : name + "_end_point") << label;
+    const auto f1 = frame_named(first.parameters, name);
+    if (f1 == first.parameters.frames.end()) {
+      EXPECT_EQ(second.end_points[k], name + "_end_point") << label;
+      continue;
+    }
+    const auto f2 = frame_named(second.parameters, second.end_points[k]);
+    ASSERT_NE(f2, second.parameters.frames.end()) << label << " " << second.end_points[k];
+    EXPECT_EQ(f2->body, f1->body) << label << " " << name;
+    EXPECT_TRUE(near(f2->p_LF, f1->p_LF, 1e-12)) << label << " " << name;
+    EXPECT_TRUE(near(rpy_to_rotation(f2->Qf), rpy_to_rotation(f1->Qf), 1e-12))
+        << label << " " << name;
   }
   // and once more: a fixed point
   const UrdfImport third = import_urdf_string(

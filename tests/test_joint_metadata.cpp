@@ -148,10 +148,6 @@ TEST(JointMetadata, BadMetadataIsRefusedWithOneExactMessage) {
        "joint 7: name \"\\xc3(\" is not valid UTF-8 (at byte 0)"},
       {"lower above upper", good, one(1, limit(1.5, -0.5, 1, 1)),
        "joint 2: limits: lower = 1.5 > upper = -0.5"},
-      {"negative effort", good, one(0, limit(-1, 1, -3, 1)),
-       "joint 1: limits: effort = -3 is negative"},
-      {"negative velocity", good, one(6, limit(-1, 1, 3, -0.25)),
-       "joint 7: limits: velocity = -0.25 is negative"},
       {"NaN lower", good, one(3, limit(nan, 1, 1, 1)), "joint 4: limits: lower is NaN or infinite"},
       {"infinite upper", good, one(3, limit(0, inf, 1, 1)),
        "joint 4: limits: upper is NaN or infinite"},
@@ -250,12 +246,6 @@ TEST(JointMetadataJson, BadValuesAreRefusedWithFieldAndText) {
       {{"joint_limits",
         "[" + limits6 + ", {\"lower\": 2, \"upper\": 1, \"effort\": 1, \"velocity\": 1}]"},
        "arm.json: joint_limits[6]: lower = 2 > upper = 1 (link 7)"},
-      {{"joint_limits",
-        "[" + limits6 + ", {\"lower\": 0, \"upper\": 1, \"effort\": -5.5, \"velocity\": 1}]"},
-       "arm.json: joint_limits[6]: effort = -5.5 is negative (link 7)"},
-      {{"joint_limits",
-        "[" + limits6 + ", {\"lower\": 0, \"upper\": 1, \"effort\": 5, \"velocity\": -1e-3}]"},
-       "arm.json: joint_limits[6]: velocity = -0.001 is negative (link 7)"},
   };
   for (const auto& c : cases) {
     const std::pair<std::string, std::string>& kv = c.first;  // (clang 14 captures no bindings)
@@ -302,6 +292,24 @@ TEST(JointMetadataUrdf, ImportKeepsTheFilesNamesTypesAndLimits) {
   EXPECT_EQ(*satellite.joint_limits(boom), limit(0, 0.5, 100, 0.1));
   EXPECT_STREQ(satellite.joint_type_name(satellite.joint_index("b_pan")), "continuous");
   EXPECT_EQ(satellite.joint_index("float"), -1);  // the dropped floating joint
+}
+
+// A negative effort or velocity limit (published files write -1) is a limit that is not
+// enforced: kept as given, through JSON and back to URDF, with a note.
+TEST(JointMetadataUrdf, NegativeEffortAndVelocityLimitsAreKeptAsNotEnforced) {
+  const UrdfImport im = import_urdf_file((kUrdfData / "negative_limits.urdf").string());
+  const Model model(im.parameters);
+  ASSERT_EQ(model.num_q(), 1);
+  EXPECT_EQ(*model.joint_limits(1), limit(-1, 1, -1, -1));
+  bool noted = false;
+  for (const std::string& note : im.notes)
+    noted = noted || note.find("negative effort or velocity limits (not enforced") == 0;
+  EXPECT_TRUE(noted);
+  const LinkParameters back =
+      link_parameters_from_json(link_parameters_to_json(im.parameters), "unenforced.json");
+  EXPECT_EQ(back.joint_limits, im.parameters.joint_limits);
+  const UrdfImport again = import_urdf_string(export_urdf(back), "unenforced_again.urdf");
+  EXPECT_EQ(again.parameters.joint_limits, im.parameters.joint_limits);
 }
 
 // Exports of the parameters alone keep them: no export options needed.

@@ -368,8 +368,9 @@ const std::vector<CorpusFact> kCorpus2 = {
      {"rby1a.urdf:641: joint 'right_wheel': <limit> has no effort attribute (urdfdom"},
      {}},
     {"robotiq_arg85_description.urdf", 6, 0.41413685180504234, {}, {}, {}, 5},
-    // its 66 mimic elements sit on fixed joints (ignored with a note); 21 effort limits of -1
-    {"eve_r3.urdf", 0, 0.0, {"eve_r3.urdf:38: joint 'j_hip_z': effort limit -1 is negative"}, {}},
+    // its 66 mimic elements sit on fixed joints (ignored with a note); 21 joints with effort
+    // and velocity limits of -1 (not enforced)
+    {"eve_r3.urdf", 23, 80.60991824, {}, {}},
     {"yumi.urdf", 18, 43.44, {}, {}, {}, 2},
     {"jvrc1.urdf", 44, 62.4, {}, {}, {}, 10},
     {"h1_with_hand.urdf", 45, 55.4125873, {}, {}, {}, 12},

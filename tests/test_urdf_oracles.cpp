@@ -266,7 +266,8 @@ TEST(UrdfOracleMujoco, LinkWrenchesOfTheTwoArmSatelliteAsXfrcApplied) {
 const std::filesystem::path kOracleCorpus =
     std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus-2";
 
-// Every file of corpus 2 that loads (the mimic files and the two broken ones do not).
+// Every file of corpus 2 that loads without mimic joints (those have a test of their own; the
+// two broken files do not load). Eve r3's mimics sit on fixed joints: it has none.
 const char* const kOracleFiles[] = {"GEN3-7DOF-VISION_ARM_URDF_V12.urdf",
                                     "iiwa7.urdf",
                                     "as2.urdf",
@@ -275,7 +276,8 @@ const char* const kOracleFiles[] = {"GEN3-7DOF-VISION_ARM_URDF_V12.urdf",
                                     "draco3.urdf",
                                     "mini_cheetah.urdf",
                                     "gingerurdf.urdf",
-                                    "piper_description.urdf"};
+                                    "piper_description.urdf",
+                                    "eve_r3.urdf"};
 
 // KDL's tree inverse dynamics (fixed root, gravity) against ours with a fixed base: tau for
 // random q, qd, qdd, joints matched by name; gravity turned into the root link's frame.

@@ -171,8 +171,6 @@ std::string check_joint_limits(const JointLimits& l) {
   for (const auto& [field, value] : fields)
     if (!std::isfinite(value)) return std::string(field) + " is NaN or infinite";
   if (l.lower > l.upper) return "lower = " + show(l.lower) + " > upper = " + show(l.upper);
-  if (l.effort < 0.0) return "effort = " + show(l.effort) + " is negative";
-  if (l.velocity < 0.0) return "velocity = " + show(l.velocity) + " is negative";
   return {};
 }
 

@@ -15,12 +15,13 @@ enum class JointType { Revolute, Prismatic };
 enum class BaseType { Free, Fixed };
 
 /// A joint's limits as a model file gives them (URDF's <limit>). Kept for users and for
-/// export; the engine does not enforce them. Finite, lower <= upper, effort and velocity >= 0.
+/// export; the engine does not enforce them. Finite, lower <= upper; a negative effort or
+/// velocity is a limit that is not enforced (SDF's reading; published URDFs write -1).
 struct JointLimits {
   double lower = 0.0;     ///< lowest position [rad or m]
   double upper = 0.0;     ///< highest position [rad or m]
-  double effort = 0.0;    ///< largest effort [N m or N]
-  double velocity = 0.0;  ///< largest rate [rad/s or m/s]
+  double effort = 0.0;    ///< largest effort [N m or N]; negative: not enforced
+  double velocity = 0.0;  ///< largest rate [rad/s or m/s]; negative: not enforced
   bool operator==(const JointLimits& o) const {
     return lower == o.lower && upper == o.upper && effort == o.effort && velocity == o.velocity;
   }
@@ -109,9 +110,9 @@ struct LinkParameters {
 /// "link 5: name \"arm\" is also the name of link 2".
 std::string check_names(const LinkParameters& parameters);
 
-/// The limits' rule: every number finite, lower <= upper, effort >= 0, velocity >= 0. Returns
-/// an empty string if valid, else the rule broken with the offending value, e.g.
-/// "lower = 2 > upper = 1", "effort = -1 is negative" or "velocity is NaN or infinite".
+/// The limits' rule: every number finite, lower <= upper (a negative effort or velocity is
+/// allowed: not enforced). Returns an empty string if valid, else the rule broken with the
+/// offending value, e.g. "lower = 2 > upper = 1" or "velocity is NaN or infinite".
 std::string check_joint_limits(const JointLimits& limits);
 
 /// The joint metadata's rule, checked by Model's constructor (the JSON reader and the URDF

@@ -115,6 +115,7 @@ struct XJoint {
   int parent_link = -1, child_link = -1;
   bool has_axis = false;
   bool has_dynamics = false;
+  bool unenforced_limit = false;      // a negative effort or velocity limit
   Vector3d axis = Vector3d::UnitX();  // unit (normalised scale-safely), URDF's default
   std::string axis_text;              // the xyz attribute as written
   bool axis_normalised = false;       // the file's axis did not have length 1 (1e-9)
@@ -446,15 +447,10 @@ void read_joint(const XMLElement& e, XRobot& robot, Problems& problems) {
       os << "lower limit " << lower << " > upper limit " << upper;
       r.add(limit->GetLineNum(), os.str(), true);
     }
-    // the limits are kept (LinkParameters::joint_limits): effort and velocity are >= 0
-    if ((joint.type == "revolute" || joint.type == "prismatic") &&
-        (effort < 0.0 || velocity < 0.0)) {
-      std::ostringstream os;
-      os << (effort < 0.0 ? "effort limit " : "velocity limit ")
-         << (effort < 0.0 ? effort : velocity) << " is negative (effort and velocity limits are "
-         << ">= 0)";
-      r.add(limit->GetLineNum(), os.str(), true);
-    }
+    // the limits are kept (LinkParameters::joint_limits); a negative effort or velocity limit
+    // is one that is not enforced (SDF's reading of -1), noted
+    joint.unenforced_limit =
+        (joint.type == "revolute" || joint.type == "prismatic") && (effort < 0.0 || velocity < 0.0);
   }
   // mimic: q = multiplier q_joint + offset (URDF's defaults 1 and 0), resolved with the tree
   if (const XMLElement* mimic = r.single("mimic")) {
@@ -879,6 +875,14 @@ void note_ignored(const XRobot& robot, std::vector<std::string>& notes) {
     if (j.has_dynamics && j.type != "fixed") damped.push_back(j.name);
   if (!damped.empty())
     notes.push_back("<dynamics> (damping, friction) ignored on joints " + join(damped));
+  std::vector<std::string> unenforced;
+  for (const XJoint& j : robot.joints)
+    if (j.unenforced_limit) unenforced.push_back(j.name);
+  if (!unenforced.empty())
+    notes.push_back(
+        "negative effort or velocity limits (not enforced, as SDF reads them; kept "
+        "as given) on joints " +
+        join(unenforced));
   std::vector<std::string> ignored(robot.ignored.begin(), robot.ignored.end());
   if (!ignored.empty()) {
     std::string list;

@@ -1,5 +1,4 @@
-<!-- expect: negative_velocity.urdf:22: joint 'j1': velocity limit -1 is negative (effort and velocity limits are >= 0) -->
-<robot name="bad">
+<robot name="unenforced">
   <link name="base">
     <inertial>
       <origin xyz="0 0 0.1" rpy="0 0 0"/>
@@ -19,6 +18,6 @@
     <child link="arm"/>
     <origin xyz="0 0 0.2" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1" upper="1" effort="10" velocity="-1"/>
+    <limit lower="-1" upper="1" effort="-1" velocity="-1"/>
   </joint>
 </robot>
