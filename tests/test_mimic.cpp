@@ -19,6 +19,7 @@
 #include "spacedyn/momentum.hpp"
 #include "spacedyn/reaction.hpp"
 #include "spacedyn/reference.hpp"
+#include "spacedyn/teleop/simulation.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -330,6 +331,31 @@ TEST(MimicJoints, UrdfMimicErrorsNameTheJoint) {
   EXPECT_TRUE(test::contains_all(
       error_of(replaced(kMimicUrdf, "multiplier=\"-1\"", "multiplier=\"nan\"")),
       {"g.urdf:8: joint 'finger_mirror': <mimic multiplier=\"nan\"> is NaN or infinite"}));
+}
+
+// Teleoperation of YuMi's right gripper (16 independent joints, two mimic fingers): the
+// end point moves along the commanded line at the commanded speed, the momentum stays zero.
+TEST(MimicJoints, TeleoperationOfYumiKeepsThePathAndTheMomentum) {
+  const std::filesystem::path file = test::kCorpus2Dir / "yumi.urdf";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent";
+  UrdfOptions o;
+  o.end_points = {"gripper_r_finger_l"};
+  const Model model(import_urdf_file(file.string(), o).parameters);
+  ASSERT_EQ(model.num_q(), 16);
+  for (const TeleopMode mode : {TeleopMode::Kinematic, TeleopMode::Dynamic}) {
+    TeleopOptions opt;
+    opt.controller.law = ControlLaw::Pseudoinverse;
+    opt.command.S << -1 / std::sqrt(2.0), 0, -1 / std::sqrt(2.0), 0, 0, 0;
+    opt.command.l = 0.05;
+    opt.mode = mode;
+    opt.t_max = 0.3;
+    const TeleopResult r = run_teleop(model, opt, State(model));
+    ASSERT_EQ(r.reason, StopReason::Time);
+    const TeleopSample& last = r.samples.back();
+    EXPECT_NEAR(last.travel, 0.05 * 0.3, mode == TeleopMode::Kinematic ? 1e-9 : 1e-4);
+    EXPECT_LE(last.path_deviation, mode == TeleopMode::Kinematic ? 1e-9 : 5e-5);  // servo lag
+    EXPECT_LE(last.momentum_error, 1e-9);
+  }
 }
 
 }  // namespace

@@ -311,6 +311,23 @@ TEST(NoAllocation, AlgorithmsWithNamedFrames) {
   }
 }
 
+// mimic joints (a chain, a prismatic joint following a revolute one, offsets) with named frames:
+// every call runs on the body model in Data::body[0] and projects its results
+TEST(NoAllocation, AlgorithmsWithMimicJoints) {
+  for (const BaseType base : {BaseType::Free, BaseType::Fixed}) {
+    LinkParameters p = test::two_arm_parameters(15, base);
+    p.mimic.assign(6, std::nullopt);
+    p.mimic[2] = Mimic{1, -1.5, 0.2};
+    p.mimic[5] = Mimic{3, 0.5, -0.1};
+    p.mimic[4] = Mimic{4, 0.05, 0.01};
+    p.frames.push_back(FrameParameters{"on3", 3, Eigen::Vector3d(0.1, -0.2, 0.3),
+                                       Eigen::Vector3d(0.3, 0.2, -0.1)});
+    const Model model(p);
+    ASSERT_TRUE(model.has_mimic());
+    check_algorithms(model, 15);
+  }
+}
+
 using spacedyn::test::kAllLaws;
 
 TEST(NoAllocation, EveryControllerRegularSingularAndBadCommand) {
