@@ -316,7 +316,7 @@ class Model {
   /// joint its own coordinate with multiplier 1 and offset 0, for a mimic joint the coordinate
   /// of the independent joint its chain of mimics ends at, with the chain's multiplier and
   /// offset composed. Without mimic joints joint_coordinate(i) = i - 1.
-  bool has_mimic() const { return body_ != nullptr; }
+  bool has_mimic() const { return nq_ != n_; }
   const std::optional<Mimic>& mimic(int i) const { return mimic_[i]; }  ///< as given, i = 1..n
   int joint_coordinate(int i) const { return coordinate_[i]; }
   double joint_multiplier(int i) const { return multiplier_[i]; }
