@@ -53,12 +53,7 @@ void bind_compose(py::module_& m) {
       .def_readonly("source", &Assembly::source, "the assembly file")
       .def_readonly("notes", &Assembly::notes, "what was mounted where, one sentence each")
       .def_property_readonly(
-          "warnings",
-          [](const Assembly& a) {
-            std::vector<std::string> texts;
-            for (const InertiaWarning& w : a.warnings) texts.push_back(w.text());
-            return texts;
-          },
+          "warnings", [](const Assembly& a) { return warning_texts(a.warnings); },
           "non-physical inertias found, one line each");
   m.def("read_assembly_file", &read_assembly_file, py::arg("path"),
         py::arg("inertia") = InertiaPolicy::Warn,

@@ -149,6 +149,12 @@ py::array_t<double> from_matrix3_list(const std::vector<Eigen::Matrix3d>& list) 
   return a;
 }
 
+std::vector<std::string> warning_texts(const std::vector<InertiaWarning>& warnings) {
+  std::vector<std::string> texts;
+  for (const InertiaWarning& w : warnings) texts.push_back(w.text());
+  return texts;
+}
+
 void require_valid_state(const Model& model, const State& state, const char* function) {
   const std::string problem = check_state(model, state);
   if (!problem.empty()) throw InputError(std::string(function) + ": state: " + problem);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "spacedyn/data.hpp"
+#include "spacedyn/model.hpp"
 
 namespace spacedyn::python {
 
@@ -44,6 +45,9 @@ py::array_t<double> from_vector(const Eigen::Ref<const Eigen::VectorXd>& v);
 py::array_t<double> from_matrix(const Eigen::Ref<const Eigen::MatrixXd>& M);
 py::array_t<double> from_vector3_list(const std::vector<Eigen::Vector3d>& list);
 py::array_t<double> from_matrix3_list(const std::vector<Eigen::Matrix3d>& list);
+
+/// The text of each warning, one line each (the `warnings` properties).
+std::vector<std::string> warning_texts(const std::vector<InertiaWarning>& warnings);
 
 /// Throws spacedyn::InputError "<function>: state: <problem>" if check_state refuses `state`
 /// (sizes, finiteness, unit quaternion): the bindings check every state they are given.

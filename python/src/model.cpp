@@ -23,12 +23,6 @@ std::string number(double v) {
   return os.str();
 }
 
-std::vector<std::string> warning_texts(const std::vector<InertiaWarning>& warnings) {
-  std::vector<std::string> texts;
-  for (const InertiaWarning& w : warnings) texts.push_back(w.text());
-  return texts;
-}
-
 // A read-write numpy property of T: `get` gives the value as an array, `set` takes any object
 // and converts it with the field's name (e.g. "LinkParameters.c0") in its errors.
 template <typename T, typename Get, typename Set>
