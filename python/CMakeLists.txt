@@ -39,7 +39,8 @@ message(STATUS "Python module: building for ${Python3_EXECUTABLE} (Python ${Pyth
 # A module is a shared object: the static library it links must be position independent.
 # -fno-semantic-interposition keeps the optimisations -fPIC would forbid (inlining and direct
 # calls of the library's own global functions), so the library's speed is that of -fPIE.
-set_target_properties(spacedyn PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# spacedyn_cli (the tool's commands, for teleoperation scenarios and `reproduce`) too.
+set_target_properties(spacedyn spacedyn_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(NOT BUILD_SHARED_LIBS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(spacedyn PRIVATE -fno-semantic-interposition)
 endif()
@@ -53,8 +54,9 @@ pybind11_add_module(_spacedyn MODULE NO_EXTRAS
   src/state.cpp
   src/algorithms.cpp
   src/compose.cpp
+  src/teleop.cpp
 )
-target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn)
+target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn spacedyn_cli)
 set_target_properties(_spacedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SPACEDYN_PYTHON_PACKAGE_DIR})
 configure_file(spacedyn/__init__.py ${SPACEDYN_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
