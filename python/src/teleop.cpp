@@ -1,6 +1,6 @@
 // Controllers and teleoperation: the laws and their options, joint_rates, TeleopOptions,
 // TeleopSimulation, run_teleop (its trajectory as numpy arrays, its CSV as the tool writes it),
-// the paper's scenarios.
+// the paper's scenarios and `reproduce`.
 #include <sstream>
 
 #include "convert.hpp"
@@ -399,6 +399,34 @@ void bind_paper(py::module_& m) {
       },
       "The six scenarios of `spacedyn reproduce`, in order: fig1_pinv, fig2_sc_pinv, "
       "fig3_sc_nsm_q1, fig4_sc_nsm_q2, fig5_sc_pinv_q2, dls_q1.");
+  m.def(
+      "reproduce",
+      [](py::object out_dir, bool plots) {
+        std::vector<std::string> args = {
+            "--out", py::module_::import("os").attr("fspath")(out_dir).cast<std::string>()};
+        if (!plots) args.emplace_back("--no-plots");
+        std::ostringstream out, err;
+        int status = 0;
+        {
+          py::gil_scoped_release release;
+          status = cli::run_reproduce(args, out, err);
+        }
+        if (status == 0) return err.str() + out.str();
+        // the tool's error lines, as it prints them
+        std::istringstream lines(err.str());
+        std::string line, message;
+        while (std::getline(lines, line))
+          if (line.rfind("spacedyn reproduce: error: ", 0) == 0)
+            message += (message.empty() ? "" : "\n") + line;
+        if (message.empty()) message = err.str();
+        if (status == 1) throw OutputError(message);
+        throw InputError(message);
+      },
+      py::arg("out_dir"), py::arg("plots") = false,
+      "`spacedyn reproduce --out out_dir [--no-plots]`: the six scenarios' CSV files, "
+      "summary.json, summary.md (and with plots=True the gnuplot plots) in out_dir; returns the "
+      "progress log. Releases the GIL. OutputError (OSError) if a file cannot be written or "
+      "gnuplot fails, InputError (ValueError) for other failures, with the tool's error text.");
 }
 
 }  // namespace
