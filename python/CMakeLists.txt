@@ -55,6 +55,7 @@ pybind11_add_module(_spacedyn MODULE NO_EXTRAS
   src/algorithms.cpp
   src/compose.cpp
   src/teleop.cpp
+  src/batch.cpp
 )
 target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn spacedyn_cli)
 set_target_properties(_spacedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SPACEDYN_PYTHON_PACKAGE_DIR})

@@ -60,5 +60,6 @@ void bind_state(py::module_& m);
 void bind_algorithms(py::module_& m);
 void bind_compose(py::module_& m);
 void bind_teleop(py::module_& m);
+void bind_batch(py::module_& m);
 
 }  // namespace spacedyn::python

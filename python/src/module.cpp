@@ -1,6 +1,6 @@
 // The compiled part of the `spacedyn` Python package (python/spacedyn/__init__.py re-exports
-// it): exceptions here, the rest by topic in model.cpp, state.cpp, algorithms.cpp, compose.cpp
-// and teleop.cpp.
+// it): exceptions here, the rest by topic in model.cpp, state.cpp, algorithms.cpp, compose.cpp,
+// teleop.cpp and batch.cpp.
 #include "convert.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/version.hpp"
@@ -21,4 +21,5 @@ PYBIND11_MODULE(_spacedyn, m) {
   spacedyn::python::bind_algorithms(m);
   spacedyn::python::bind_compose(m);
   spacedyn::python::bind_teleop(m);
+  spacedyn::python::bind_batch(m);
 }
