@@ -59,7 +59,12 @@ pybind11_add_module(_spacedyn MODULE NO_EXTRAS
 )
 target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn spacedyn_cli)
 set_target_properties(_spacedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SPACEDYN_PYTHON_PACKAGE_DIR})
-configure_file(spacedyn/__init__.py ${SPACEDYN_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
+# The package's Python files and type stubs (_spacedyn/*.pyi, with py.typed: PEP 561), beside
+# the module in the build tree as in the install tree.
+set(SPACEDYN_PYTHON_FILES __init__.py py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi)
+foreach(file IN LISTS SPACEDYN_PYTHON_FILES)
+  configure_file(spacedyn/${file} ${SPACEDYN_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
+endforeach()
 
 if(SPACEDYN_INSTALL)
   # Debian's layout for modules of the system python3 (any Python 3 version).
@@ -71,10 +76,15 @@ if(SPACEDYN_INSTALL)
     file(RELATIVE_PATH SPACEDYN_PYTHON_TO_LIB /${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn /${CMAKE_INSTALL_LIBDIR})
     set_target_properties(_spacedyn PROPERTIES INSTALL_RPATH "$ORIGIN/${SPACEDYN_PYTHON_TO_LIB}")
   endif()
-  install(FILES spacedyn/__init__.py DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn)
+  install(FILES spacedyn/__init__.py spacedyn/py.typed
+          DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn)
+  install(FILES spacedyn/_spacedyn/__init__.pyi spacedyn/_spacedyn/batch.pyi
+          DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn/_spacedyn)
 endif()
 
 if(SPACEDYN_BUILD_TESTS)
+  set(SPACEDYN_PYTHON_TEST_ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;SPACEDYN_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data;SPACEDYN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPACEDYN_CLI_PATH=$<TARGET_FILE:spacedyn_app>")
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
                   RESULT_VARIABLE SPACEDYN_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
   if(SPACEDYN_PYTEST_MISSING)
@@ -83,7 +93,18 @@ if(SPACEDYN_BUILD_TESTS)
     # -p no:cacheprovider and PYTHONDONTWRITEBYTECODE: nothing is written into the source tree.
     add_test(NAME python_tests
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python_tests PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;SPACEDYN_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data;SPACEDYN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPACEDYN_CLI_PATH=$<TARGET_FILE:spacedyn_app>")
+    set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${SPACEDYN_PYTHON_TEST_ENVIRONMENT}")
+  endif()
+  # The stubs against the built module: every bound name is in them, and nothing else.
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import mypy.stubtest"
+                  RESULT_VARIABLE SPACEDYN_MYPY_MISSING OUTPUT_QUIET ERROR_QUIET)
+  if(SPACEDYN_MYPY_MISSING)
+    message(STATUS "Python module: stub check skipped (${Python3_EXECUTABLE} cannot import mypy.stubtest: apt-get install mypy)")
+  else()
+    # MYPYPATH: the stubs in the build tree; mypy's cache goes to build/python/.mypy_cache
+    add_test(NAME python_stubtest
+             COMMAND ${Python3_EXECUTABLE} -m mypy.stubtest --mypy-config-file /dev/null spacedyn)
+    set_tests_properties(python_stubtest PROPERTIES ENVIRONMENT
+      "${SPACEDYN_PYTHON_TEST_ENVIRONMENT};MYPYPATH=${PROJECT_BINARY_DIR}/python")
   endif()
 endif()

@@ -7,7 +7,8 @@
 #      the same project built with -fsanitize=address,undefined against the Release package;
 #   3. compiles the README's quick-start snippet with the installed pkg-config file and runs it;
 #   4. runs the installed tool (spacedyn --version);
-#   5. if the build made the Python module, imports the installed copy and evaluates rrc7 with it.
+#   5. if the build made the Python module, imports the installed copy and evaluates rrc7 with it
+#      (and finds its type stubs installed beside it).
 # usage: scripts/check-install.sh [BUILD_DIR]   (default: build; it must be built already)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -66,6 +67,9 @@ if [ -d "$build/python/spacedyn" ]; then
   echo "== installed Python module"
   pydir=$prefix/lib/python3/dist-packages
   [ -d "$pydir/spacedyn" ] || { echo "check-install.sh: no $pydir/spacedyn installed" >&2; exit 1; }
+  for stub in py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi; do  # the type stubs beside it
+    [ -f "$pydir/spacedyn/$stub" ] || { echo "check-install.sh: no $pydir/spacedyn/$stub installed" >&2; exit 1; }
+  done
   (cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c '
 import sys, numpy as np, spacedyn as sd
 assert sd.__file__.startswith(sys.argv[1]), sd.__file__

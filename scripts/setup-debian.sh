@@ -27,7 +27,8 @@ packages=(
   python3-dev         # the Python module (python/): headers of Debian's python3,
   pybind11-dev        # pybind11,
   python3-numpy       # numpy
-  python3-pytest      # and its tests
+  python3-pytest      # its tests
+  mypy                # and the check of its type stubs (mypy.stubtest)
 )
 
 if [ "$(id -u)" -eq 0 ]; then

@@ -90,7 +90,9 @@ void bind_controller(py::module_& m) {
                      "DLS: damping acts when sigma_min < this")
       .def_readwrite("dls_lambda_max", &ControllerOptions::dls_lambda_max,
                      "DLS: damping at sigma_min = 0")
-      .def("copy", [](const ControllerOptions& self) { return ControllerOptions(self); });
+      .def(
+          "copy", [](const ControllerOptions& self) { return ControllerOptions(self); },
+          "an independent copy");
   m.def("check_controller_options", &check_controller_options, py::arg("options"),
         "'' if the options are valid, else the message naming the field and value.");
 
@@ -192,7 +194,9 @@ void bind_options(py::module_& m) {
           },
           "dynamic mode: wrenches (F [N]; T [N m]) on the bodies' centroids, inertial, shape "
           "(6, n + 1) or (6, 0) for none")
-      .def("copy", [](const TeleopOptions& self) { return TeleopOptions(self); });
+      .def(
+          "copy", [](const TeleopOptions& self) { return TeleopOptions(self); },
+          "an independent copy");
   m.def("check_teleop_options", &check_teleop_options, py::arg("options"),
         "'' if the options are valid, else the message naming the field and value.");
 }
