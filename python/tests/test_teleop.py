@@ -148,6 +148,17 @@ def test_bad_values_give_the_library_messages():
     options.controller.endpoint = 3
     with pytest.raises(ValueError, match=r"^teleop: end point 3 does not exist \(model has 1\)"):
         sd.run_teleop(model, options, state)
+    # an enum value out of range (pybind11 enums accept any int) is refused by the check
+    options = scenario("fig1_pinv").options
+    options.mode = sd.TeleopMode(5)
+    with pytest.raises(ValueError, match="^teleop: mode = 5: must be Kinematic or Dynamic"):
+        sd.run_teleop(model, options, state)
+    options = scenario("fig1_pinv").options
+    options.mode = sd.TeleopMode.Dynamic
+    options.wrench_L = np.zeros((6, 3))
+    with pytest.raises(ValueError, match="^teleop: wrench_L has 3 columns, model has 8 bodies"):
+        sd.run_teleop(model, options, state)
+    assert sd.law_name(sd.ControlLaw(99)) == "?"
     # shapes and names
     with pytest.raises(ValueError, match=r"^Command.S: expected 6 numbers, got shape \(5,\)"):
         sd.Command(np.zeros(5), 1.0)
