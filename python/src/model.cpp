@@ -56,6 +56,23 @@ void bind_link_parameters(py::module_& m) {
                number(l.effort) + ", " + number(l.velocity) + ")";
       });
 
+  py::class_<Mimic>(m, "Mimic",
+                    "A mimic joint (URDF <mimic>): q_i = multiplier q_joint + offset; it has no "
+                    "coordinate of its own.")
+      .def(py::init<>())
+      .def(py::init([](int joint, double multiplier, double offset) {
+             return Mimic{joint, multiplier, offset};
+           }),
+           py::arg("joint"), py::arg("multiplier") = 1.0, py::arg("offset") = 0.0)
+      .def_readwrite("joint", &Mimic::joint, "the joint followed, 1..n")
+      .def_readwrite("multiplier", &Mimic::multiplier, "[1, or m/rad, rad/m]")
+      .def_readwrite("offset", &Mimic::offset, "[rad or m]")
+      .def(py::self == py::self)
+      .def("__repr__", [](const Mimic& x) {
+        return "spacedyn.Mimic(" + std::to_string(x.joint) + ", " + number(x.multiplier) + ", " +
+               number(x.offset) + ")";
+      });
+
   py::class_<FrameParameters> frame(
       m, "FrameParameters",
       "A named frame fixed on a body (frame F of docs/conventions.md), given in the body frame L.");
@@ -86,6 +103,8 @@ void bind_link_parameters(py::module_& m) {
       .def_readwrite("joint_limits", &P::joint_limits,
                      "n entries (JointLimits or None) or empty (no joint has limits)")
       .def_readwrite("frames", &P::frames, "named frames (list of FrameParameters)")
+      .def_readwrite("mimic", &P::mimic,
+                     "n entries (Mimic or None for an independent joint) or empty (none)")
       .def_property_readonly("num_q", &P::num_q, "n, the number of joints (len(BB))");
   array_property(
       p, "gravity", [](const P& s) { return from_vector(s.gravity); },
@@ -259,8 +278,50 @@ void bind_model_class(py::module_& m) {
            py::arg("parameters"), py::arg("options") = py::none(),
            "Validates the parameters and builds the model; ModelError naming the link and the "
            "rule on bad input.")
-      .def_property_readonly("num_q", &Model::num_q, "joint coordinates n")
-      .def_property_readonly("num_v", &Model::num_v, "generalized velocities: 6 + n or n")
+      .def_property_readonly("num_q", &Model::num_q,
+                             "joint coordinates: the independent joints (n without mimic joints)")
+      .def_property_readonly("num_v", &Model::num_v, "generalized velocities: 6 + num_q or num_q")
+      .def_property_readonly("has_mimic", &Model::has_mimic, "True if some joint is a mimic")
+      .def_property_readonly(
+          "body_model", [](const Model& model) { return model.body_model(); },
+          "the same tree with every joint independent (a copy; the model itself without mimic "
+          "joints)")
+      .def(
+          "mimic",
+          [](const Model& model, int i) {
+            check_index(i, 1, model.num_links(), "Model.mimic", "joint");
+            return model.mimic(i);
+          },
+          py::arg("i"), "joint i's Mimic as given, or None")
+      .def(
+          "joint_coordinate",
+          [](const Model& model, int i) {
+            check_index(i, 1, model.num_links(), "Model.joint_coordinate", "joint");
+            return model.joint_coordinate(i);
+          },
+          py::arg("i"),
+          "index k in q of joint i's coordinate: q_i = joint_multiplier(i) q[k] + joint_offset(i)")
+      .def(
+          "joint_multiplier",
+          [](const Model& model, int i) {
+            check_index(i, 1, model.num_links(), "Model.joint_multiplier", "joint");
+            return model.joint_multiplier(i);
+          },
+          py::arg("i"), "joint i's multiplier through its chain of mimics (1: independent)")
+      .def(
+          "joint_offset",
+          [](const Model& model, int i) {
+            check_index(i, 1, model.num_links(), "Model.joint_offset", "joint");
+            return model.joint_offset(i);
+          },
+          py::arg("i"), "joint i's offset through its chain of mimics [rad or m] (0: independent)")
+      .def(
+          "coordinate_joint",
+          [](const Model& model, int k) {
+            check_index(k, 0, model.num_q() - 1, "Model.coordinate_joint", "coordinate");
+            return model.coordinate_joint(k);
+          },
+          py::arg("k"), "the independent joint (1..n) whose coordinate is q[k]")
       .def_property_readonly("num_links", &Model::num_links, "n (links besides the base)")
       .def_property_readonly("num_endpoints", &Model::num_endpoints, "end points")
       .def_property_readonly("num_frames", &Model::num_frames, "named frames")
