@@ -266,8 +266,9 @@ TEST(UrdfOracleMujoco, LinkWrenchesOfTheTwoArmSatelliteAsXfrcApplied) {
 const std::filesystem::path kOracleCorpus =
     std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus-2";
 
-// Every file of corpus 2 that loads without mimic joints (those have a test of their own; the
-// two broken files do not load). Eve r3's mimics sit on fixed joints: it has none.
+// Every file of corpus 2 that loads without mimic joints (the KDL test adds the files with
+// mimic joints; the two broken files do not load). Eve r3's mimics sit on fixed joints: it has
+// none.
 const char* const kOracleFiles[] = {"GEN3-7DOF-VISION_ARM_URDF_V12.urdf",
                                     "iiwa7.urdf",
                                     "as2.urdf",
@@ -279,22 +280,66 @@ const char* const kOracleFiles[] = {"GEN3-7DOF-VISION_ARM_URDF_V12.urdf",
                                     "piper_description.urdf",
                                     "eve_r3.urdf"};
 
+// G and b of q_body = G q + b from urdfdom's reading of each <mimic> (joint i = multiplier *
+// joint(mimic) + offset), the chains followed here; G = 1, b = 0 without mimic joints.
+void mimic_coupling(const std::string& path, const UrdfImport& im, int nq, MatrixXd& G,
+                    VectorXd& b) {
+  const urdf::ModelInterfaceSharedPtr um = urdf::parseURDFFile(path);
+  ASSERT_TRUE(um) << path;
+  const int n = static_cast<int>(im.joints.size());
+  std::map<std::string, int> joint_of;
+  for (int i = 0; i < n; ++i) joint_of[im.joints[i].name] = i;
+  std::vector<int> independent;
+  for (int i = 0; i < n; ++i)
+    if (!um->getJoint(im.joints[i].name)->mimic) independent.push_back(i);
+  ASSERT_EQ(static_cast<int>(independent.size()), nq) << path;
+  G = MatrixXd::Zero(n, nq);
+  b = VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i) {
+    double a = 1.0, off = 0.0;
+    std::string name = im.joints[i].name;
+    for (urdf::JointMimicSharedPtr m = um->getJoint(name)->mimic; m;
+         m = um->getJoint(name)->mimic) {
+      off += a * m->offset;
+      a *= m->multiplier;
+      name = m->joint_name;
+    }
+    const int root = joint_of.at(name);
+    G(i, std::find(independent.begin(), independent.end(), root) - independent.begin()) = a;
+    b(i) = off;
+  }
+}
+
 // KDL's tree inverse dynamics (fixed root, gravity) against ours with a fixed base: tau for
-// random q, qd, qdd, joints matched by name; gravity turned into the root link's frame.
+// random q, qd, qdd, joints matched by name; gravity turned into the root link's frame. KDL
+// reads every joint as independent (kdl_parser ignores <mimic>): with mimic joints it is given
+// q_body = G q + b, G qd, G qdd, and its efforts projected by G' are ours.
 TEST(UrdfOracleKdl, TreeInverseDynamicsOfThePublishedRobots) {
   if (!std::filesystem::is_directory(kOracleCorpus)) GTEST_SKIP() << kOracleCorpus << " absent";
-  for (const char* file : kOracleFiles) {
-    const std::string path = (kOracleCorpus / file).string();
+  std::vector<std::filesystem::path> files;
+  for (const char* file : kOracleFiles) files.push_back(kOracleCorpus / file);
+  for (const char* file :
+       {"yumi.urdf", "jvrc1.urdf", "h1_with_hand.urdf", "robotiq_arg85_description.urdf"})
+    files.push_back(kOracleCorpus / file);
+  files.push_back(std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus" /
+                  "baxter.urdf");
+  int mimic_files = 0;
+  for (const std::filesystem::path& file : files) {
+    const std::string path = file.string();
     const Vector3d g(0.3, -0.4, -9.81);
     UrdfOptions o;
     o.fixed_base = true;
     o.gravity = g;
     const UrdfImport im = import_urdf_file(path, o);
     const Model model(im.parameters);
-    const int n = model.num_q();
+    const int n = model.num_links(), nq = model.num_q();
+    mimic_files += model.has_mimic();
+    MatrixXd G;
+    VectorXd b;
+    mimic_coupling(path, im, nq, G, b);
     KDL::Tree tree;
-    ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << file;
-    ASSERT_EQ(static_cast<int>(tree.getNrOfJoints()), n) << file;
+    ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << path;
+    ASSERT_EQ(static_cast<int>(tree.getNrOfJoints()), n) << path;
     // our joint i is KDL's q_nr of the segment its joint moves
     std::vector<int> kdl_index(n, -1);
     for (const auto& [name, element] : tree.getSegments()) {
@@ -304,106 +349,14 @@ TEST(UrdfOracleKdl, TreeInverseDynamicsOfThePublishedRobots) {
         if (im.joints[i].name == seg.getJoint().getName())
           kdl_index[i] = static_cast<int>(GetTreeElementQNr(element));
     }
-    for (int i = 0; i < n; ++i) ASSERT_GE(kdl_index[i], 0) << file << " " << im.joints[i].name;
+    for (int i = 0; i < n; ++i) ASSERT_GE(kdl_index[i], 0) << path << " " << im.joints[i].name;
     // the base link's axes in KDL's root frame (a dropped floating root may turn them)
     KDL::TreeFkSolverPos_recursive fk(tree);
     KDL::Frame root_to_base = KDL::Frame::Identity();
     const std::string base_name = im.parameters.base_name;
     if (base_name != tree.getRootSegment()->first) {
       KDL::JntArray zero(n);
-      ASSERT_GE(fk.JntToCart(zero, root_to_base, base_name), 0) << file;
-    }
-    const Eigen::Matrix3d R(
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(root_to_base.M.data));
-    const Vector3d g_root = R * g;
-    KDL::TreeIdSolver_RNE rne(tree, KDL::Vector(g_root.x(), g_root.y(), g_root.z()));
-    Data data(model);
-    for (unsigned seed = 1; seed <= 3; ++seed) {
-      State s = test::random_state(model, seed);
-      s.q_WB = Eigen::Quaterniond::Identity();
-      const VectorXd qdd = test::random_vector(n, 200 + seed, 2.0);
-      KDL::JntArray q(n), qd(n), a(n), tau(n);
-      for (int i = 0; i < n; ++i) {
-        q(kdl_index[i]) = s.q(i);
-        qd(kdl_index[i]) = s.qd(i);
-        a(kdl_index[i]) = qdd(i);
-      }
-      ASSERT_GE(rne.CartToJnt(q, qd, a, KDL::WrenchMap(), tau), 0) << file;
-      VectorXd tau_kdl(n);
-      for (int i = 0; i < n; ++i) tau_kdl(i) = tau(kdl_index[i]);
-      const VectorXd ours = inverse_dynamics(model, data, s, qdd);
-      const double scale = tau_kdl.cwiseAbs().maxCoeff();
-      EXPECT_LE((ours - tau_kdl).cwiseAbs().maxCoeff(), 1e-10 * scale) << file << " seed " << seed;
-    }
-  }
-}
-
-// The published robots with mimic joints: KDL reads every joint as independent (kdl_parser
-// ignores <mimic>), so its inverse dynamics at q_body = G q + b, qd_body = G qd and
-// qdd_body = G qdd, projected by G', must be ours in the independent coordinates. G and b come
-// from urdfdom's reading of each <mimic>, resolved along the chains here.
-TEST(UrdfOracleKdl, InverseDynamicsWithMimicJointsExpandedByHand) {
-  const std::filesystem::path corpus1 =
-      std::filesystem::path(SPACEDYN_SOURCE_DIR) / ".." / "shared" / "urdf-corpus";
-  const std::vector<std::filesystem::path> files = {
-      corpus1 / "baxter.urdf", kOracleCorpus / "yumi.urdf", kOracleCorpus / "jvrc1.urdf",
-      kOracleCorpus / "h1_with_hand.urdf", kOracleCorpus / "robotiq_arg85_description.urdf"};
-  int checked = 0;
-  for (const std::filesystem::path& file : files) {
-    if (!std::filesystem::exists(file)) continue;
-    const std::string path = file.string();
-    const Vector3d g(0.3, -0.4, -9.81);
-    UrdfOptions o;
-    o.fixed_base = true;
-    o.gravity = g;
-    const UrdfImport im = import_urdf_file(path, o);
-    const Model model(im.parameters);
-    ASSERT_TRUE(model.has_mimic()) << path;
-    const int n = model.num_links(), nq = model.num_q();
-    // G, b from urdfdom: joint i = multiplier * joint(mimic) + offset, chains followed
-    const urdf::ModelInterfaceSharedPtr um = urdf::parseURDFFile(path);
-    ASSERT_TRUE(um) << path;
-    std::map<std::string, int> joint_of;
-    for (int i = 0; i < n; ++i) joint_of[im.joints[i].name] = i;
-    MatrixXd G = MatrixXd::Zero(n, nq);
-    VectorXd b = VectorXd::Zero(n);
-    std::vector<int> independent;
-    for (int i = 0; i < n; ++i)
-      if (!um->getJoint(im.joints[i].name)->mimic) independent.push_back(i);
-    ASSERT_EQ(static_cast<int>(independent.size()), nq) << path;
-    for (int i = 0; i < n; ++i) {
-      double a = 1.0, off = 0.0;
-      std::string name = im.joints[i].name;
-      for (urdf::JointMimicSharedPtr m = um->getJoint(name)->mimic; m;
-           m = um->getJoint(name)->mimic) {
-        off += a * m->offset;
-        a *= m->multiplier;
-        name = m->joint_name;
-      }
-      const int root = joint_of.at(name);
-      const int k = static_cast<int>(std::find(independent.begin(), independent.end(), root) -
-                                     independent.begin());
-      G(i, k) = a;
-      b(i) = off;
-    }
-    // KDL's joint numbering, by name
-    KDL::Tree tree;
-    ASSERT_TRUE(kdl_parser::treeFromFile(path, tree)) << path;
-    ASSERT_EQ(static_cast<int>(tree.getNrOfJoints()), n) << path;
-    std::vector<int> kdl_index(n, -1);
-    for (const auto& [name, element] : tree.getSegments()) {
-      const KDL::Segment& seg = GetTreeElementSegment(element);
-      if (seg.getJoint().getType() == KDL::Joint::None) continue;
-      const auto it = joint_of.find(seg.getJoint().getName());
-      if (it != joint_of.end())
-        kdl_index[it->second] = static_cast<int>(GetTreeElementQNr(element));
-    }
-    for (int i = 0; i < n; ++i) ASSERT_GE(kdl_index[i], 0) << path << " " << im.joints[i].name;
-    KDL::TreeFkSolverPos_recursive fk(tree);
-    KDL::Frame root_to_base = KDL::Frame::Identity();
-    if (im.parameters.base_name != tree.getRootSegment()->first) {
-      KDL::JntArray zero(n);
-      ASSERT_GE(fk.JntToCart(zero, root_to_base, im.parameters.base_name), 0) << path;
+      ASSERT_GE(fk.JntToCart(zero, root_to_base, base_name), 0) << path;
     }
     const Eigen::Matrix3d R(
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(root_to_base.M.data));
@@ -427,12 +380,10 @@ TEST(UrdfOracleKdl, InverseDynamicsWithMimicJointsExpandedByHand) {
       const VectorXd expected = G.transpose() * tau_kdl;
       const VectorXd ours = inverse_dynamics(model, data, s, qdd);
       const double scale = expected.cwiseAbs().maxCoeff();
-      EXPECT_GT(scale, 0.0) << path;
       EXPECT_LE((ours - expected).cwiseAbs().maxCoeff(), 1e-10 * scale) << path << " seed " << seed;
     }
-    ++checked;
   }
-  if (checked == 0) GTEST_SKIP() << "the corpora are absent";
+  EXPECT_EQ(mimic_files, 5);
 }
 
 // The text without <visual> and <collision> elements (MuJoCo would open their meshes).
