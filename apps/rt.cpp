@@ -50,7 +50,7 @@ struct RtArgs {
 
   double max_joint_speed = 10.0;
   int priority = 80;
-  bool realtime = true;
+  bool realtime = false;  // --realtime: try mlockall and SCHED_FIFO
   bool duration_given = false;
 };
 
@@ -264,10 +264,11 @@ std::string rt_usage() {
          "                   [--telemetry FILE.csv] [--telemetry-every K]\n"
          "                   [--model MODEL] [--end-point NAME] [--inertia POLICY] [--strict]\n"
          "                   [--config 1|2 | --q q1,...,qn] [--max-joint-speed W]\n"
-         "                   [--priority P] [--no-realtime]\n"
+         "                   [--realtime [--priority P]]\n"
          "  Runs the teleoperation controller and the free-floating simulation of MODEL at\n"
-         "  a fixed rate (absolute deadlines on CLOCK_MONOTONIC; mlockall and SCHED_FIFO\n"
-         "  where permitted) and prints the tick-cost and wake-up latency distribution.\n"
+         "  a fixed rate (absolute deadlines on CLOCK_MONOTONIC; with --realtime, mlockall\n"
+         "  and SCHED_FIFO where permitted) and prints the tick-cost and wake-up latency\n"
+         "  distribution.\n"
          "  --rate HZ            ticks per second, 1..100000 (default 1000); dt = 1/HZ\n"
          "  --duration S         stop after S seconds of ticks, 0 < S <= 1e9 (default: until\n"
          "                       stop or EOF)\n"
@@ -285,8 +286,10 @@ std::string rt_usage() {
          "  --q q1,...,qn        initial joint coordinates [rad or m] (default: --config\n"
          "                       for rrc7, zero for other models)\n"
          "  --max-joint-speed W  stop when a joint rate exceeds W > 0 [rad/s] (default 10)\n"
-         "  --priority P         SCHED_FIFO priority 1..99 (default 80)\n"
-         "  --no-realtime        skip mlockall and SCHED_FIFO\n"
+         "  --realtime           lock memory (mlockall) and run SCHED_FIFO where permitted;\n"
+         "                       one line on stderr says what was granted (default: neither)\n"
+         "  --priority P         SCHED_FIFO priority 1..99 with --realtime (default 80)\n"
+         "  --no-realtime        neither (the default)\n"
          "  Protocol (one per line): cmd sx sy sz wx wy wz speed | hold | law LAW | stop\n"
          "  Lines of at most 4096 bytes, datagrams of at most 512; cmd speed 0..1e6.\n"
          "  A bad line (stdin, profile) stops the run: one line on stderr, exit 2; a bad\n"
@@ -304,8 +307,8 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         out << rt_usage();
         return 0;
       }
-      if (k == "--no-realtime") {
-        a.realtime = false;
+      if (k == "--no-realtime" || k == "--realtime") {
+        a.realtime = k == "--realtime";
         continue;
       }
       if (k == "--strict" || k == "--inertia" || k == "--end-point") {
@@ -457,6 +460,8 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       else
         err << "spacedyn rt: note: SCHED_FIFO not permitted ("
             << (e == EPERM ? "EPERM" : std::strerror(e)) << "): running SCHED_OTHER\n";
+      err << "spacedyn rt: realtime: memory " << (locked == "yes" ? "locked" : "not locked")
+          << ", scheduler " << sched << "\n";
     }
 
     // the fixed-rate loop: sleep to the absolute deadline, tick, account

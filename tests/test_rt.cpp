@@ -242,6 +242,31 @@ TEST(RtCommand, UdpDatagramsOnLoopback) {
   fs::remove_all(dir);
 }
 
+// Real-time scheduling is opt-in: by default neither mlockall nor SCHED_FIFO is tried (the
+// report says SCHED_OTHER, no line on stderr); --realtime tries both and one stderr line says
+// what was granted, the same as the report's scheduler and mlockall lines.
+TEST(RtCommand, RealTimeSchedulingIsOptIn) {
+  const fs::path dir = temp_dir("realtime");
+  ASSERT_EQ(run_rt(dir, {"--duration", "0.02"}, {}, 0), 0) << read_text(dir / "err.txt");
+  std::string out = read_text(dir / "out.txt");
+  EXPECT_NE(out.find("scheduler SCHED_OTHER\nmlockall no\n"), std::string::npos) << out;
+  EXPECT_EQ(read_text(dir / "err.txt").find("realtime"), std::string::npos);
+  ASSERT_EQ(run_rt(dir, {"--realtime", "--priority", "10", "--duration", "0.02"}, {}, 0), 0)
+      << read_text(dir / "err.txt");
+  out = read_text(dir / "out.txt");
+  const std::string err = read_text(dir / "err.txt");
+  const std::size_t at = err.find("spacedyn rt: realtime: memory ");
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::string line = err.substr(at, err.find('\n', at) - at);
+  const bool locked = line.find("memory locked") != std::string::npos;
+  const bool fifo = line.find("scheduler SCHED_FIFO:10") != std::string::npos;
+  EXPECT_TRUE(fifo || line.find("scheduler SCHED_OTHER") != std::string::npos) << line;
+  EXPECT_NE(out.find(std::string("mlockall ") + (locked ? "yes" : "no")), std::string::npos);
+  EXPECT_NE(out.find(fifo ? "scheduler SCHED_FIFO:10" : "scheduler SCHED_OTHER"), std::string::npos)
+      << out;
+  fs::remove_all(dir);
+}
+
 TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"cmd 1 2", "line 2: 'cmd' needs 7 numbers"},
