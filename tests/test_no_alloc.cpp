@@ -298,6 +298,17 @@ TEST(NoAllocation, AlgorithmsOnFixedBaseTree) {
   check_algorithms(Model(test::two_arm_parameters(13, BaseType::Fixed)), 13);
 }
 
+// more than detail::kTreeLdltMaxDenseJoints joints: forward_dynamics_crba's tree-sparse path
+// (HH = L' D L), on a free random tree and a fixed chain
+TEST(NoAllocation, AlgorithmsOnTreeSparseFactorisationPath) {
+  test::RandomModelOptions o;
+  o.num_links = 12;
+  check_algorithms(Model(test::random_parameters(15, o)), 15);
+  o.base = BaseType::Fixed;
+  o.BB = test::chain_parents(12);
+  check_algorithms(Model(test::random_parameters(16, o)), 16);
+}
+
 // named frames on the base and on links (frame_pose, frame_jacobian, frame_twist,
 // frame_acceleration, frame_generalized_jacobian), free and fixed base
 TEST(NoAllocation, AlgorithmsWithNamedFrames) {

@@ -41,6 +41,8 @@ Data::Data(const Model& model) : model_id(model.id()), rk_state(model), rk_base(
   H_star = Eigen::MatrixXd::Zero(n, n);
   H_star_LD = Eigen::MatrixXd::Zero(n, n);
   H_star_inv_d = Eigen::VectorXd::Zero(n);
+  HH_LD = Eigen::MatrixXd::Zero(nv, nv);
+  HH_inv_d = Eigen::VectorXd::Zero(nv);
   tau = Eigen::VectorXd::Zero(nv);
   tau_g = Eigen::VectorXd::Zero(nv);
   acc = Eigen::VectorXd::Zero(nv);

@@ -4,6 +4,7 @@
 #include "base_inertia.hpp"
 #include "checks.hpp"
 #include "cholesky.hpp"
+#include "model_cache.hpp"
 #include "passes.hpp"
 #include "spacedyn/inertia_matrix.hpp"
 
@@ -97,14 +98,25 @@ const Eigen::VectorXd& forward_dynamics_crba(const Model& model, Data& d, const 
   }
   d.rhs.tail(model.num_q()) = loads.tau;
   d.rhs -= d.tau;
+  const int n = model.num_q();
+  const int nv = model.num_v();
+  const double* HH = d.HH.data();
+  // tree-sparse path: the whole HH = L' D L (RBDA 6.5, the base as the tree's root), then
+  // acc = HH^-1 rhs along the ancestor chains
+  const detail::ModelCache& cache = detail::cache(model);
+  if (cache.crba_tree_ldlt) {
+    detail::tree_ldlt_load(cache.hh_tree, HH, d.HH_LD.data());
+    detail::tree_ldlt_in_place(cache.hh_tree, d.HH_LD.data(), d.HH_inv_d.data());
+    d.acc = d.rhs;
+    detail::tree_ldlt_solve_in_place(cache.hh_tree, d.HH_LD.data(), d.HH_inv_d.data(),
+                                     d.acc.data());
+    return d.acc;
+  }
   // base eliminated (Schur complement): with X = H_b^-1 H_bm (H_b solved through the
   // system centroid), H* qdd = r_m - X' r_b, H* = H_m - H_bm' X; then
   // a_b = H_b^-1 (r_b - H_bm qdd). H* = H_m for a fixed base. Column j of H_bm is
   // the top of column 6 + j of HH. H* goes to d.H_star (both triangles) and its lower
   // triangle straight to d.H_star_LD, which is factored in place.
-  const int n = model.num_q();
-  const int nv = model.num_v();
-  const double* HH = d.HH.data();
   d.acc.tail(n) = d.rhs.tail(n);
   if (nb == 6) {
     detail::base_inertia_compute(d.Ic[0], d);

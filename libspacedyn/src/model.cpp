@@ -526,6 +526,8 @@ Model::Model(LinkParameters p, ModelOptions options)
   cache->revolute_quarter_turns = options_.fast_paths && cache->all_revolute;
   for (int b = 1; b <= n_; ++b)
     cache->revolute_quarter_turns = cache->revolute_quarter_turns && R_PJ_axes_[b].valid;
+  cache->hh_tree = detail::tree_ldlt_pattern(*this);
+  cache->crba_tree_ldlt = n_ > detail::kTreeLdltMaxDenseJoints;
   cache_ = std::move(cache);
   // inertias given in principal axes rotate to the inertial frame in fewer flops
   inertia_diagonal_.assign(n_ + 1, 0);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "spacedyn/model.hpp"
+#include "tree_ldlt.hpp"
 
 namespace spacedyn::detail {
 
@@ -56,6 +57,13 @@ struct ModelCache {
   /// Every joint is revolute (whatever its mount): the joint-angle pass then skips its
   /// prismatic fix-up (sin q = 0, cos q = 1).
   bool all_revolute = false;
+  /// The tree of HH's coordinates (their expanded parent array and its runs), which
+  /// tree_ldlt_in_place walks.
+  TreeLdltPattern hh_tree;
+  /// forward_dynamics_crba factors the whole HH by the tree-sparse L' D L (tree_ldlt.hpp)
+  /// instead of eliminating the base and factoring H* densely: chosen once here, by the rule
+  /// measured in docs/algorithms.md ("Which fast path runs").
+  bool crba_tree_ldlt = false;
 };
 
 inline const ModelCache& cache(const Model& model) { return *model.cache_; }

@@ -105,13 +105,22 @@ struct Data {
 
   // --- generalized quantities (size num_v, ordered (v0, w0, qd) or qd) ----------
   Eigen::MatrixXd HH;  ///< inertia_matrix: system inertia, num_v x num_v, inertial
-  /// forward_dynamics_crba: the joint-space inertia with the base eliminated,
-  /// H* = H_m - H_bm' H_b^-1 H_bm (n x n; H_m for a fixed base) ...
+  /// forward_dynamics_crba on the dense path (docs/algorithms.md, "Which fast path runs"):
+  /// the joint-space inertia with the base eliminated, H* = H_m - H_bm' H_b^-1 H_bm (n x n;
+  /// H_m for a fixed base) ...
   Eigen::MatrixXd H_star;
   /// ... its factors H* = L D L' (L unit, below the diagonal; D on it; the strict
   /// upper triangle is scratch) and 1 / D
   Eigen::MatrixXd H_star_LD;
   Eigen::VectorXd H_star_inv_d;
+  /// forward_dynamics_crba on the tree-sparse path: the factors HH = L' D L (RBDA 6.5; L unit
+  /// lower triangular, nonzero only at (k, i) with coordinate i an ancestor of k), num_v x
+  /// num_v, inertial, stored transposed in the upper triangle: L(k, i) at (i, k), D(k, k) on
+  /// the diagonal; the entries off the ancestor pattern and the strict lower triangle are not
+  /// written ...
+  Eigen::MatrixXd HH_LD;
+  /// ... and 1 / D (num_v)
+  Eigen::VectorXd HH_inv_d;
   Eigen::VectorXd tau;  ///< inverse_dynamics: (F0 [N], T0 [N m], tau) or tau, inertial
   /// gravity_compensation: (F0 [N], T0 [N m], tau) or tau that hold the configuration static
   /// against gravity, inertial (inverse_dynamics' layout)

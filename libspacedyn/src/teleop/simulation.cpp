@@ -223,11 +223,20 @@ StopReason TeleopSimulation::dynamic_step(double h) {
   Eigen::Vector3d v0, w0;
   // joint-space dynamics with the base eliminated: qdd = qdd0 + H*^-1 tau
   loads_.tau.setZero();
-  // (forward_dynamics_crba leaves H* in data_)
+  // (forward_dynamics_crba leaves HH in data_, and the system's composite inertia Ic[0])
   qdd0_ = forward_dynamics_crba(model_, data_, state_, loads_).tail(n);
-  // computed torque for qdd = K (qd_cmd - qd), held over the step
+  // computed torque for qdd = K (qd_cmd - qd), held over the step: tau = H* y with
+  // H* y = H_m y - H_bm' H_b^-1 (H_bm y) (H_m y for a fixed base), from HH
   qd_scratch_ = opt_.servo_gain * (qd_cmd_ - state_.qd) - qdd0_;
-  loads_.tau.noalias() = data_.H_star * qd_scratch_;
+  const int nb = model_.base_dofs();
+  loads_.tau.noalias() = data_.HH.bottomRightCorner(n, n) * qd_scratch_;
+  if (nb == 6) {
+    detail::base_inertia_compute(data_.Ic[0], data_);
+    Vector6d y;
+    y.noalias() = data_.HH.topRightCorner(6, n) * qd_scratch_;
+    const Vector6d x = detail::base_inertia_solve(data_, y);
+    loads_.tau.noalias() -= data_.HH.bottomLeftCorner(n, 6) * x;
+  }
   if (!loads_.tau.allFinite() || !detail::rk4_step_unchecked(model_, data_, state_, loads_, h))
     return StopReason::NonFinite;  // state_ unchanged
   // commanded rates at the new state (used by the next step) and diagnostics
