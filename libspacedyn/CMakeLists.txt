@@ -30,6 +30,7 @@ add_library(spacedyn
   src/io/urdf_import.cpp
   src/io/urdf_export.cpp
   src/io/assembly.cpp
+  src/tree_ldlt.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
 target_include_directories(spacedyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
