@@ -181,8 +181,8 @@ inline void tree_ldlt_solve_in_place(const TreeLdltPattern& t, const double* LD,
 /// (ModelCache::crba_tree_ldlt). Measured on chains, trees and fixed-base chains of 4 to 24
 /// joints and rrc7 (docs/algorithms.md, "Which fast path runs"): at 8 joints and fewer the
 /// dense path, with its copies of cholesky.hpp compiled for the size, is 3 to 17 % faster;
-/// from 9 joints on the tree-sparse one is 4 to 23 % faster, and 0.35 to 0.4 times the time
-/// at 128.
+/// from 9 joints on the tree-sparse one is 4 to 23 % faster, and takes 0.42 (chain) and 0.34
+/// (tree) times the time at 128 (docs/benchmarks.md).
 constexpr int kTreeLdltMaxDenseJoints = 8;
 
 }  // namespace spacedyn::detail
