@@ -342,6 +342,7 @@ TEST(MimicJoints, TeleoperationOfYumiKeepsThePathAndTheMomentum) {
   o.end_points = {"gripper_r_finger_l"};
   const Model model(import_urdf_file(file.string(), o).parameters);
   ASSERT_EQ(model.num_q(), 16);
+  Eigen::VectorXd q_kinematic;
   for (const TeleopMode mode : {TeleopMode::Kinematic, TeleopMode::Dynamic}) {
     TeleopOptions opt;
     opt.controller.law = ControlLaw::Pseudoinverse;
@@ -353,8 +354,15 @@ TEST(MimicJoints, TeleoperationOfYumiKeepsThePathAndTheMomentum) {
     ASSERT_EQ(r.reason, StopReason::Time);
     const TeleopSample& last = r.samples.back();
     EXPECT_NEAR(last.travel, 0.05 * 0.3, mode == TeleopMode::Kinematic ? 1e-9 : 1e-4);
-    EXPECT_LE(last.path_deviation, mode == TeleopMode::Kinematic ? 1e-9 : 5e-5);  // servo lag
+    // the servo's lag: measured 3.5e-6 m (1.2e-5 with no servo torque)
+    EXPECT_LE(last.path_deviation, mode == TeleopMode::Kinematic ? 1e-9 : 6e-6);
     EXPECT_LE(last.momentum_error, 1e-9);
+    // the dynamic mode's joint servo follows the kinematic mode's rates (to its lag)
+    if (mode == TeleopMode::Kinematic) {
+      q_kinematic = last.q;
+    } else {
+      EXPECT_LE((last.q - q_kinematic).norm(), 5e-5);  // measured 2.2e-5
+    }
   }
 }
 

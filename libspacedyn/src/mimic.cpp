@@ -109,6 +109,7 @@ void copy_results(const Model& model, const Data& b, Data& d) {
   d.Ht_w = b.Ht_w;
   d.Ht_w_inv = b.Ht_w_inv;
   d.momentum = b.momentum;
+  d.Ic[0] = b.Ic[0];  // the whole system's composite inertia (the base solve's)
   d.subtree_mass = b.subtree_mass;
   d.subtree_moment = b.subtree_moment;
   d.twist_WB = b.twist_WB;
