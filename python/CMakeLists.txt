@@ -61,7 +61,8 @@ target_link_libraries(_spacedyn PRIVATE spacedyn::spacedyn spacedyn_cli)
 set_target_properties(_spacedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SPACEDYN_PYTHON_PACKAGE_DIR})
 # The package's Python files and type stubs (_spacedyn/*.pyi, with py.typed: PEP 561), beside
 # the module in the build tree as in the install tree.
-set(SPACEDYN_PYTHON_FILES __init__.py py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi)
+set(SPACEDYN_PYTHON_FILES __init__.py py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi
+    _spacedyn/reference.pyi)
 foreach(file IN LISTS SPACEDYN_PYTHON_FILES)
   configure_file(spacedyn/${file} ${SPACEDYN_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
@@ -79,6 +80,7 @@ if(SPACEDYN_INSTALL)
   install(FILES spacedyn/__init__.py spacedyn/py.typed
           DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn)
   install(FILES spacedyn/_spacedyn/__init__.pyi spacedyn/_spacedyn/batch.pyi
+                spacedyn/_spacedyn/reference.pyi
           DESTINATION ${SPACEDYN_INSTALL_PYTHONDIR}/spacedyn/_spacedyn)
 endif()
 

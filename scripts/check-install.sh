@@ -67,7 +67,7 @@ if [ -d "$build/python/spacedyn" ]; then
   echo "== installed Python module"
   pydir=$prefix/lib/python3/dist-packages
   [ -d "$pydir/spacedyn" ] || { echo "check-install.sh: no $pydir/spacedyn installed" >&2; exit 1; }
-  for stub in py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi; do  # the type stubs beside it
+  for stub in py.typed _spacedyn/__init__.pyi _spacedyn/batch.pyi _spacedyn/reference.pyi; do  # the type stubs beside it
     [ -f "$pydir/spacedyn/$stub" ] || { echo "check-install.sh: no $pydir/spacedyn/$stub installed" >&2; exit 1; }
   done
   (cd "$work" && PYTHONPATH=$pydir /usr/bin/python3 -c '

@@ -272,12 +272,186 @@ void bind_dynamics(py::module_& m) {
           .c_str());
 }
 
+// Base reaction (reaction.hpp), the centroid Jacobian and wrenches moved to a body centroid.
+void bind_reaction(py::module_& m) {
+  m.def(
+      "reaction_inertia",
+      [](const Model& model, Data& data, const State& state) {
+        require_valid_state(model, state, "reaction_inertia");
+        reaction_inertia(model, data, state);
+        return py::make_tuple(from_matrix(data.Ht_w), from_matrix(data.Ht_wphi));
+      },
+      py::arg("model"), py::arg("data"), py::arg("state"),
+      doc("The paper's Eq. (2): with zero linear momentum L_G = Ht_w w0 + Ht_wphi qd (angular "
+          "momentum about the system centroid). Returns (Ht_w (3, 3) [kg m^2], Ht_wphi (3, n) "
+          "[kg m^2 or kg m]), inertial; both zero for a fixed base. Also in data.Ht_w, "
+          "data.Ht_wphi.")
+          .c_str());
+  m.def(
+      "reaction_null_space",
+      [](const Model& model, Data& data, const State& state) {
+        require_valid_state(model, state, "reaction_null_space");
+        return from_matrix(reaction_null_space(model, data, state));
+      },
+      py::arg("model"), py::arg("data"), py::arg("state"),
+      doc("An orthonormal basis of ker(Ht_wphi), (n, n - rank): joint rates that leave the base "
+          "attitude undisturbed (zero momentum); (n, n - 3) with full row rank, (n, n) for a "
+          "fixed base. Also in data.reaction_null_basis.")
+          .c_str());
+  m.def(
+      "base_twist_from_momentum",
+      [](const Model& model, Data& data, const State& state, py::handle qd, py::handle PL) {
+        require_valid_state(model, state, "base_twist_from_momentum");
+        const Eigen::VectorXd rates = to_vector(qd, "base_twist_from_momentum: qd", model.num_q());
+        const Vector6d pl = to_vector(PL, "base_twist_from_momentum: PL", 6);
+        return from_vector(base_twist_from_momentum(model, data, state, rates, pl));
+      },
+      py::arg("model"), py::arg("data"), py::arg("state"), py::arg("qd"), py::arg("PL"),
+      doc("The base twist (v0 [m/s] of the base centroid; w0 [rad/s]), (6,), that gives the "
+          "system the momentum PL = (P [kg m/s]; L [kg m^2/s] about the inertial origin) with "
+          "joint rates qd (n,) (Eq. 1): H_b^-1 ((P; L - R0 x P) - H_bm qd), inertial. Reads the "
+          "configuration of `state` only. Zero for a fixed base (PL must then be zero). Also in "
+          "data.twist_WB.")
+          .c_str());
+  m.def(
+      "centroid_jacobian",
+      [](const Model& model, Data& data, const State& state) {
+        require_valid_state(model, state, "centroid_jacobian");
+        return from_matrix(centroid_jacobian(model, data, state));
+      },
+      py::arg("model"), py::arg("data"), py::arg("state"),
+      doc("J_G (3, num_v): the velocity of the system centroid v_WG = J_G u for u = (v0, w0, "
+          "qd) (free base) or qd (fixed), inertial; total mass times J_G u is the linear "
+          "momentum. Units [1] per unit v0 or prismatic rate, [m] per unit w0 or revolute rate. "
+          "Also in data.J_G.")
+          .c_str());
+  m.def(
+      "wrench_at_centroid",
+      [](py::handle p_WL, py::handle p_WP, py::handle F_W, py::handle T_W) {
+        const std::string f = "wrench_at_centroid: ";
+        return from_vector(wrench_at_centroid(
+            to_vector3(p_WL, f + "p_WL"), to_vector3(p_WP, f + "p_WP"), to_vector3(F_W, f + "F_W"),
+            T_W.is_none() ? Eigen::Vector3d::Zero() : to_vector3(T_W, f + "T_W")));
+      },
+      py::arg("p_WL"), py::arg("p_WP"), py::arg("F_W"), py::arg("T_W") = py::none(),
+      "The wrench (F_W; T_W + (p_WP - p_WL) x F_W), (6,), at a body centroid p_WL of the force "
+      "F_W [N] applied at the point p_WP and the torque T_W [N m] (None: zero), all inertial "
+      "[m]: a column of Loads.wrench_L.");
+  m.def(
+      "wrench_at_centroid_from_body_point",
+      [](py::handle R_WL, py::handle p_LP, py::handle F_W, py::handle T_W) {
+        const std::string f = "wrench_at_centroid_from_body_point: ";
+        return from_vector(wrench_at_centroid_from_body_point(
+            to_matrix3(R_WL, f + "R_WL"), to_vector3(p_LP, f + "p_LP"), to_vector3(F_W, f + "F_W"),
+            T_W.is_none() ? Eigen::Vector3d::Zero() : to_vector3(T_W, f + "T_W")));
+      },
+      py::arg("R_WL"), py::arg("p_LP"), py::arg("F_W"), py::arg("T_W") = py::none(),
+      "The same for a point p_LP [m] given in the body frame (body centroid -> point, body "
+      "axes R_WL (3, 3), body -> inertial): (F_W; T_W + (R_WL p_LP) x F_W), F_W and T_W "
+      "inertial.");
+}
+
+// The reference algorithms (reference.hpp) as the submodule spacedyn.reference.
+Matrix6Xd wrench_matrix(py::handle w, const std::string& name) {
+  return w.is_none() ? Matrix6Xd(6, 0) : Matrix6Xd(to_matrix(w, name, 6, -1));
+}
+
+void bind_reference(py::module_& m) {
+  py::module_ r = m.def_submodule(
+      "reference",
+      "The book forms of the fast algorithms (Featherstone's RBDA, plain 6 x 6 Pluecker "
+      "matrices), for tests and for reading: slower, no Data; the layouts, units and frames of "
+      "the functions of the same name.");
+  using reference::Poses;
+  py::class_<Poses>(r, "Poses", "The poses forward_kinematics writes into Data, inertial.")
+      .def_property_readonly(
+          "R_WL", [](const Poses& s) { return from_matrix3_list(s.R_WL); },
+          "body b frame -> inertial, (n+1, 3, 3)")
+      .def_property_readonly(
+          "p_WL", [](const Poses& s) { return from_vector3_list(s.p_WL); },
+          "body b centroid [m], (n+1, 3)")
+      .def_property_readonly(
+          "p_WJ", [](const Poses& s) { return from_vector3_list(s.p_WJ); },
+          "joint b point [m], (n+1, 3) (row 0: R0)")
+      .def_property_readonly(
+          "z_WJ", [](const Poses& s) { return from_vector3_list(s.z_WJ); },
+          "joint b unit axis, (n+1, 3) (row 0 zero)")
+      .def_property_readonly(
+          "p_WE", [](const Poses& s) { return from_vector3_list(s.p_WE); },
+          "end point k position [m], (num_endpoints, 3)")
+      .def_property_readonly(
+          "R_WE", [](const Poses& s) { return from_matrix3_list(s.R_WE); },
+          "end point k frame -> inertial, (num_endpoints, 3, 3)");
+  r.def(
+      "forward_kinematics",
+      [](const Model& model, const State& state) {
+        require_valid_state(model, state, "reference.forward_kinematics");
+        return reference::forward_kinematics(model, state);
+      },
+      py::arg("model"), py::arg("state"),
+      doc("Link and end-point poses (a Poses), as spacedyn.forward_kinematics.").c_str());
+  r.def(
+      "endpoint_jacobian",
+      [](const Model& model, const State& state, int k) {
+        require_valid_state(model, state, "reference.endpoint_jacobian");
+        return from_matrix(reference::endpoint_jacobian(model, state, k));
+      },
+      py::arg("model"), py::arg("state"), py::arg("k"),
+      doc("J_m of end point k, (6, n), as spacedyn.endpoint_jacobian.").c_str());
+  r.def(
+      "inertia_matrix",
+      [](const Model& model, const State& state) {
+        require_valid_state(model, state, "reference.inertia_matrix");
+        return from_matrix(reference::inertia_matrix(model, state));
+      },
+      py::arg("model"), py::arg("state"),
+      doc("HH by the composite-rigid-body algorithm (RBDA 6.2), as spacedyn.inertia_matrix.")
+          .c_str());
+  r.def(
+      "inverse_dynamics",
+      [](const Model& model, const State& state, py::handle acc, py::handle wrench_E,
+         py::handle wrench_L) {
+        require_valid_state(model, state, "reference.inverse_dynamics");
+        const Eigen::VectorXd a = acc_vector(model, acc, "reference.inverse_dynamics");
+        return from_vector(reference::inverse_dynamics(
+            model, state, a, wrench_matrix(wrench_E, "reference.inverse_dynamics: wrench_E"),
+            wrench_matrix(wrench_L, "reference.inverse_dynamics: wrench_L")));
+      },
+      py::arg("model"), py::arg("state"), py::arg("acc"), py::arg("wrench_E") = py::none(),
+      py::arg("wrench_L") = py::none(),
+      doc("Recursive Newton-Euler (RBDA 5.3), as spacedyn.inverse_dynamics (None: no wrenches).")
+          .c_str());
+  r.def(
+      "forward_dynamics",
+      [](const Model& model, const State& state, const Loads& loads) {
+        require_valid_state(model, state, "reference.forward_dynamics");
+        require_valid_loads(model, loads, "reference.forward_dynamics");
+        return from_vector(reference::forward_dynamics(model, state, loads));
+      },
+      py::arg("model"), py::arg("state"), py::arg("loads"),
+      doc("Articulated-body algorithm (RBDA 7.3, floating base 9.2), as "
+          "spacedyn.forward_dynamics.")
+          .c_str());
+  r.def(
+      "generalized_jacobian",
+      [](const Model& model, const State& state, int k) {
+        require_valid_state(model, state, "reference.generalized_jacobian");
+        return from_matrix(reference::generalized_jacobian(model, state, k));
+      },
+      py::arg("model"), py::arg("state"), py::arg("k"),
+      doc("J_GJ = J_m - J_b H_b^-1 H_bm of end point k, (6, n), as "
+          "spacedyn.generalized_jacobian.")
+          .c_str());
+}
+
 }  // namespace
 
 void bind_algorithms(py::module_& m) {
   bind_kinematics(m);
   bind_jacobians(m);
   bind_dynamics(m);
+  bind_reaction(m);
+  bind_reference(m);
 }
 
 }  // namespace spacedyn::python

@@ -32,6 +32,11 @@ void array_property(py::class_<T>& cls, const char* field, Get get, Set set, con
       field, get, [name, set](T& self, py::handle value) { set(self, value, name); }, doc);
 }
 
+// A str or path-like object as a file name (os.fspath).
+std::string fspath(py::handle path) {
+  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+}
+
 void check_index(int value, int first, int last, const char* function, const char* what) {
   if (value < first || value > last) {
     throw py::index_error(std::string(function) + ": " + what + " " + std::to_string(value) +
@@ -178,10 +183,35 @@ void bind_link_parameters(py::module_& m) {
 }
 
 void bind_io(py::module_& m) {
+  // The values the paper leaves open, each overridable.
+  py::class_<Rrc7Assumptions> a(m, "Rrc7Assumptions",
+                                "The rrc7 values the paper does not determine "
+                                "(docs/models/rrc7.md); each may be overridden.");
+  a.def(py::init<>());
+  const auto vector3 = [&a](const char* field, Eigen::Vector3d Rrc7Assumptions::*member,
+                            const char* doc) {
+    array_property(
+        a, field, [member](const Rrc7Assumptions& s) { return from_vector(s.*member); },
+        [member](Rrc7Assumptions& s, py::handle v, const std::string& name) {
+          s.*member = to_vector3(v, name);
+        },
+        doc);
+  };
+  vector3("c0", &Rrc7Assumptions::c0, "base centroid -> joint 1, base frame [m], (3,)");
+  vector3("Q1", &Rrc7Assumptions::Q1, "joint-1 mount rotation (roll, pitch, yaw) [rad], (3,)");
+  vector3("ce", &Rrc7Assumptions::ce, "link-7 centroid -> end point, link-7 frame [m], (3,)");
+  vector3("Qe", &Rrc7Assumptions::Qe, "end-point frame rotation in link 7 [rad], (3,)");
   m.def(
-      "rrc7_parameters", [] { return rrc7_parameters(); },
+      "rrc7_parameters",
+      [](const Rrc7Assumptions& assumptions) { return rrc7_parameters(assumptions); },
+      py::arg("assumptions") = Rrc7Assumptions{},
       "Link parameters of rrc7, the paper's 7-DOF arm on a 2469 kg satellite (free base, no "
-      "gravity, one end point on link 7; docs/models/rrc7.md).");
+      "gravity, one end point on link 7; docs/models/rrc7.md), with the given assumptions "
+      "(default Rrc7Assumptions()).");
+  m.def("with_end_points", &with_end_points, py::arg("parameters"), py::arg("names"),
+        "A copy of the parameters whose end points are replaced by one at each named frame or "
+        "link (a link's end point at its joint point with the link axes). ModelError naming "
+        "the end point and the rule.");
   m.def(
       "rrc7_q_init1", [] { return from_vector(rrc7_q_init1()); },
       "The paper's initial configuration 1: joint angles q, shape (7,) [rad].");
@@ -197,6 +227,12 @@ void bind_io(py::module_& m) {
   m.def("link_parameters_to_json", &link_parameters_to_json, py::arg("parameters"),
         "JSON text of the parameters with full round-trip precision. ModelError on a non-finite "
         "value.");
+  m.def(
+      "write_link_parameters",
+      [](const LinkParameters& p, py::handle path) { write_link_parameters(p, fspath(path)); },
+      py::arg("parameters"), py::arg("path"),
+      "Writes link_parameters_to_json to the file `path` (str or path-like) atomically; "
+      "OutputError naming the path if the write fails (an existing file is then unchanged).");
 
   py::class_<UrdfImport>(m, "UrdfImport", "The result of import_urdf_file / import_urdf_string.")
       .def_readonly("parameters", &UrdfImport::parameters, "LinkParameters (Model validates them)")
@@ -240,9 +276,38 @@ void bind_io(py::module_& m) {
       py::arg("xml"), py::arg("source_name") = "input", py::arg("fixed_base") = false,
       py::arg("end_points") = std::vector<std::string>{}, py::arg("gravity") = py::none(),
       py::arg("inertia") = InertiaPolicy::Warn, "import_urdf_file on URDF text.");
+  // Export names (the per-joint overrides UrdfExportOptions::joints are not bound).
+  py::class_<UrdfExportOptions>(m, "UrdfExportOptions",
+                                "Names to write with export_urdf (joint names, types and limits "
+                                "come from the parameters).")
+      .def(py::init<>())
+      .def(py::init([](std::string robot_name, std::vector<std::string> end_point_names) {
+             UrdfExportOptions o;
+             o.robot_name = std::move(robot_name);
+             o.end_point_names = std::move(end_point_names);
+             return o;
+           }),
+           py::arg("robot_name") = "", py::arg("end_point_names") = std::vector<std::string>{})
+      .def_readwrite("robot_name", &UrdfExportOptions::robot_name,
+                     "<robot name>; empty: parameters.name, else \"robot\"")
+      .def_readwrite("end_point_names", &UrdfExportOptions::end_point_names,
+                     "frame link name per end point; empty or missing: \"<link>_end_point\"");
+  m.def("export_options", &export_options, py::arg("urdf_import"),
+        "Export options that keep an import's robot name and end-point names.");
   m.def(
-      "export_urdf", [](const LinkParameters& p) { return export_urdf(p); }, py::arg("parameters"),
-      "URDF text of the parameters (docs/urdf.md, \"Export\"); ModelError if they are invalid.");
+      "export_urdf",
+      [](const LinkParameters& p, const UrdfExportOptions& o) { return export_urdf(p, o); },
+      py::arg("parameters"), py::arg("options") = UrdfExportOptions{},
+      "URDF text of the parameters (docs/urdf.md, \"Export\"); ModelError if they are invalid "
+      "or names collide.");
+  m.def(
+      "write_urdf_file",
+      [](const LinkParameters& p, py::handle path, const UrdfExportOptions& o) {
+        write_urdf_file(p, fspath(path), o);
+      },
+      py::arg("parameters"), py::arg("path"), py::arg("options") = UrdfExportOptions{},
+      "Writes export_urdf to the file `path` (str or path-like) atomically; ModelError as "
+      "export_urdf, OutputError naming the path if the write fails.");
 }
 
 void bind_model_class(py::module_& m) {

@@ -175,6 +175,12 @@ void bind_data_class(py::module_& m) {
   vector("drift_E", &Data::drift_E, "generalized_jacobian_drift: J_b H_b^-1 PL, (6,)");
   matrix("H_b", &Data::H_b, "base inertia HH[0:6, 0:6], (6, 6)");
   matrix("H_bm", &Data::H_bm, "inertia coupling HH[0:6, 6:], (6, n)");
+  matrix("Ht_w", &Data::Ht_w, "reaction_inertia: Ht_w [kg m^2], (3, 3)");
+  matrix("Ht_wphi", &Data::Ht_wphi, "reaction_inertia: Ht_wphi, (3, n)");
+  matrix("reaction_null_basis", &Data::reaction_null_basis,
+         "reaction_null_space: basis of ker(Ht_wphi), (n, n - rank)");
+  matrix("J_G", &Data::J_G, "centroid_jacobian: J_G, (3, num_v)");
+  vector("twist_WB", &Data::twist_WB, "base_twist_from_momentum: (v0 [m/s]; w0 [rad/s]), (6,)");
   d.def_property_readonly(
       "momentum", [](const Data& s) { return Momentum(s.momentum); },
       "momentum(): the last result (a copy)");
