@@ -121,6 +121,73 @@ void data_field(py::class_<Data>& cls, const char* field, Get get, const char* d
   cls.def_property_readonly(field, get, doc);
 }
 
+// A read-only numpy array over `count` doubles at `p` (shape, byte strides), whose base is the
+// Data's Python object `owner`, which it keeps alive. Nothing to alias: a new empty array.
+py::array workspace_view(py::handle owner, const double* p, std::vector<py::ssize_t> shape,
+                         std::vector<py::ssize_t> strides) {
+  py::ssize_t count = 1;
+  for (const py::ssize_t d : shape) count *= d;
+  py::array a = count == 0 ? py::array(py::dtype::of<double>(), shape)
+                           : py::array(py::dtype::of<double>(), shape, strides, p, owner);
+  py::setattr(a.attr("flags"), "writeable", py::bool_(false));
+  return a;
+}
+
+// Data.view(name): the field's Eigen storage as a read-only array (column-major matrices give
+// Fortran-ordered arrays, per-body lists rows of 3). Only fields sized once by Data's
+// constructor: their buffers never move.
+py::array data_view(py::object self, const std::string& name) {
+  const Data& s = self.cast<const Data&>();
+  constexpr py::ssize_t w = sizeof(double);
+  const auto matrix = [&](const auto& M) {
+    return workspace_view(self, M.data(), {M.rows(), M.cols()}, {w, w * M.rows()});
+  };
+  const auto vector = [&](const auto& v) {
+    return workspace_view(self, v.data(), {v.size()}, {w});
+  };
+  const auto bodies = [&](const std::vector<Eigen::Vector3d>& list) {
+    const auto k = static_cast<py::ssize_t>(list.size());
+    return workspace_view(self, list.empty() ? nullptr : list[0].data(), {k, 3}, {3 * w, w});
+  };
+  const auto rotations = [&](const std::vector<Eigen::Matrix3d>& list) {
+    const auto k = static_cast<py::ssize_t>(list.size());
+    return workspace_view(self, list.empty() ? nullptr : list[0].data(), {k, 3, 3},
+                          {9 * w, w, 3 * w});
+  };
+  if (name == "HH") return matrix(s.HH);
+  if (name == "J_m") return matrix(s.J_m);
+  if (name == "J_L") return matrix(s.J_L);
+  if (name == "J_F") return matrix(s.J_F);
+  if (name == "J_GJ") return matrix(s.J_GJ);
+  if (name == "J_GF") return matrix(s.J_GF);
+  if (name == "J_G") return matrix(s.J_G);
+  if (name == "H_b") return matrix(s.H_b);
+  if (name == "H_bm") return matrix(s.H_bm);
+  if (name == "Ht_w") return matrix(s.Ht_w);
+  if (name == "Ht_wphi") return matrix(s.Ht_wphi);
+  if (name == "tau") return vector(s.tau);
+  if (name == "tau_g") return vector(s.tau_g);
+  if (name == "acc") return vector(s.acc);
+  if (name == "f_base") return vector(s.f_base);
+  if (name == "drift_E") return vector(s.drift_E);
+  if (name == "twist_WF") return vector(s.twist_WF);
+  if (name == "accel_WF") return vector(s.accel_WF);
+  if (name == "twist_WB") return vector(s.twist_WB);
+  if (name == "p_WL") return bodies(s.p_WL);
+  if (name == "p_WJ") return bodies(s.p_WJ);
+  if (name == "z_WJ") return bodies(s.z_WJ);
+  if (name == "p_WE") return bodies(s.p_WE);
+  if (name == "p_WF") return bodies(s.p_WF);
+  if (name == "v_WL") return bodies(s.v_WL);
+  if (name == "w_WL") return bodies(s.w_WL);
+  if (name == "vd_WL") return bodies(s.vd_WL);
+  if (name == "wd_WL") return bodies(s.wd_WL);
+  if (name == "R_WL") return rotations(s.R_WL);
+  if (name == "R_WE") return rotations(s.R_WE);
+  if (name == "R_WF") return rotations(s.R_WF);
+  throw py::value_error("Data.view: no view of '" + name + "'");
+}
+
 void bind_data_class(py::module_& m) {
   py::class_<Data> d(m, "Data",
                      "Workspace for one model: the algorithms' results (docs/conventions.md, "
@@ -184,6 +251,14 @@ void bind_data_class(py::module_& m) {
   d.def_property_readonly(
       "momentum", [](const Data& s) { return Momentum(s.momentum); },
       "momentum(): the last result (a copy)");
+  d.def("view", &data_view, py::arg("name"),
+        "A zero-copy read-only numpy array aliasing the workspace field `name` (same shape and "
+        "values as the property of that name, e.g. view(\"HH\")), for hot loops: it changes "
+        "when the next call writes the field, and keeps the Data alive. Writing to it raises "
+        "ValueError. Matrices are Fortran-ordered. Fields: HH, J_m, J_L, J_F, J_GJ, J_GF, J_G, "
+        "H_b, H_bm, Ht_w, Ht_wphi, tau, tau_g, acc, f_base, drift_E, twist_WF, accel_WF, "
+        "twist_WB, p_WL, p_WJ, z_WJ, p_WE, p_WF, v_WL, w_WL, vd_WL, wd_WL, R_WL, R_WE, R_WF "
+        "(reaction_null_basis, resized by each call, has none); another name is a ValueError.");
 }
 
 }  // namespace
