@@ -204,7 +204,7 @@ void bind_io(py::module_& m) {
   m.def(
       "rrc7_parameters",
       [](const Rrc7Assumptions& assumptions) { return rrc7_parameters(assumptions); },
-      py::arg("assumptions") = Rrc7Assumptions{},
+      py::arg_v("assumptions", Rrc7Assumptions{}, "Rrc7Assumptions()"),
       "Link parameters of rrc7, the paper's 7-DOF arm on a 2469 kg satellite (free base, no "
       "gravity, one end point on link 7; docs/models/rrc7.md), with the given assumptions "
       "(default Rrc7Assumptions()).");
@@ -297,7 +297,7 @@ void bind_io(py::module_& m) {
   m.def(
       "export_urdf",
       [](const LinkParameters& p, const UrdfExportOptions& o) { return export_urdf(p, o); },
-      py::arg("parameters"), py::arg("options") = UrdfExportOptions{},
+      py::arg("parameters"), py::arg_v("options", UrdfExportOptions{}, "UrdfExportOptions()"),
       "URDF text of the parameters (docs/urdf.md, \"Export\"); ModelError if they are invalid "
       "or names collide.");
   m.def(
@@ -305,7 +305,8 @@ void bind_io(py::module_& m) {
       [](const LinkParameters& p, py::handle path, const UrdfExportOptions& o) {
         write_urdf_file(p, fspath(path), o);
       },
-      py::arg("parameters"), py::arg("path"), py::arg("options") = UrdfExportOptions{},
+      py::arg("parameters"), py::arg("path"),
+      py::arg_v("options", UrdfExportOptions{}, "UrdfExportOptions()"),
       "Writes export_urdf to the file `path` (str or path-like) atomically; ModelError as "
       "export_urdf, OutputError naming the path if the write fails.");
 }
