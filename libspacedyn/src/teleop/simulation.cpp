@@ -173,7 +173,13 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   // conserved momentum check (P; L about the inertial origin): sum of I_b V_b
   // about O = R0 as momentum() forms it, on the kinematics already in data_
   s.momentum_error = 0.0;
-  if (model_.free_base()) {
+  if (model_.free_base() && model_.has_mimic()) {
+    // the passes take one coordinate per joint: momentum() expands the state
+    const Momentum& m = momentum(model_, data_, state_);
+    Vector6d PL;
+    PL << m.P_W, m.L_WB + state_.p_WB.cross(m.P_W);
+    s.momentum_error = (PL - opt_.momentum).norm();
+  } else if (model_.free_base()) {
     detail::velocity_pass(model_, data_, state_);
     const Vector6d h = detail::momentum_sums(model_, data_).h;
     Vector6d PL;
