@@ -194,6 +194,7 @@ std::string setting_string(const Setting& s) {
 
 std::vector<PaperScenario> paper_scenarios() {
   TeleopOptions base;
+  base.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws (d_ref = 0)
   base.command = paper_command();
   base.controller.epsilon = 0.01;
   base.dt = 1e-3;
@@ -435,32 +436,59 @@ std::string teleop_usage() {
   return "usage: spacedyn teleop [--scenario FILE.json] [--model MODEL] [--law LAW]\n"
          "         [--inertia warn|repair|strict] [--strict]\n"
          "         [--config 1|2 | --q q1,...,qn] [--S s1,...,s6] [--l L] [--epsilon E]\n"
-         "         [--sigma-rule clamped|literal] [--null-vector unit|cofactor] [--d-ref D]\n"
-         "         [--dls-threshold S] [--dls-lambda L] [--end-point NAME] [--endpoint K]\n"
-         "         [--mode kinematic|dynamic]\n"
+         "         [--sigma-rule clamped|literal] [--null-vector unit|cofactor]\n"
+         "         [--d-ref initial|D] [--task x,y,z,rx,ry,rz] [--max-joint-rate W]\n"
+         "         [--rate-limits model|none] [--dls-threshold S] [--dls-lambda L]\n"
+         "         [--end-point NAME] [--endpoint K] [--mode kinematic|dynamic]\n"
          "         [--dt DT] [--max-joint-step H] [--t-max T] [--max-travel X] [--blowup W]\n"
          "         [--servo-gain K] [--out FILE.csv]\n"
          "  Simulates one teleoperation run and writes its trajectory CSV (stdout without\n"
-         "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls. MODEL: rrc7 (default),\n"
+         "  --out). LAW: pinv, nsm, sc_pinv (default), sc_nsm, dls, sc_adj (n = task size).\n"
+         "  --task: the commanded end-point directions (default all six; S keeps six\n"
+         "  entries, the others are ignored). --d-ref initial (default): the SC laws' d_ref\n"
+         "  is their det at the start, so the end point starts at l m/s; a number D fixes it\n"
+         "  (0: the paper's unscaled laws). --max-joint-rate W [rad/s or m/s] and the\n"
+         "  model's velocity limits (--rate-limits model, default) scale the rates down.\n"
+         "  MODEL: rrc7 (default),\n"
          "  a .urdf file or a JSON model file. --inertia warn|repair|strict (--strict:\n"
          "  strict): what loading does with a non-physical inertia (default warn: a warning\n"
          "  on stderr). --end-point NAME: the model's end points replaced by one at the\n"
          "  frame or link NAME (a URDF link), which --endpoint K then counts (K = 0).\n"
          "  A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
-         "  Defaults are the paper's: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3, epsilon = "
-         "0.01,\n"
-         "  dt = 1e-3 s, max-joint-step = 1e-3 rad, t-max = 10 s, blowup = 100 rad/s.\n";
+         "  Defaults: the paper's S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 0.1,\n"
+         "  epsilon = 0.01, dt = 1e-3 s, max-joint-step = 1e-3 rad, t-max = 10 s,\n"
+         "  blowup = 100 rad/s; the paper's runs add --d-ref 0 --l 3 (spacedyn reproduce).\n";
 }
 
 namespace {
 
 // The keys of a scenario file (the options without their dashes, '-' as '_').
-const std::set<std::string> kTeleopKeys = {
-    "model",      "inertia",    "law",        "config",      "q",     "S",
-    "l",          "epsilon",    "sigma_rule", "null_vector", "d_ref", "dls_threshold",
-    "dls_lambda", "endpoint",   "end_point",  "mode",        "dt",    "max_joint_step",
-    "t_max",      "max_travel", "blowup",     "servo_gain"};
+const std::set<std::string> kTeleopKeys = {"model",
+                                           "inertia",
+                                           "law",
+                                           "config",
+                                           "q",
+                                           "S",
+                                           "l",
+                                           "epsilon",
+                                           "sigma_rule",
+                                           "null_vector",
+                                           "d_ref",
+                                           "task",
+                                           "rate_limits",
+                                           "max_joint_rate",
+                                           "dls_threshold",
+                                           "dls_lambda",
+                                           "endpoint",
+                                           "end_point",
+                                           "mode",
+                                           "dt",
+                                           "max_joint_step",
+                                           "t_max",
+                                           "max_travel",
+                                           "blowup",
+                                           "servo_gain"};
 
 // Adds a scenario's keys to `settings` (those already set, by options, win).
 void add_scenario(const Json& file, const std::string& source,
@@ -498,6 +526,7 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
   const Model& model = *setup.model;
   TeleopOptions& o = setup.options;
   o.command = paper_command();
+  o.command.l = 0.1;  // m/s at the start (SpeedScale::Initial); the paper's runs: d_ref 0, l 3
   o.max_joint_step = 1e-3;
   o.blowup_joint_speed = 100.0;
   State& initial = setup.initial;
@@ -548,7 +577,22 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
                                      ? NullVectorRule::UnitContinuous
                                      : NullVectorRule::Cofactor;
     } else if (key == "d_ref") {
-      o.controller.d_ref = setting_real(v);
+      if (v.value.is_string() && v.value.get<std::string>() == "initial") {
+        o.speed_scale = SpeedScale::Initial;
+      } else {
+        o.speed_scale = SpeedScale::Given;
+        o.controller.d_ref = setting_real(v);
+      }
+    } else if (key == "task") {
+      try {
+        o.controller.task = task_from_directions(setting_string(v));
+      } catch (const InputError& e) {
+        throw InputError(v.name + ": " + e.what());
+      }
+    } else if (key == "rate_limits") {
+      o.controller.model_rate_limits = choose(v, {"model", "none"}) == 0;
+    } else if (key == "max_joint_rate") {
+      o.controller.max_joint_rate = setting_real(v);
     } else if (key == "dls_threshold") {
       o.controller.dls_sigma_threshold = setting_real(v);
     } else if (key == "dls_lambda") {
@@ -640,6 +684,12 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     if (!out_path.empty()) file = std::make_unique<io::OutputFile>(out_path);
     std::ostream& csv = file ? file->stream() : out;
     TeleopSimulation sim(model, o, initial);
+    if (o.command.l > 0.0 && std::abs(sim.sample().speed_ratio) < 1e-3)
+      err << "spacedyn teleop: warning: the end point starts at " << sim.sample().speed_ratio
+          << " of the commanded speed l (" << law_name(o.controller.law)
+          << ", d_ref = " << sim.options().controller.d_ref
+          << "): the run barely moves (a singular start, --d-ref too large, or the joint-rate "
+             "limits)\n";
     write_trajectory_csv_header(model.num_q(), csv);
     write_trajectory_csv_row(sim.sample(), csv);
     StopReason reason = StopReason::None;

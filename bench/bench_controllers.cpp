@@ -37,6 +37,8 @@ Command paper_command() {
 const std::vector<Data>& trajectory() {
   static const std::vector<Data> datas = [] {
     TeleopOptions o;
+    o.speed_scale = SpeedScale::Given;
+    o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
     o.command = paper_command();
     o.t_max = 1.0;
     TeleopSimulation sim(rrc7(), o, start());
@@ -101,6 +103,7 @@ void BM_JointRates(benchmark::State& st) {
   std::vector<State> states;
   {
     TeleopOptions to;
+    to.speed_scale = SpeedScale::Given;
     to.command = c;
     TeleopSimulation sim(rrc7(), to, start());
     for (int k = 0; k < 200; ++k, sim.step()) states.push_back(sim.state());
@@ -151,6 +154,7 @@ BENCHMARK(BM_ControllerOnly)
 // one teleop tick (RK4 step, controller at every stage)
 void BM_TeleopTick(benchmark::State& st) {
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;
   o.controller.law = static_cast<ControlLaw>(st.range(0));
   o.mode = st.range(1) ? TeleopMode::Dynamic : TeleopMode::Kinematic;
   o.command = paper_command();

@@ -638,7 +638,8 @@ TEST(AdversarialApi, EveryBadControllerOptionOfEveryLawGivesBadOptions) {
   };
   const std::vector<Field> fields = {
       {"epsilon", &ControllerOptions::epsilon, {kNaN, kInf, -kInf, -1.0, 0.0, 1e-320}},
-      {"d_ref", &ControllerOptions::d_ref, {kNaN, kInf, -kInf, -1.0, 1e-320}},
+      {"d_ref", &ControllerOptions::d_ref, {kNaN, kInf, -kInf, 1e-320, -1e-320}},
+      {"max_joint_rate", &ControllerOptions::max_joint_rate, {kNaN, -kInf, -1.0, 0.0, 1e-320}},
       {"dls_sigma_threshold",
        &ControllerOptions::dls_sigma_threshold,
        {kNaN, kInf, -1.0, 0.0, 1e-320}},
@@ -666,7 +667,7 @@ TEST(AdversarialApi, EveryBadControllerOptionOfEveryLawGivesBadOptions) {
       }
     }
   }
-  EXPECT_EQ(tried, 21 * 5);
+  EXPECT_EQ(tried, 26 * 5);
   // enums out of range
   for (int k = 0; k < 3; ++k) {
     ++g_bad_inputs;

@@ -117,6 +117,7 @@ TEST(BaseTwist, IsTheTeleopSimulationsBaseTwist) {
   s.q = rrc7_q_init1();
   s.p_WB = Eigen::Vector3d(0.3, -0.1, 0.2);
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
   o.command.S(0) = o.command.S(2) = -1.0 / std::sqrt(2.0);
   o.command.l = 0.1;
   o.momentum << 0.5, -0.2, 0.1, 0.3, 0.4, -0.6;

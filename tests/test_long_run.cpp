@@ -82,6 +82,7 @@ TEST(LongRun, FreeFloatingRk4ConservesMomentumAndEnergy) {
 TEST(LongRun, TeleopKeepsMomentumThroughRankLoss) {
   const Model model(rrc7_parameters());
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
   o.controller.law = ControlLaw::DampedLeastSquares;
   o.command.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;
   o.command.l = 3.0;

@@ -120,6 +120,7 @@ TEST(Robustness, CheckLoadsNamesTheBrokenField) {
 TEST(Robustness, TeleopSimulationRejectsBadStates) {
   const Model model(rrc7_parameters());
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
   o.command.S(0) = 1.0;
   o.command.l = 0.1;
   for (const auto& [field, s] : broken_states(model)) {
@@ -402,6 +403,7 @@ void check_near(const Model& model, const Eigen::VectorXd& q_sing, const Eigen::
           ASSERT_LE(qd.norm(), l / sv(5) * (1.0 + 1e-6));
           break;
         case ControlLaw::NullSpace:
+        case ControlLaw::ScAdjugate:  // not in kAllLaws: n = 7 > m = 6
           break;
       }
     }

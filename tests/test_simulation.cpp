@@ -24,6 +24,7 @@ using spacedyn::test::sci;
 // the paper's command: S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 3
 TeleopOptions paper_options(ControlLaw law, double t_max) {
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
   o.controller.law = law;
   o.command.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;
   o.command.l = 3.0;

@@ -97,7 +97,7 @@ TEST(TeleopCommand, EndPointByNameOnAUrdfModel) {
   std::ostringstream out, err;
   ASSERT_EQ(spacedyn::cli::run({"teleop", "--model", arm6, "--end-point", "tool0", "--law", "pinv",
                                 "--q", "0.1,0.5,-0.4,0.3,0.6,-0.2", "--S", "0,0,1,0,0,0", "--l",
-                                "0.05", "--t-max", "0.01", "--out", csv},
+                                "0.05", "--t-max", "0.01", "--rate-limits", "none", "--out", csv},
                                out, err),
             0)
       << err.str();

@@ -59,6 +59,7 @@ Eigen::VectorXd work(const Model& model, unsigned seed) {
     keep(s.q);
   }
   TeleopOptions o;
+  o.speed_scale = SpeedScale::Given;  // the paper's unscaled SC laws
   o.command.S(1) = 1.0;
   o.command.l = 0.05;
   o.t_max = 0.05;

@@ -1,6 +1,7 @@
 // The failure paths of the API precondition checks (checks.hpp): the messages.
 #include "checks.hpp"
 
+#include <cstdio>
 #include <string>
 
 #include "spacedyn/errors.hpp"
@@ -70,6 +71,22 @@ void fail_mimic(const char* function) {
   throw InputError(std::string(function) +
                    ": the model has mimic joints; the reference algorithms take one coordinate "
                    "per joint: pass model.body_model() and the state of every joint");
+}
+
+// a name as a message shows it: quoted, control characters and bytes >= 0x80 as \xNN
+std::string quoted(const std::string& name) {
+  std::string s = "\"";
+  for (const char ch : name.substr(0, 64)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\') {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
+    } else {
+      s += ch;
+    }
+  }
+  return s + (name.size() > 64 ? "...\"" : "\"");
 }
 
 }  // namespace spacedyn::detail

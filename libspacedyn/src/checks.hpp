@@ -5,11 +5,16 @@
 // the message is built only then, out of line (checks.cpp), so the checks allocate nothing
 // and cost a few compares on the success path.
 #include <Eigen/Core>
+#include <string>
 
 #include "compiler.hpp"
 #include "spacedyn/data.hpp"
 
 namespace spacedyn::detail {
+
+/// `text` as a message shows it: quoted, control characters and bytes >= 0x80 as \xNN, at most
+/// 64 bytes
+std::string quoted(const std::string& text);
 
 // the failure paths (checks.cpp, cold, out of line): each builds its message and throws
 [[noreturn]] SPACEDYN_COLD void fail_foreign(const char* function, const char* argument);

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "checks.hpp"
 #include "inertia_rules.hpp"
 #include "model_cache.hpp"
 #include "spacedyn/errors.hpp"
@@ -84,22 +85,6 @@ void check_finite(const std::string& where, const char* field, const Eigen::Vect
 // every Model gets its own id (copies keep it): Data remembers the model it was made for
 std::atomic<std::uint64_t> g_next_model_id{1};
 
-// a name as a message shows it: quoted, control characters and bytes >= 0x80 as \xNN
-std::string quoted(const std::string& name) {
-  std::string s = "\"";
-  for (const char ch : name.substr(0, 64)) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\') {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      s += buf;
-    } else {
-      s += ch;
-    }
-  }
-  return s + (name.size() > 64 ? "...\"" : "\"");
-}
-
 // the rule of one name: empty string if it is non-empty UTF-8 without control characters
 std::string name_problem(const std::string& name) {
   if (name.empty()) return "name is empty";
@@ -110,8 +95,8 @@ std::string name_problem(const std::string& name) {
     if (c < 0x20 || c == 0x7f) {
       char code[8];
       std::snprintf(code, sizeof code, "0x%02x", c);
-      return "name " + quoted(name) + " has a control character (byte " + std::to_string(i) +
-             " is " + code + ")";
+      return "name " + detail::quoted(name) + " has a control character (byte " +
+             std::to_string(i) + " is " + code + ")";
     }
     if (c < 0x80) {
       ++i;
@@ -136,7 +121,8 @@ std::string name_problem(const std::string& name) {
       valid = !(len == 3 && cp < 0x800) && !(len == 4 && (cp < 0x10000 || cp > 0x10ffff)) &&
               !(cp >= 0xd800 && cp <= 0xdfff);
     if (!valid)
-      return "name " + quoted(name) + " is not valid UTF-8 (at byte " + std::to_string(i) + ")";
+      return "name " + detail::quoted(name) + " is not valid UTF-8 (at byte " + std::to_string(i) +
+             ")";
     i += static_cast<std::size_t>(len);
   }
   return {};
@@ -159,7 +145,7 @@ std::string check_names(const LinkParameters& p) {
     if (!bad.empty()) return where + bad;
     const auto [it, fresh] = seen.emplace(std::string_view(name), static_cast<int>(k) + 1);
     if (!fresh)
-      return where + "name " + quoted(name) + " is also the name of " +
+      return where + "name " + detail::quoted(name) + " is also the name of " +
              (it->second == 0 ? std::string("the base") : link_label(it->second));
   }
   return {};
@@ -223,7 +209,7 @@ std::string check_joints(const LinkParameters& p) {
     if (!bad.empty()) return where + bad;
     const auto [it, fresh] = seen.emplace(std::string_view(name), k + 1);
     if (!fresh)
-      return where + "name " + quoted(name) + " is also the name of joint " +
+      return where + "name " + detail::quoted(name) + " is also the name of joint " +
              std::to_string(it->second);
   }
   for (std::size_t k = 0; k < p.joint_limits.size(); ++k) {
@@ -260,12 +246,12 @@ std::string check_frames(const LinkParameters& p) {
     const std::string where = "frame " + std::to_string(f);
     if (const std::string bad = name_problem(frame.name); !bad.empty()) return where + ": " + bad;
     if (const auto [it, fresh] = seen.emplace(std::string_view(frame.name), f); !fresh)
-      return where + ": name " + quoted(frame.name) + " is also the name of frame " +
+      return where + ": name " + detail::quoted(frame.name) + " is also the name of frame " +
              std::to_string(it->second);
     if (const auto it = bodies.find(frame.name); it != bodies.end())
-      return where + ": name " + quoted(frame.name) + " is also the name of " +
+      return where + ": name " + detail::quoted(frame.name) + " is also the name of " +
              (it->second == 0 ? std::string("the base") : link_label(it->second));
-    const std::string label = where + " " + quoted(frame.name);
+    const std::string label = where + " " + detail::quoted(frame.name);
     if (frame.body < 0 || frame.body > n)
       return label + ": body " + std::to_string(frame.body) + " is not 0.." + std::to_string(n);
     if (!frame.p_LF.allFinite()) return label + ": p_LF has a NaN or infinite entry";
@@ -284,7 +270,7 @@ LinkParameters with_end_points(const LinkParameters& parameters,
   const std::unordered_map<std::string, int> bodies = body_names(p);
   std::vector<const std::string*> chosen(n + 1, nullptr);  // the name that put link i's end point
   for (const std::string& name : names) {
-    const std::string label = "end point " + quoted(name) + ": ";
+    const std::string label = "end point " + detail::quoted(name) + ": ";
     int body = -1;
     Eigen::Vector3d ce = Eigen::Vector3d::Zero(), Qe = Eigen::Vector3d::Zero();
     const auto frame = std::find_if(p.frames.begin(), p.frames.end(),
@@ -305,11 +291,12 @@ LinkParameters with_end_points(const LinkParameters& parameters,
     if (body == 0) throw ModelError(label + "is on the base; end points must be on moving links");
     const std::size_t k = static_cast<std::size_t>(body - 1);
     if (chosen[static_cast<std::size_t>(body)])
-      throw ModelError(
-          label + "link " +
-          quoted(p.link_names.size() == n ? p.link_names[k] : "link" + std::to_string(body)) +
-          " already carries end point " + quoted(*chosen[static_cast<std::size_t>(body)]) +
-          " (one end point per moving link)");
+      throw ModelError(label + "link " +
+                       detail::quoted(p.link_names.size() == n ? p.link_names[k]
+                                                               : "link" + std::to_string(body)) +
+                       " already carries end point " +
+                       detail::quoted(*chosen[static_cast<std::size_t>(body)]) +
+                       " (one end point per moving link)");
     chosen[static_cast<std::size_t>(body)] = &name;
     p.SE[k] = 1;
     p.ce[k] = ce;

@@ -27,7 +27,8 @@ void bind_enums(py::module_& m) {
       .value("ScNullSpace", ControlLaw::ScNullSpace,
              "Eq. (13): qd = l (I - sigma_c n c' Ht_wphi) J' adj(J J') S")
       .value("DampedLeastSquares", ControlLaw::DampedLeastSquares,
-             "qd = J' (J J' + lambda^2 I)^-1 l S, variable damping");
+             "qd = J' (J J' + lambda^2 I)^-1 l S, variable damping")
+      .value("ScAdjugate", ControlLaw::ScAdjugate, "the non-redundant SC law: qd = l adj(J) S");
   py::enum_<SigmaRule>(m, "SigmaRule", "How Eq. (13) bounds sigma_c = 1 / c'c")
       .value("InverseClamped", SigmaRule::InverseClamped, "sigma_c = 1 / max(c'c, epsilon)")
       .value("Literal", SigmaRule::Literal, "sigma_c = max(1 / c'c, epsilon)");
@@ -43,7 +44,11 @@ void bind_enums(py::module_& m) {
       .value("BadState", ControlCode::BadState)
       .value("BadArgument", ControlCode::BadArgument)
       .value("BadOptions", ControlCode::BadOptions)
-      .value("NonFiniteRates", ControlCode::NonFiniteRates);
+      .value("NonFiniteRates", ControlCode::NonFiniteRates)
+      .value("NotSquare", ControlCode::NotSquare);
+  py::enum_<SpeedScale>(m, "SpeedScale", "How a run sets the SC laws' d_ref")
+      .value("Initial", SpeedScale::Initial, "d_ref = speed_reference at the start: speed l")
+      .value("Given", SpeedScale::Given, "controller.d_ref as given (0: the paper's)");
   py::enum_<TeleopMode>(m, "TeleopMode", "Kinematic (RK4 with momentum) or dynamic (servo)")
       .value("Kinematic", TeleopMode::Kinematic)
       .value("Dynamic", TeleopMode::Dynamic);
@@ -56,7 +61,7 @@ void bind_enums(py::module_& m) {
       .value("ControllerError", StopReason::ControllerError)
       .value("NonFinite", StopReason::NonFinite);
   m.def("law_name", &law_name, py::arg("law"),
-        "The law's short name: 'pinv', 'nsm', 'sc_pinv', 'sc_nsm' or 'dls'.");
+        "The law's short name: 'pinv', 'nsm', 'sc_pinv', 'sc_nsm', 'dls' or 'sc_adj'.");
   m.def(
       "law_from_name",
       [](const std::string& name) {
@@ -90,9 +95,28 @@ void bind_controller(py::module_& m) {
                      "DLS: damping acts when sigma_min < this")
       .def_readwrite("dls_lambda_max", &ControllerOptions::dls_lambda_max,
                      "DLS: damping at sigma_min = 0")
+      .def_property(
+          "task", [](const ControllerOptions& self) { return from_matrix(self.task); },
+          [](ControllerOptions& self, py::handle v) {
+            const Eigen::MatrixXd T = to_matrix(v, "ControllerOptions.task", -1, 6);
+            if (T.rows() < 1 || T.rows() > 6)
+              throw py::value_error("ControllerOptions.task: has " + std::to_string(T.rows()) +
+                                    " rows, must have 1 to 6");
+            self.task = T;
+          },
+          "task matrix T (m, 6), 1 <= m <= 6: J_t = T J_GJ, S_t = T S (inertial)")
+      .def_readwrite("model_rate_limits", &ControllerOptions::model_rate_limits,
+                     "scale the rates down to the model's joint velocity limits")
+      .def_readwrite("max_joint_rate", &ControllerOptions::max_joint_rate,
+                     "a rate limit for every joint [rad/s or m/s] (inf: none)")
       .def(
           "copy", [](const ControllerOptions& self) { return ControllerOptions(self); },
           "an independent copy");
+  m.def(
+      "task_from_directions",
+      [](const std::string& directions) { return from_matrix(task_from_directions(directions)); },
+      py::arg("directions"),
+      "The task matrix (m, 6) of a comma list of x, y, z, rx, ry, rz; InputError otherwise.");
   m.def("check_controller_options", &check_controller_options, py::arg("options"),
         "'' if the options are valid, else the message naming the field and value.");
 
@@ -121,6 +145,12 @@ void bind_controller(py::module_& m) {
       .def_readonly("sigma_saturated", &ControlStatus::sigma_saturated,
                     "Eq. (13): the sigma_c bound was active")
       .def_readonly("lambda2", &ControlStatus::lambda2, "DLS damping lambda^2 used")
+      .def_readonly("speed_ratio", &ControlStatus::speed_ratio,
+                    "the task speed the rates give as a fraction of l")
+      .def_readonly("rate_scale", &ControlStatus::rate_scale,
+                    "factor the joint-rate limits applied (1: none)")
+      .def_readonly("limited_joint", &ControlStatus::limited_joint,
+                    "coordinate whose rate limit acted (0-based), or -1")
       .def("ok", &ControlStatus::ok, "code == ControlCode.Ok");
 
   py::class_<ControllerData>(m, "ControllerData",
@@ -167,6 +197,8 @@ void bind_options(py::module_& m) {
   o.def(py::init<>())
       .def_readwrite("controller", &TeleopOptions::controller, "ControllerOptions")
       .def_readwrite("command", &TeleopOptions::command, "Command")
+      .def_readwrite("speed_scale", &TeleopOptions::speed_scale,
+                     "SpeedScale (default Initial: the end point starts at speed l)")
       .def_readwrite("mode", &TeleopOptions::mode, "TeleopMode")
       .def_readwrite("dt", &TeleopOptions::dt, "step [s] (largest step when adaptive)")
       .def_readwrite("max_joint_step", &TeleopOptions::max_joint_step,
@@ -252,6 +284,10 @@ void bind_simulation(py::module_& m) {
                     "rotation of the end-point frame from its initial attitude [rad]")
       .def_readonly("coupling_momentum", &TeleopSample::coupling_momentum,
                     "|Ht_wphi qd| [kg m^2/s]")
+      .def_readonly("speed_ratio", &TeleopSample::speed_ratio,
+                    "the task speed the rates give as a fraction of l")
+      .def_readonly("limited_joint", &TeleopSample::limited_joint,
+                    "coordinate whose rate limit acted (0-based), or -1")
       .def_readonly("travel", &TeleopSample::travel,
                     "end-point displacement along the commanded direction [m]")
       .def_readonly("path_deviation", &TeleopSample::path_deviation,

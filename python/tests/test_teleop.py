@@ -40,7 +40,8 @@ def test_paper_scenario_csv_equals_the_tool(cli_path, tmp_path, name, law, t_max
     options.t_max = float(t_max)
     model = sd.Model(sd.rrc7_parameters())
     result = sd.run_teleop(model, options, initial_state(model, s.configuration))
-    expected = cli_teleop(cli_path, tmp_path, ["--law", law, "--config", "1", "--t-max", t_max])
+    expected = cli_teleop(cli_path, tmp_path, ["--law", law, "--config", "1", "--t-max", t_max,
+                                                "--d-ref", "0", "--l", "3"])
     assert result.to_csv().encode() == expected
     result.to_csv(tmp_path / "py.csv")
     assert (tmp_path / "py.csv").read_bytes() == expected

@@ -1,7 +1,8 @@
-// The five teleoperation laws on the generalized Jacobian. Every law works in
-// the SVD J_GJ = U diag(sigma) V', G = J' U = V diag(sigma):
+// The six teleoperation laws on the task Jacobian J_t = T J_GJ (m x n). Every law but the
+// non-redundant one works in the SVD J_t = U diag(sigma) V', G = J_t' U = V diag(sigma):
 // qd = G diag(w_i) U' x with w_i = 1/sigma_i^2 (pseudoinverse),
-// 1/(sigma_i^2 + lambda^2) (DLS) or prod_{j != i} sigma_j^2 (adjugate).
+// 1/(sigma_i^2 + lambda^2) (DLS) or prod_{j != i} sigma_j^2 (adjugate); the null-space laws
+// add a motion in the null space of J_t; ScAdjugate is Cramer's rule, adj(J_t) x.
 #include "spacedyn/controllers/controller.hpp"
 
 #include <algorithm>
@@ -18,20 +19,23 @@
 namespace spacedyn {
 
 namespace {
-constexpr ControlLaw kLaws[] = {ControlLaw::Pseudoinverse, ControlLaw::NullSpace,
-                                ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace,
-                                ControlLaw::DampedLeastSquares};
-constexpr const char* kLawNames[] = {"pinv", "nsm", "sc_pinv", "sc_nsm", "dls"};
+constexpr ControlLaw kLaws[] = {ControlLaw::Pseudoinverse,      ControlLaw::NullSpace,
+                                ControlLaw::ScPseudoinverse,    ControlLaw::ScNullSpace,
+                                ControlLaw::DampedLeastSquares, ControlLaw::ScAdjugate};
+constexpr const char* kLawNames[] = {"pinv", "nsm", "sc_pinv", "sc_nsm", "dls", "sc_adj"};
+constexpr int kNumLaws = 6;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr const char* kDirections[] = {"x", "y", "z", "rx", "ry", "rz"};
 }  // namespace
 
 const char* law_name(ControlLaw law) {
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < kNumLaws; ++i)
     if (law == kLaws[i]) return kLawNames[i];
   return "?";
 }
 
 bool law_from_name(const std::string& name, ControlLaw& law) {
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < kNumLaws; ++i)
     if (name == kLawNames[i]) {
       law = kLaws[i];
       return true;
@@ -39,7 +43,33 @@ bool law_from_name(const std::string& name, ControlLaw& law) {
   return false;
 }
 
-const char* law_names() { return "pinv, nsm, sc_pinv, sc_nsm, dls"; }
+const char* law_names() { return "pinv, nsm, sc_pinv, sc_nsm, dls, sc_adj"; }
+
+TaskMatrix task_from_directions(const std::string& list) {
+  TaskMatrix T(0, 6);
+  bool used[6] = {};
+  std::size_t begin = 0;
+  int m = 0;
+  const auto fail = [&](const std::string& why) -> void {
+    throw InputError("task " + detail::quoted(list) + ": " + why +
+                     " (a comma list of x, y, z, rx, ry, rz, each at most once)");
+  };
+  while (true) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string item = list.substr(begin, end - begin);
+    int k = 0;
+    while (k < 6 && item != kDirections[k]) ++k;
+    if (item.empty()) fail("an empty item");
+    if (k == 6) fail(detail::quoted(item) + " is not a direction");
+    if (used[k]) fail(detail::quoted(item) + " is given twice");
+    used[k] = true;
+    T.conservativeResize(m + 1, 6);
+    T.row(m++) = Vector6d::Unit(k).transpose();
+    if (end == list.size()) break;
+    begin = end + 1;
+  }
+  return T;
+}
 
 JacobianSvd::JacobianSvd(int n)
     : G(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6)),
@@ -116,17 +146,72 @@ int jacobi_sweeps(double* GU, int n) {
   return 30;
 }
 
+// The same rotations for a task of m < 6 rows, one pair at a time in row-cyclic order, on
+// the first m columns of GU ((n + 6) x 6; rows n .. n + m - 1 hold U).
+int jacobi_sweeps_cyclic(double* GU, int n, int m) {
+  const int stride = n + 6, rows = n + m;
+  double* const col[6] = {
+      GU, GU + stride, GU + 2 * stride, GU + 3 * stride, GU + 4 * stride, GU + 5 * stride};
+  for (int sweep = 1; sweep <= 30; ++sweep) {
+    double norm2[6];
+    for (int i = 0; i < m; ++i)
+      norm2[i] = Eigen::Map<const Eigen::VectorXd>(col[i], n).squaredNorm();
+    bool rotated = false, large = false;
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j) {
+        const double g = Eigen::Map<const Eigen::VectorXd>(col[i], n).dot(
+            Eigen::Map<const Eigen::VectorXd>(col[j], n));
+        const double a = norm2[i], b = norm2[j];
+        if (!(g * g > 1e-30 * a * b)) continue;
+        rotated = true;
+        large = large || g * g >= 1e-18 * a * b;
+        const double d = b - a, r = std::sqrt(d * d + 4.0 * g * g), p = std::abs(d) + r;
+        const double inv_q = 1.0 / std::sqrt(p * p + 4.0 * g * g), sign = d >= 0.0 ? 2.0 : -2.0;
+        const double c = p * inv_q, sn = sign * g * inv_q, tg = sign * g * g / p;
+        norm2[i] = a - tg;
+        norm2[j] = b + tg;
+        for (int k = 0; k < rows; ++k) {
+          const double x = col[i][k], y = col[j][k];
+          col[i][k] = c * x - sn * y;
+          col[j][k] = sn * x + c * y;
+        }
+      }
+    if (!rotated || !large) return sweep;
+  }
+  return 30;
+}
+
 }  // namespace
 
-void JacobianSvd::compute(const Matrix6Xd& J) {
+void JacobianSvd::compute(const Matrix6Xd& J, int rows) {
   detail::check_out_columns("JacobianSvd::compute", "J", J.cols(), G.rows());
+  if (rows < 1 || rows > 6)
+    throw InputError("JacobianSvd::compute: m = " + std::to_string(rows) + ": must be 1 to 6");
+  if (rows != m) warm = false;  // U is of another size
+  m = rows;
+  const int n = static_cast<int>(G.rows());
+  if (m < 6) {
+    // from the previous U or the identity: rotate the first m columns of [J' U; U]
+    if (!(warm && warm_start)) {
+      U.setZero();
+      U.topLeftCorner(m, m).setIdentity();
+    }
+    GU.setZero();
+    GU.topLeftCorner(n, m).noalias() = J.topRows(m).transpose() * U.topLeftCorner(m, m);
+    GU.block(n, 0, m, m) = U.topLeftCorner(m, m);
+    sweeps = jacobi_sweeps_cyclic(GU.data(), n, m);
+    G = GU.topRows(n);
+    U.topLeftCorner(m, m) = GU.block(n, 0, m, m);
+    sigma2 = G.colwise().squaredNorm().transpose();
+    warm = true;
+    return;
+  }
   // start from the previous U (warm) or the eigenvectors of J J' (cold) ...
   if (!(warm && warm_start)) {
     M.noalias() = J * J.transpose();
     eig.compute(M);
     U = eig.eigenvectors();
   }
-  const int n = static_cast<int>(G.rows());
   GU.topRows(n).noalias() = J.transpose() * U;
   GU.bottomRows<6>() = U;
   // ... and rotate pairs of columns of G (and U) until they are orthogonal
@@ -142,7 +227,20 @@ ControllerData::ControllerData(const Model& model)
       svd(model.num_q()),
       n(Eigen::VectorXd::Zero(model.num_q())),
       n_previous(Eigen::VectorXd::Zero(model.num_q())),
-      y(Eigen::VectorXd::Zero(model.num_q())) {}
+      y(Eigen::VectorXd::Zero(model.num_q())),
+      J_t(Matrix6Xd::Zero(6, model.num_q())),
+      N(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
+      C(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.num_q())),
+      rate_limit(Eigen::VectorXd::Constant(model.num_q(), kInfinity)) {
+  // a joint's velocity limit bounds its coordinate's rate through the mimic multiplier
+  for (int i = 1; i <= model.num_links(); ++i) {
+    const std::optional<JointLimits>& limits = model.joint_limits(i);
+    const double multiplier = std::abs(model.joint_multiplier(i));
+    if (!limits || !(limits->velocity >= 0.0) || multiplier == 0.0) continue;
+    double& bound = rate_limit(model.joint_coordinate(i));
+    bound = std::min(bound, limits->velocity / multiplier);
+  }
+}
 
 namespace {
 
@@ -156,21 +254,68 @@ Vector6d products_of_others(const Vector6d& r) {
   return prefix.cwiseProduct(suffix);
 }
 
-// out = G diag(w) U' x
+// x^k, k >= 1, multiplied from the left as x * x * ... * x
+double power(double x, int k) {
+  double p = x;
+  for (int i = 1; i < k; ++i) p *= x;
+  return p;
+}
+
+// out = G diag(w) U' x (the entries beyond m of U, G and x are zero)
 void spectral_product(const JacobianSvd& svd, const Vector6d& w, const Vector6d& x,
                       Eigen::Ref<Eigen::VectorXd> out) {
   const Vector6d g = (svd.U.transpose() * x).cwiseProduct(w);
   out.noalias() = svd.G * g;
 }
 
-// n_i = (-1)^i det(J without column i), 0-based (the cofactor null vector)
-void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen::VectorXd> n) {
-  const Eigen::Index cols = J.cols();
-  for (Eigen::Index i = 0; i < cols; ++i) {
-    minor.leftCols(i) = J.leftCols(i);
-    minor.rightCols(cols - 1 - i) = J.rightCols(cols - 1 - i);
-    n(i) = (i % 2 == 0 ? 1.0 : -1.0) * minor.determinant();
+// square matrices of the task's size without allocation
+using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+
+// det(J with its column i (m x m: the first m rows and columns) replaced by x, or removed
+// when J has m + 1 columns): the cofactor forms of the null vector and of adj(J) x
+template <typename Minor>
+double column_minor(const Matrix6Xd& J, int m, int i, const Vector6d* x, Minor& minor) {
+  const int cols = static_cast<int>(J.cols());
+  if (x) {
+    minor = J.topRows(m);
+    minor.col(i) = x->head(m);
+  } else {
+    minor.leftCols(i) = J.topLeftCorner(m, i);
+    minor.rightCols(cols - 1 - i) = J.topRightCorner(m, cols - 1 - i);
   }
+  return minor.determinant();
+}
+
+// n_i = (-1)^i det(J without column i), 0-based (the cofactor null vector of m x (m + 1) J)
+void cofactor_null_vector(const Matrix6Xd& J, int m, Matrix6d& minor,
+                          Eigen::Ref<Eigen::VectorXd> n) {
+  TaskSquare small(m, m);
+  for (Eigen::Index i = 0; i < J.cols(); ++i) {
+    const int k = static_cast<int>(i);
+    const double d =
+        m == 6 ? column_minor(J, 6, k, nullptr, minor) : column_minor(J, m, k, nullptr, small);
+    n(i) = (i % 2 == 0 ? 1.0 : -1.0) * d;
+  }
+}
+
+// (adj(J) x)_i = det(J with column i replaced by x) (Cramer's rule, J m x m): exact at every
+// rank, J adj(J) x = det(J) x
+void adjugate_solve(const Matrix6Xd& J, int m, const Vector6d& x, Matrix6d& minor,
+                    Eigen::Ref<Eigen::VectorXd> out) {
+  TaskSquare small(m, m);
+  for (int i = 0; i < m; ++i)
+    out(i) = m == 6 ? column_minor(J, 6, i, &x, minor) : column_minor(J, m, i, &x, small);
+}
+
+// 1 / sigma_i^2 of the directions the SVD resolves, 0 for round-off and the entries beyond m
+// (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
+Vector6d resolved_inverse(const JacobianSvd& svd) {
+  const Vector6d& lambda = svd.sigma2;
+  const double floor = 1e-30 * lambda.maxCoeff();
+  Vector6d inv = Vector6d::Zero();
+  for (int j = 0; j < 6; ++j)
+    if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
+  return inv;
 }
 
 // the unit vector orthogonal to the columns G_i (sigma_i > 0) of the SVD: one
@@ -179,13 +324,7 @@ void cofactor_null_vector(const Matrix6Xd& J, Matrix6d& minor, Eigen::Ref<Eigen:
 // unit vector e_k least in their span
 void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previous,
                            Eigen::Ref<Eigen::VectorXd> n) {
-  // directions with sigma_j < 1e-15 sigma_max are round-off, i.e. null directions
-  // (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
-  const Vector6d& lambda = svd.sigma2;
-  const double floor = 1e-30 * lambda.maxCoeff();
-  Vector6d inv = Vector6d::Zero();
-  for (int j = 0; j < 6; ++j)
-    if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
+  const Vector6d inv = resolved_inverse(svd);
   auto project_out = [&] {
     const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
     n.noalias() -= svd.G * proj;
@@ -212,15 +351,66 @@ void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previo
   n.normalize();
 }
 
+// an orthonormal basis of the null space of J (its first r columns of N, r = n - m): pivoted
+// Gram-Schmidt of the unit vectors e_k, each time the one with the largest part outside
+// span(G) and the columns found so far, projected out twice. The laws depend on the null space
+// only, not on the basis chosen.
+void null_space_basis(const JacobianSvd& svd, int r, Eigen::MatrixXd& N) {
+  const Vector6d inv = resolved_inverse(svd);
+  const Eigen::Index n = N.rows();
+  for (int j = 0; j < r; ++j) {
+    Eigen::Index k = 0;
+    double most = -1.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double outside =
+          1.0 - svd.G.row(i).cwiseAbs2().dot(inv.transpose()) - N.row(i).head(j).squaredNorm();
+      if (outside > most) most = outside, k = i;
+    }
+    auto v = N.col(j);
+    v.setZero();
+    v(k) = 1.0;
+    for (int pass = 0; pass < 2; ++pass) {
+      const Vector6d proj = (svd.G.transpose() * v).cwiseProduct(inv);
+      v.noalias() -= svd.G * proj;
+      for (int i = 0; i < j; ++i) v -= N.col(i).dot(v) * N.col(i);
+    }
+    v.normalize();
+  }
+}
+
+// det(J J') = prod sigma_i^2, formed from sigma^2 / sigma_max^2 (no overflow on the way)
+double svd_determinant(const JacobianSvd& svd) {
+  const Vector6d& lambda = svd.sigma2;
+  const double lmax = lambda.maxCoeff();
+  if (!(lmax > 0.0)) return 0.0;
+  const int m = svd.m;
+  return m == 6 ? lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod()
+                : power(lmax, m) * (lambda.head(m) / lmax).prod();
+}
+
 // a positive option: at least the smallest normal double (a subnormal's reciprocal overflows)
 bool positive(double x) { return std::isfinite(x) && x >= DBL_MIN; }
 
+bool is_all_six(const TaskMatrix& T) { return T.rows() == 6 && T == TaskMatrix::Identity(6, 6); }
+
+// a task matrix of 1 to 6 finite rows of full row rank: det(T T') >= 1e-18 prod |T_i|^2
+// (Hadamard's ratio, 1 for orthogonal rows)
+bool task_ok(const TaskMatrix& T) {
+  if (is_all_six(T)) return true;
+  if (T.rows() < 1 || T.rows() > 6 || !T.allFinite()) return false;
+  const TaskSquare TTt = T * T.transpose();
+  double scale = 1.0;
+  for (Eigen::Index i = 0; i < T.rows(); ++i) scale *= TTt(i, i);
+  return scale > 0.0 && TTt.determinant() >= 1e-18 * scale;
+}
+
 bool options_ok(const ControllerOptions& o) {
-  return static_cast<unsigned>(o.law) <= static_cast<unsigned>(ControlLaw::DampedLeastSquares) &&
+  return static_cast<unsigned>(o.law) <= static_cast<unsigned>(ControlLaw::ScAdjugate) &&
          static_cast<unsigned>(o.sigma_rule) <= static_cast<unsigned>(SigmaRule::Literal) &&
          static_cast<unsigned>(o.null_vector) <= static_cast<unsigned>(NullVectorRule::Cofactor) &&
-         positive(o.epsilon) && (o.d_ref == 0.0 || positive(o.d_ref)) &&
-         positive(o.dls_sigma_threshold) && positive(o.dls_lambda_max);
+         positive(o.epsilon) && (o.d_ref == 0.0 || positive(std::abs(o.d_ref))) &&
+         positive(o.dls_sigma_threshold) && positive(o.dls_lambda_max) &&
+         !std::isnan(o.max_joint_rate) && o.max_joint_rate >= DBL_MIN && task_ok(o.task);
 }
 
 // the last guard of every law: rates that are not finite become zero, NonFiniteRates
@@ -246,8 +436,8 @@ std::string check_controller_options(const ControllerOptions& o) {
     os << "controller." << field << " = " << v << ": must be " << rule;
     return os.str();
   };
-  if (static_cast<unsigned>(o.law) > static_cast<unsigned>(ControlLaw::DampedLeastSquares))
-    return bad("law", static_cast<int>(o.law), "one of the five ControlLaw values");
+  if (static_cast<unsigned>(o.law) > static_cast<unsigned>(ControlLaw::ScAdjugate))
+    return bad("law", static_cast<int>(o.law), "one of the six ControlLaw values");
   if (static_cast<unsigned>(o.sigma_rule) > static_cast<unsigned>(SigmaRule::Literal))
     return bad("sigma_rule", static_cast<int>(o.sigma_rule), "one of the SigmaRule values");
   if (static_cast<unsigned>(o.null_vector) > static_cast<unsigned>(NullVectorRule::Cofactor))
@@ -259,26 +449,40 @@ std::string check_controller_options(const ControllerOptions& o) {
     return m.str();
   }() + ")";
   if (!positive(o.epsilon)) return bad("epsilon", o.epsilon, pos.c_str());
-  if (!(o.d_ref == 0.0 || positive(o.d_ref)))
-    return bad("d_ref", o.d_ref, ("0 (no scaling) or " + pos).c_str());
+  if (!(o.d_ref == 0.0 || positive(std::abs(o.d_ref))))
+    return bad("d_ref", o.d_ref,
+               "0 (no scaling) or finite with |d_ref| >= 2.2250738585072014e-308");
   if (!positive(o.dls_sigma_threshold))
     return bad("dls_sigma_threshold", o.dls_sigma_threshold, pos.c_str());
-  return bad("dls_lambda_max", o.dls_lambda_max, pos.c_str());
+  if (!positive(o.dls_lambda_max)) return bad("dls_lambda_max", o.dls_lambda_max, pos.c_str());
+  if (std::isnan(o.max_joint_rate) || !(o.max_joint_rate >= DBL_MIN))
+    return bad("max_joint_rate", o.max_joint_rate,
+               "positive (>= 2.2250738585072014e-308), or infinite (no limit)");
+  os << "controller.task (" << o.task.rows()
+     << " rows): must have 1 to 6 finite rows of full row rank (det(T T') >= 1e-18 times the "
+        "product of the squared row norms)";
+  return os.str();
 }
 
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out) {
   if (out.size() != svd.G.rows())
     detail::fail_entries("adjugate_product", "out", out.size(), svd.G.rows(), "joint");
+  const int m = svd.m;
   const Vector6d& lambda = svd.sigma2;
-  const double s = d_ref > 0.0 ? std::pow(d_ref, 1.0 / 6.0) : lambda.maxCoeff();
+  const double s = d_ref != 0.0 ? (m == 6 ? std::pow(std::abs(d_ref), 1.0 / 6.0)
+                                          : std::pow(std::abs(d_ref), 1.0 / m))
+                                : lambda.maxCoeff();
   if (!(s > 0.0)) {
     out.setZero();
     return;
   }
-  // prod_{j != i} lambda_j = s^5 prod (lambda_j / s); with d_ref = s^6 divide by it
-  const double factor = d_ref > 0.0 ? 1.0 / s : s * s * s * s * s;
-  spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
+  // prod_{j != i} lambda_j = s^(m-1) prod (lambda_j / s); with |d_ref| = s^m divide by it
+  const double factor = d_ref != 0.0 ? (d_ref > 0.0 ? 1.0 : -1.0) / s
+                                     : (m == 6 ? s * s * s * s * s : power(s, m - 1));
+  Vector6d r = lambda / s;
+  for (int i = m; i < 6; ++i) r(i) = 1.0;  // neutral in the products
+  spectral_product(svd, products_of_others(r) * factor, x, out);
 }
 
 namespace {
@@ -288,7 +492,8 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
                               const Command& command, const ControllerOptions& opt,
                               Eigen::Ref<Eigen::VectorXd> qd);
 
-// bad arguments, options or command, or a law undefined for the model: the status, else Ok
+// bad arguments, options or command, or a law undefined for the model and task: the status,
+// else Ok
 ControlCode check(const Model& model, const Data& data, const ControllerData& cd,
                   const Command& command, const ControllerOptions& opt, Eigen::Index qd_size) {
   const int n = model.num_q();
@@ -297,13 +502,54 @@ ControlCode check(const Model& model, const Data& data, const ControllerData& cd
     return ControlCode::BadArgument;
   if (!options_ok(opt)) return ControlCode::BadOptions;
   if (!command_ok(command)) return ControlCode::BadCommand;
+  const int m = static_cast<int>(opt.task.rows());
   const bool null_space_law =
       opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
-  if (n < 6 || (null_space_law && n != 7)) return ControlCode::NotRedundant;
+  if (n < m || (null_space_law && n == m)) return ControlCode::NotRedundant;
+  if (opt.law == ControlLaw::ScAdjugate && n != m) return ControlCode::NotSquare;
   return ControlCode::Ok;
 }
 
+// after the law: the joint-rate limits (one factor for the whole vector) and the speed the
+// rates give along the task, S_t' J_t qd / (l S_t' S_t)
+void limit_rates(const ControllerData& cd, const ControllerOptions& opt, const Matrix6Xd& J,
+                 const Vector6d& S, double l, ControlStatus& st, Eigen::Ref<Eigen::VectorXd> qd) {
+  double scale = 1.0;
+  for (Eigen::Index k = 0; k < qd.size(); ++k) {
+    const double limit =
+        opt.model_rate_limits ? std::min(cd.rate_limit(k), opt.max_joint_rate) : opt.max_joint_rate;
+    if (std::abs(qd(k)) * scale > limit) {
+      scale = limit / std::abs(qd(k));
+      st.limited_joint = static_cast<int>(k);
+    }
+  }
+  if (st.limited_joint >= 0) {
+    qd *= scale;
+    st.rate_scale = scale;
+  }
+  const Vector6d Jqd = J * qd;  // rows beyond m are not read: S is 0 there
+  const double SS = S.squaredNorm();
+  if (l > 0.0 && SS > 0.0) st.speed_ratio = S.dot(Jqd) / (l * SS);
+}
+
 }  // namespace
+
+double speed_reference(const Model& model, const Data& data, ControllerData& cd,
+                       const ControllerOptions& opt) {
+  const bool sc_law = opt.law == ControlLaw::ScPseudoinverse ||
+                      opt.law == ControlLaw::ScNullSpace || opt.law == ControlLaw::ScAdjugate;
+  const int m = static_cast<int>(opt.task.rows());
+  if (!sc_law || data.model_id != model.id() || cd.model_id != model.id() || !task_ok(opt.task) ||
+      !data.J_GJ.allFinite() || (opt.law == ControlLaw::ScAdjugate && model.num_q() != m))
+    return 0.0;
+  cd.J_t.topRows(m).noalias() = opt.task * data.J_GJ;
+  if (opt.law == ControlLaw::ScAdjugate) {
+    const TaskSquare J = cd.J_t.topLeftCorner(m, m);
+    return J.determinant();
+  }
+  cd.svd.compute(cd.J_t, m);
+  return svd_determinant(cd.svd);
+}
 
 ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, const State& state,
                           const Command& command, const ControllerOptions& opt,
@@ -330,25 +576,49 @@ ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, Controll
 
 namespace {
 
+ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, const Matrix6Xd& J,
+                        int m, const Vector6d& S, double l, const ControllerOptions& opt,
+                        Eigen::Ref<Eigen::VectorXd> qd);
+
 ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
                               const Command& command, const ControllerOptions& opt,
                               Eigen::Ref<Eigen::VectorXd> qd) {
-  ControlStatus st;
   // a non-finite state (q, base pose) gives a non-finite J_GJ: refuse it before the
   // SVD, so that neither the rates nor the warm start see a NaN
-  const Matrix6Xd& J = data.J_GJ;
-  if (!J.allFinite()) {
+  if (!data.J_GJ.allFinite()) {
+    ControlStatus st;
     st.code = ControlCode::BadState;
     return st;
   }
-  // the SVD of J_GJ; det = prod sigma^2 formed from sigma^2 / sigma_max^2
-  cd.svd.compute(J);
+  // the task: J_t = T J_GJ and S_t = T S (the paper's J_GJ and S for the default task)
+  const int m = static_cast<int>(opt.task.rows());
+  const bool all_six = is_all_six(opt.task);
+  Vector6d S = command.S;
+  if (!all_six) {
+    cd.J_t.topRows(m).noalias() = opt.task * data.J_GJ;
+    S.setZero();
+    S.head(m).noalias() = opt.task * command.S;
+  }
+  const Matrix6Xd& J = all_six ? data.J_GJ : cd.J_t;
+  ControlStatus st = law_rates(model, data, cd, J, m, S, command.l, opt, qd);
+  if (st.ok()) limit_rates(cd, opt, J, S, command.l, st, qd);
+  return st;
+}
+
+ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, const Matrix6Xd& J,
+                        int m, const Vector6d& S, double l, const ControllerOptions& opt,
+                        Eigen::Ref<Eigen::VectorXd> qd) {
+  ControlStatus st;
+  const int n = static_cast<int>(qd.size());
+  // the SVD of J_t; det = prod sigma^2 formed from sigma^2 / sigma_max^2
+  cd.svd.compute(J, m);
   const Vector6d& lambda = cd.svd.sigma2;
-  const double lmax = lambda.maxCoeff();
-  st.sigma_min = std::sqrt(lambda.minCoeff());
-  st.det_JJt = lmax > 0.0 ? lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod() : 0.0;
-  const bool singular = !(lambda.minCoeff() > 1e-28 * lmax);
-  const Vector6d xd = command.l * command.S;
+  const double lmax = lambda.maxCoeff(),
+               lmin = m == 6 ? lambda.minCoeff() : lambda.head(m).minCoeff();
+  st.sigma_min = std::sqrt(lmin);
+  st.det_JJt = svd_determinant(cd.svd);
+  const bool singular = !(lmin > 1e-28 * lmax);
+  const Vector6d xd = l * S;
 
   // Eq. (6) with gamma = 0, and damped least squares with variable damping
   if (opt.law == ControlLaw::Pseudoinverse || opt.law == ControlLaw::DampedLeastSquares) {
@@ -370,16 +640,74 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
 
   // Eq. (14): l J' adj(J J') S
   if (opt.law == ControlLaw::ScPseudoinverse) {
-    adjugate_product(cd.svd, command.S, opt.d_ref, qd);
-    qd *= command.l;
+    adjugate_product(cd.svd, S, opt.d_ref, qd);
+    qd *= l;
     return st;
   }
 
-  // null vector of J_GJ: cofactors, normalised for the unit rule; along a
-  // trajectory, or at rank < 6, the unit vector orthogonal to the six right
+  // the non-redundant SC law: l adj(J) S, J adj(J) S = det(J) S
+  if (opt.law == ControlLaw::ScAdjugate) {
+    adjugate_solve(J, m, S, cd.minor, qd);
+    qd *= opt.d_ref != 0.0 ? l / opt.d_ref : l;
+    return st;
+  }
+
+  if (!model.free_base()) data.Ht_wphi.setZero();
+  const int r = n - m;  // degrees of redundancy
+  if (r > 1) {
+    // Eq. (9) and (13) with a null-space basis N: qd = y - N C' f(C C') Ht_wphi y, C = Ht_wphi N,
+    // f the pseudoinverse (Eq. 9) or the bounded inverse of sigma_c (Eq. 13) on C C''s
+    // eigenvalues (for r = 1 the paper's c' / c'c)
+    null_space_basis(cd.svd, r, cd.N);
+    const auto N = cd.N.leftCols(r);
+    auto C = cd.C.leftCols(r);
+    C.noalias() = data.Ht_wphi * N;
+    st.cTc = C.squaredNorm();
+    const bool sc = opt.law == ControlLaw::ScNullSpace;
+    if (!sc && singular) {
+      st.code = ControlCode::SingularJacobian;
+      return st;
+    }
+    if ((!sc || opt.sigma_rule == SigmaRule::Literal) && st.cTc == 0.0) {
+      st.code = ControlCode::VanishingC;
+      return st;
+    }
+    if (sc) {
+      adjugate_product(cd.svd, S, opt.d_ref, cd.y);
+      cd.y *= l;
+    } else {
+      spectral_product(cd.svd, resolved_inverse(cd.svd), xd, cd.y);
+    }
+    const Eigen::Matrix3d CCt = C * C.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(CCt);
+    const Eigen::Vector3d& mu = eig.eigenvalues();  // increasing
+    const int rank = std::min(r, 3);                // C C' has at most min(r, 3) non-zero ones
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int k = 3 - rank; k < 3; ++k) {
+      if (!(mu(k) > 1e-14 * mu(2))) continue;  // round-off of a rank-deficient C
+      if (!sc) {
+        f(k) = 1.0 / mu(k);
+      } else if (opt.sigma_rule == SigmaRule::InverseClamped) {
+        st.sigma_saturated = st.sigma_saturated || !(mu(k) > opt.epsilon);
+        f(k) = 1.0 / std::max(mu(k), opt.epsilon);
+      } else {
+        st.sigma_saturated = st.sigma_saturated || !(1.0 / mu(k) > opt.epsilon);
+        f(k) = std::max(1.0 / mu(k), opt.epsilon);
+      }
+    }
+    const Eigen::Vector3d z =
+        eig.eigenvectors() *
+        (f.cwiseProduct(eig.eigenvectors().transpose() * (data.Ht_wphi * cd.y)));
+    qd = cd.y;
+    qd.noalias() -= N * (C.transpose() * z);
+    return st;
+  }
+
+  // null vector of J_t: cofactors, normalised for the unit rule; along a
+  // trajectory, or at rank < m, the unit vector orthogonal to the m right
   // singular vectors G_i (sign continuity makes the two the same)
   if (opt.null_vector == NullVectorRule::Cofactor || !cd.has_previous_n)
-    cofactor_null_vector(J, cd.minor, cd.n);
+    cofactor_null_vector(J, m, cd.minor, cd.n);
   if (opt.null_vector == NullVectorRule::UnitContinuous) {
     const double norm = cd.n.norm();
     if (!cd.has_previous_n && norm > 1e-150 && !singular)
@@ -391,7 +719,6 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     cd.has_previous_n = true;
   }
   // c = Ht_wphi n (Eq. 2 terms from the base coupling of generalized_jacobian)
-  if (!model.free_base()) data.Ht_wphi.setZero();
   cd.c.noalias() = data.Ht_wphi * cd.n;
   st.cTc = cd.c.squaredNorm();
 
@@ -405,7 +732,8 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
       st.code = ControlCode::VanishingC;
       return st;
     }
-    spectral_product(cd.svd, lambda.cwiseInverse(), xd, cd.y);
+    spectral_product(cd.svd, m == 6 ? Vector6d(lambda.cwiseInverse()) : resolved_inverse(cd.svd),
+                     xd, cd.y);
     const double gamma = -cd.c.dot(data.Ht_wphi * cd.y) / st.cTc;
     qd = cd.y + gamma * cd.n;
     return st;
@@ -424,8 +752,8 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     st.sigma_saturated = !(1.0 / st.cTc > opt.epsilon);
     sigma_c = st.sigma_saturated ? opt.epsilon : 1.0 / st.cTc;
   }
-  adjugate_product(cd.svd, command.S, opt.d_ref, cd.y);
-  cd.y *= command.l;
+  adjugate_product(cd.svd, S, opt.d_ref, cd.y);
+  cd.y *= l;
   qd = cd.y - (sigma_c * cd.c.dot(data.Ht_wphi * cd.y)) * cd.n;
   return st;
 }

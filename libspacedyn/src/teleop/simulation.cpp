@@ -39,9 +39,16 @@ bool finite(const State& x) {
 
 // every number a CSV row or a report shows is finite (cTc may be NaN: "not defined")
 bool finite(const TeleopSample& x) {
-  const double scalars[] = {x.t,         x.base_angle,        x.det_JJt,
-                            x.sigma_min, x.orientation_error, x.coupling_momentum,
-                            x.travel,    x.path_deviation,    x.momentum_error};
+  const double scalars[] = {x.t,
+                            x.base_angle,
+                            x.det_JJt,
+                            x.sigma_min,
+                            x.orientation_error,
+                            x.coupling_momentum,
+                            x.speed_ratio,
+                            x.travel,
+                            x.path_deviation,
+                            x.momentum_error};
   for (const double v : scalars)
     if (!std::isfinite(v)) return false;
   return x.q.allFinite() && x.qd.allFinite() && x.p_WE.allFinite() && x.w_WB.allFinite() &&
@@ -61,6 +68,8 @@ std::string check_teleop_options(const TeleopOptions& o) {
   const std::string fpos = "finite and " + pos;
   if (static_cast<unsigned>(o.mode) > static_cast<unsigned>(TeleopMode::Dynamic))
     return bad("mode", static_cast<int>(o.mode), "", "Kinematic or Dynamic");
+  if (static_cast<unsigned>(o.speed_scale) > static_cast<unsigned>(SpeedScale::Given))
+    return bad("speed_scale", static_cast<int>(o.speed_scale), "", "Initial or Given");
   if (!(std::isfinite(o.dt) && positive(o.dt))) return bad("dt", o.dt, " s", fpos);
   if (o.wrench_L.cols() > 0 && o.mode == TeleopMode::Kinematic)
     return "wrench_L: only the dynamic mode takes external wrenches (the kinematic mode "
@@ -121,7 +130,9 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   const Eigen::Vector3d Sv = opt_.command.S.head<3>();
   direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();
 
-  // initial rates: commanded joint rates and the momentum solution for the base
+  // the SC laws' d_ref, then the initial rates: commanded joint rates and the momentum
+  // solution for the base
+  scale_speed();
   ControlStatus status;
   evaluate(state_, state_.qd, state_.v_WB, state_.w_WB, status);
   q_WB0_ = state_.q_WB;
@@ -133,6 +144,13 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
           "the initial state gives rates or diagnostics that are not finite (a model, state or "
           "momentum too large?)");
   previous_sample_ = sample_;
+}
+
+void TeleopSimulation::scale_speed() {
+  if (opt_.speed_scale != SpeedScale::Initial) return;
+  generalized_jacobian(model_, data_, state_, opt_.controller.endpoint);
+  const double d_ref = speed_reference(model_, data_, cdata_, opt_.controller);
+  if (std::isfinite(d_ref) && std::abs(d_ref) >= DBL_MIN) opt_.controller.d_ref = d_ref;
 }
 
 void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
@@ -162,6 +180,8 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.det_JJt = status.det_JJt;
   s.sigma_min = status.sigma_min;
   s.cTc = status.cTc;
+  s.speed_ratio = status.speed_ratio;
+  s.limited_joint = status.limited_joint;
   s.code = status.code;
   if (model_.free_base()) {
     s.coupling_momentum = (data_.Ht_wphi * state_.qd).norm();
@@ -199,6 +219,7 @@ void TeleopSimulation::set_command(const Command& command) {
 void TeleopSimulation::set_law(ControlLaw law) {
   opt_.controller.law = law;
   cdata_.reset();
+  scale_speed();
   refresh_rates();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
-// Cartesian velocity teleoperation controllers of a redundant free-flying arm
-// (Nenchev & Yoshida 1999; equations as corrected in docs/teleoperation.md): one
-// interface, five laws, allocation-free per call after set-up.
+// Cartesian velocity teleoperation controllers of a free-flying arm (Nenchev & Yoshida 1999,
+// generalised to a task of m <= 6 end-point directions; equations in docs/teleoperation.md):
+// one interface, six laws, allocation-free per call after set-up.
 #include <Eigen/Eigenvalues>
 #include <cstdint>
 #include <limits>
@@ -11,22 +11,36 @@
 
 namespace spacedyn {
 
-/// The redundancy-resolution law.
+/// The redundancy-resolution law. J is the task Jacobian J_t = T J_GJ (m x n) and S the
+/// commanded task direction S_t = T S (ControllerOptions::task); with the default task
+/// (T = I, m = 6) they are the paper's J_GJ and S.
 enum class ControlLaw {
   Pseudoinverse,       ///< Eq. (6), gamma = 0: qd = J+ l S
-  NullSpace,           ///< Eq. (9): qd = (I - n c+ Ht_wphi) J+ l S
+  NullSpace,           ///< Eq. (9): qd = (I - N C+ Ht_wphi) J+ l S, C = Ht_wphi N; n > m
   ScPseudoinverse,     ///< Eq. (14): qd = l J' adj(J J') S
-  ScNullSpace,         ///< Eq. (13): qd = l (I - sigma_c n c' Ht_wphi) J' adj(J J') S
+  ScNullSpace,         ///< Eq. (13): qd = (I - N C' (C C')_eps^-1 Ht_wphi) l J' adj(J J') S; n > m
   DampedLeastSquares,  ///< qd = J' (J J' + lambda^2 I)^-1 l S, variable damping
+  ScAdjugate,          ///< the non-redundant SC law (n = m): qd = l adj(J) S
 };
 
 /// The law's short name, as the tool's options, scenario files and telemetry write it:
-/// "pinv", "nsm", "sc_pinv", "sc_nsm", "dls" (in the order of ControlLaw).
+/// "pinv", "nsm", "sc_pinv", "sc_nsm", "dls", "sc_adj" (in the order of ControlLaw).
 const char* law_name(ControlLaw law);
 /// The law named `name` (one of law_name's); false, and `law` unchanged, for any other text.
 bool law_from_name(const std::string& name, ControlLaw& law);
-/// Every law's name, comma-separated: "pinv, nsm, sc_pinv, sc_nsm, dls" (for messages).
+/// Every law's name, comma-separated: "pinv, nsm, sc_pinv, sc_nsm, dls, sc_adj" (for messages).
 const char* law_names();
+
+/// A task matrix T (m x 6, 1 <= m <= 6, inertial frame): the commanded task is the m
+/// components T xd of the end-point twist xd = (v; w). Rows of the identity select directions;
+/// other rows weight or mix them. Fixed maximum size: no allocation.
+using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 6, 6>;
+
+/// The task of the directions named in `list`, a comma list of x, y, z (end-point velocity)
+/// and rx, ry, rz (angular velocity) in any order, each at most once, e.g. "x,y,z" (position
+/// only): the rows of the 6 x 6 identity in the order given. Throws InputError naming the
+/// offending text (an unknown or repeated name, an empty list or item).
+TaskMatrix task_from_directions(const std::string& list);
 
 /// How Eq. (13) bounds sigma_c = 1 / c'c.
 enum class SigmaRule {
@@ -54,12 +68,23 @@ struct ControllerOptions {
   double epsilon = 0.01;
   SigmaRule sigma_rule = SigmaRule::InverseClamped;
   NullVectorRule null_vector = NullVectorRule::UnitContinuous;
-  /// SC laws: if > 0, divide the rates by d_ref (set it to det(J J') at the
-  /// start to make l the initial end-point speed). 0: no scaling (the paper). Finite, and 0
-  /// or positive (>= DBL_MIN; d_ref^(-1/6) scales the adjugate).
+  /// SC laws: if not 0, divide the rates by d_ref (set it to det(J J') at the start, or
+  /// det(J) for ScAdjugate, to make l the initial end-point speed: TeleopOptions::speed_scale
+  /// does). 0: no scaling (the paper). Finite, and 0 or |d_ref| >= DBL_MIN (|d_ref|^(-1/m)
+  /// scales the adjugate); a negative d_ref reverses the rates.
   double d_ref = 0.0;
   double dls_sigma_threshold = 0.1;  ///< DLS: damping acts when sigma_min < this; finite, positive
   double dls_lambda_max = 0.05;      ///< DLS: damping at sigma_min = 0; finite, positive
+  /// The commanded task T (m x 6): J_t = T J_GJ, S_t = T S. Finite, 1 to 6 rows, full row rank
+  /// (the smallest singular value of T at least 1e-9 of the largest). Default: all six.
+  TaskMatrix task = TaskMatrix::Identity(6, 6);
+  /// Joint-rate limits: the whole rate vector is scaled by the largest factor <= 1 that keeps
+  /// every |qd_k| within its limit (the direction, hence the SC path property, is kept): the
+  /// smaller of max_joint_rate and, if model_rate_limits, the model's velocity limit of the
+  /// joint (JointLimits::velocity >= 0; a negative one is not enforced; a mimic joint's limits
+  /// bound its coordinate through the multiplier). max_joint_rate: positive, may be infinite.
+  bool model_rate_limits = true;
+  double max_joint_rate = std::numeric_limits<double>::infinity();  ///< [rad/s or m/s]
 };
 
 /// The rules above (and the enums in range). Returns an empty string if the options are valid,
@@ -80,47 +105,60 @@ enum class ControlCode {
   BadCommand,        ///< S not finite or not unit (1e-9), l negative or not finite: zero rates
   SingularJacobian,  ///< pseudoinverse laws at rank(J_GJ) < 6 (sigma_min <= 1e-14 sigma_max): zero
                      ///< rates
-  VanishingC,    ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
-  NotRedundant,  ///< null-space laws need n = 7 (one degree of redundancy): zero rates
-  BadState,      ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
+  VanishingC,  ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
+  /// n < m (more task directions than joints) for every law, or n = m for the null-space
+  /// laws (no null space): zero rates
+  NotRedundant,
+  BadState,  ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
   /// an argument does not fit the model: data or cdata made for another model, state.q / qd or
   /// the rates qd not of size n, options.endpoint not an end point of the model (or the model
   /// has none): zero rates (where qd has the right size)
   BadArgument,
   BadOptions,      ///< check_controller_options refused the options: zero rates
   NonFiniteRates,  ///< the law's rates overflowed (e.g. l = 1e308): zero rates
+  NotSquare,       ///< ScAdjugate needs n = m (a non-redundant task): zero rates
 };
 
 /// Diagnostics of one controller evaluation.
 struct ControlStatus {
   ControlCode code = ControlCode::Ok;
-  double det_JJt = 0.0;    ///< det(J_GJ J_GJ') = prod sigma_i^2
-  double sigma_min = 0.0;  ///< smallest singular value of J_GJ
-  double cTc =
-      std::numeric_limits<double>::quiet_NaN();  ///< c'c for the null-space laws, NaN otherwise
-  bool sigma_saturated = false;                  ///< Eq. (13): the sigma_c bound was active
-  double lambda2 = 0.0;                          ///< DLS damping lambda^2 used
+  double det_JJt = 0.0;    ///< det(J_t J_t') = prod sigma_i^2 (J_t = J_GJ for the default task)
+  double sigma_min = 0.0;  ///< smallest singular value of J_t
+  /// c'c for the null-space laws (||C||_F^2 = trace(C' C) with more than one degree of
+  /// redundancy), NaN otherwise
+  double cTc = std::numeric_limits<double>::quiet_NaN();
+  bool sigma_saturated = false;  ///< Eq. (13): the sigma_c bound was active
+  double lambda2 = 0.0;          ///< DLS damping lambda^2 used
+  /// The commanded task speed the rates give, as a fraction of l: S_t' J_t qd / (l S_t' S_t)
+  /// (J_t qd = speed_ratio l S_t exactly for every law but DLS): 1 for the pseudoinverse
+  /// laws, det(J_t J_t') / d_ref for the SC laws (det(J_t) / d_ref for ScAdjugate; d_ref = 1
+  /// when 0), times rate_scale. 0 where the rates are zero or l = 0.
+  double speed_ratio = 0.0;
+  double rate_scale = 1.0;  ///< the factor the joint-rate limits applied (1: none acted)
+  int limited_joint = -1;   ///< the coordinate (0-based) whose rate limit acted, or -1
   bool ok() const { return code == ControlCode::Ok; }
 };
 
-/// SVD of a 6 x n Jacobian, J = U diag(sigma) V', stored as U (6 x 6) and
-/// G = J' U = V diag(sigma) (n x 6) with sigma_i^2 = |G_i|^2. One-sided Jacobi
-/// rotations of G (and U) until its columns are orthogonal to round-off, so that
-/// the small singular values keep the accuracy of an SVD of J (an eigen-
-/// decomposition of J J' alone loses them as cond(J)^2). Cold start: the
-/// eigenvectors of J J' (fixed-size); warm start (the default after a first
-/// compute): the previous U, which along a trajectory leaves one or two sweeps.
-/// No allocation.
+/// SVD of an m x n Jacobian (m <= 6), J = U diag(sigma) V', stored as U (m x m, the top-left
+/// block of a 6 x 6) and G = J' U = V diag(sigma) (n x m, the left columns of n x 6) with
+/// sigma_i^2 = |G_i|^2; the entries beyond m are zero. One-sided Jacobi rotations of G (and U)
+/// until its columns are orthogonal to round-off, so that the small singular values keep the
+/// accuracy of an SVD of J (an eigen-decomposition of J J' alone loses them as cond(J)^2).
+/// Cold start: the eigenvectors of J J' (m = 6) or the identity (m < 6); warm start (the
+/// default after a first compute of the same m): the previous U, which along a trajectory
+/// leaves one or two sweeps. No allocation.
 struct JacobianSvd {
   explicit JacobianSvd(int n);
-  /// Throws InputError if J does not have the n columns this SVD was made for.
-  void compute(const Matrix6Xd& J);
+  /// The SVD of J's first m rows (1 <= m <= 6, default all six). Throws InputError if J does
+  /// not have the n columns this SVD was made for, or m is out of range.
+  void compute(const Matrix6Xd& J, int m = 6);
   /// Make the next compute start cold (from the eigenvectors of J J').
   void reset() { warm = false; }
 
+  int m = 6;  ///< rows of the last J
   Matrix6d U = Matrix6d::Identity();
   Eigen::Matrix<double, Eigen::Dynamic, 6> G;
-  Vector6d sigma2 = Vector6d::Zero();  ///< squared singular values (unsorted)
+  Vector6d sigma2 = Vector6d::Zero();  ///< squared singular values (unsorted; 0 beyond m)
   int sweeps = 0;          ///< Jacobi sweeps the last compute needed (incl. the checking one)
   bool warm = false;       ///< the next compute starts from U
   bool warm_start = true;  ///< false: always start cold
@@ -129,8 +167,8 @@ struct JacobianSvd {
   Eigen::Matrix<double, Eigen::Dynamic, 6> GU;  ///< scratch [G; U], (n + 6) x 6
 };
 
-/// Per-model controller workspace (one per thread): the SVD of J_GJ and the
-/// previous null vector for sign continuity.
+/// Per-model controller workspace (one per thread): the SVD of the task Jacobian, the previous
+/// null vector for sign continuity, and the model's joint-rate limits.
 struct ControllerData {
   explicit ControllerData(const Model& model);
   /// Model::id() of the model it was made for (joint_rates: ControlCode::BadArgument otherwise)
@@ -141,23 +179,38 @@ struct ControllerData {
     svd.reset();
   }
 
-  JacobianSvd svd;    ///< of J_GJ
-  Eigen::VectorXd n;  ///< null vector used (null-space laws)
+  JacobianSvd svd;    ///< of J_t
+  Eigen::VectorXd n;  ///< null vector used (null-space laws, one degree of redundancy)
   Eigen::VectorXd n_previous;
   bool has_previous_n = false;
   Eigen::VectorXd y;                            ///< scratch, n
   Eigen::Vector3d c = Eigen::Vector3d::Zero();  ///< c = Ht_wphi n
   Matrix6d minor = Matrix6d::Zero();            ///< scratch for cofactors
+  Matrix6Xd J_t;                                ///< task Jacobian T J_GJ (first m rows), 6 x n
+  Eigen::MatrixXd N;  ///< orthonormal null-space basis (first n - m columns), n x n
+  Eigen::Matrix<double, 3, Eigen::Dynamic> C;  ///< Ht_wphi N, 3 x n
+  /// per coordinate: the model's rate limit (JointLimits::velocity through the mimic
+  /// multipliers), infinite where none
+  Eigen::VectorXd rate_limit;
 };
 
 /// J' adj(J J') x = V diag(sigma_i prod_{j != i} sigma_j^2) U' x
 ///              = G diag(prod_{j != i} sigma_j^2) U' x
-/// from `svd` of J, divided by d_ref if d_ref > 0; exact at every rank (no
+/// from `svd` of J (m x n), divided by d_ref if d_ref != 0; exact at every rank (no
 /// division by sigma). The products are formed from sigma^2 / s with
-/// s = d_ref^(1/6) (or sigma_max^2) so they neither overflow nor underflow for
-/// arms of any scale. x is 6, out is n (InputError otherwise).
+/// s = |d_ref|^(1/m) (or sigma_max^2) so they neither overflow nor underflow for
+/// arms of any scale. x: the task vector in its first m entries (the rest is ignored);
+/// out is n (InputError otherwise).
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out);
+
+/// The d_ref that makes l the initial end-point task speed of an SC law at the state whose
+/// J_GJ the last generalized_jacobian(model, data, state, options.endpoint) left in `data`:
+/// det(J_t J_t') for ScPseudoinverse and ScNullSpace, det(J_t) (signed) for ScAdjugate; 0 for
+/// the other laws, for a singular J_t, and where the arguments do not fit (as joint_rates
+/// checks them). Uses cdata's workspace (its warm start is kept); no allocation.
+double speed_reference(const Model& model, const Data& data, ControllerData& cdata,
+                       const ControllerOptions& options);
 
 /// The controller alone: as joint_rates, from the J_GJ and base coupling that
 /// the last generalized_jacobian(model, data, state, options.endpoint) left in

@@ -31,11 +31,21 @@ enum class StopReason {
   NonFinite,
 };
 
+/// How a run sets the SC laws' d_ref (ControllerOptions::d_ref).
+enum class SpeedScale {
+  /// d_ref = speed_reference at the initial state (and at the state of each set_law): the end
+  /// point starts at the commanded speed l on any robot; the run keeps the d_ref given where
+  /// that state is singular (speed_reference 0), and the sample's speed_ratio shows it
+  Initial,
+  Given,  ///< controller.d_ref as given (0: the paper's unscaled laws)
+};
+
 /// Options of a teleoperation run. check_teleop_options states the rules; "positive" means at
 /// least DBL_MIN (the smallest normal double, as for ControllerOptions).
 struct TeleopOptions {
   ControllerOptions controller;
   Command command;
+  SpeedScale speed_scale = SpeedScale::Initial;
   TeleopMode mode = TeleopMode::Kinematic;
   /// step [s] (the largest step when adaptive): finite, positive. A run whose clock can no
   /// longer advance (t + step == t in double precision) stops with StopReason::Time.
@@ -85,8 +95,11 @@ struct TeleopSample {
   double orientation_error =
       0.0;  ///< rotation angle of the end-point frame from its initial attitude [rad]
   double coupling_momentum = 0.0;  ///< |Ht_wphi qd| [kg m^2/s]
-  double travel = 0.0;             ///< end-point displacement along the commanded direction [m]
-  double path_deviation = 0.0;     ///< distance of the end point from the commanded line [m]
+  /// the commanded task speed the rates give, as a fraction of l (ControlStatus::speed_ratio)
+  double speed_ratio = 0.0;
+  int limited_joint = -1;       ///< the coordinate whose rate limit acted (ControlStatus), or -1
+  double travel = 0.0;          ///< end-point displacement along the commanded direction [m]
+  double path_deviation = 0.0;  ///< distance of the end point from the commanded line [m]
   /// |(P; L_origin) - momentum| of the simulated state (its drift; with
   /// TeleopOptions::wrench_L, the change the wrenches caused)
   double momentum_error = 0.0;
@@ -118,7 +131,8 @@ class TeleopSimulation {
   /// point. No allocation. Does not throw: an invalid command stops the next step with
   /// ControllerError (ControlCode::BadCommand).
   void set_command(const Command& command);
-  /// Changes the law from the next step on (starts a new null-vector trajectory).
+  /// Changes the law from the next step on (starts a new null-vector trajectory; with
+  /// SpeedScale::Initial, d_ref is that of the new law at the current state).
   void set_law(ControlLaw law);
   const TeleopOptions& options() const { return opt_; }
   /// The current instant, with all diagnostics.
@@ -130,6 +144,7 @@ class TeleopSimulation {
                 Eigen::Vector3d& w0, ControlStatus& status);
   void update_sample(const ControlStatus& status);
   void refresh_rates();
+  void scale_speed();
   StopReason kinematic_step(double h);
   StopReason dynamic_step(double h);
 
