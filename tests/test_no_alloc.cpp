@@ -375,6 +375,49 @@ TEST(NoAllocation, EveryControllerRegularSingularAndBadCommand) {
   EXPECT_NO_ALLOCATION(adjugate_product(cdata.svd, S, 0.0, qd));
 }
 
+// every task size 1..6 (selected and weighted rows), every law the task defines (n = 7: the
+// null-space laws with 7 - m degrees of redundancy), with the rate limits acting
+TEST(NoAllocation, EveryTaskSizeAndLaw) {
+  const Model model(rrc7_parameters());
+  Data data(model);
+  ControllerData cdata(model);
+  Eigen::VectorXd qd(7);
+  Vector6d S = Vector6d::Zero();
+  S(0) = S(2) = -1.0 / std::sqrt(2.0);
+  State s(model);
+  s.q = rrc7_q_init2();
+  for (int m = 1; m <= 6; ++m)
+    for (const bool weighted : {false, true})
+      for (ControlLaw law : kAllLaws) {
+        ControllerOptions o;
+        o.law = law;
+        o.task = TaskMatrix::Identity(6, 6).topRows(m);
+        if (weighted) o.task += 0.25 * TaskMatrix::Ones(m, 6);
+        o.max_joint_rate = 0.01;
+        cdata.reset();
+        SCOPED_TRACE(::testing::Message() << "m " << m << " law " << law_name(law));
+        ControlStatus st;
+        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, Command{S, 3.0}, o, qd));
+        EXPECT_TRUE(st.ok());
+        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, Command{S, 3.0}, o, qd));
+      }
+  // the non-redundant law on a 6-joint arm with a full and a 6-row weighted task
+  test::RandomModelOptions arm;
+  arm.BB = {0, 1, 2, 3, 4, 5};
+  arm.J_type = "RRRRRR";
+  arm.SE = {0, 0, 0, 0, 0, 1};
+  const Model six(test::random_parameters(60, arm));
+  Data data6(six);
+  ControllerData cdata6(six);
+  const State s6 = test::random_state(six, 61);
+  Eigen::VectorXd qd6(6);
+  ControllerOptions o;
+  o.law = ControlLaw::ScAdjugate;
+  EXPECT_NO_ALLOCATION(joint_rates(six, data6, cdata6, s6, Command{S, 1.0}, o, qd6));
+  o.task = TaskMatrix::Identity(6, 6) + 0.1 * TaskMatrix::Ones(6, 6);
+  EXPECT_NO_ALLOCATION(joint_rates(six, data6, cdata6, s6, Command{S, 1.0}, o, qd6));
+}
+
 TEST(NoAllocation, OneTeleopTickEveryModeAndLaw) {
   const Model model(rrc7_parameters());
   State s(model);

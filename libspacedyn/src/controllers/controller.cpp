@@ -228,6 +228,7 @@ ControllerData::ControllerData(const Model& model)
       n(Eigen::VectorXd::Zero(model.num_q())),
       n_previous(Eigen::VectorXd::Zero(model.num_q())),
       y(Eigen::VectorXd::Zero(model.num_q())),
+      w(Eigen::VectorXd::Zero(model.num_q())),
       J_t(Matrix6Xd::Zero(6, model.num_q())),
       N(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
       C(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.num_q())),
@@ -254,10 +255,10 @@ Vector6d products_of_others(const Vector6d& r) {
   return prefix.cwiseProduct(suffix);
 }
 
-// x^k, k >= 1, multiplied from the left as x * x * ... * x
+// x^k, k >= 0, multiplied from the left as 1 * x * x * ... * x
 double power(double x, int k) {
-  double p = x;
-  for (int i = 1; i < k; ++i) p *= x;
+  double p = 1.0;
+  for (int i = 0; i < k; ++i) p *= x;
   return p;
 }
 
@@ -698,8 +699,10 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
     const Eigen::Vector3d z =
         eig.eigenvectors() *
         (f.cwiseProduct(eig.eigenvectors().transpose() * (data.Ht_wphi * cd.y)));
+    auto w = cd.w.head(r);
+    w.noalias() = C.transpose() * z;
     qd = cd.y;
-    qd.noalias() -= N * (C.transpose() * z);
+    qd.noalias() -= N * w;
     return st;
   }
 

@@ -184,6 +184,7 @@ struct ControllerData {
   Eigen::VectorXd n_previous;
   bool has_previous_n = false;
   Eigen::VectorXd y;                            ///< scratch, n
+  Eigen::VectorXd w;                            ///< scratch, n
   Eigen::Vector3d c = Eigen::Vector3d::Zero();  ///< c = Ht_wphi n
   Matrix6d minor = Matrix6d::Zero();            ///< scratch for cofactors
   Matrix6Xd J_t;                                ///< task Jacobian T J_GJ (first m rows), 6 x n
