@@ -349,7 +349,8 @@ std::vector<std::string> split(const std::string& line) {
 TEST_F(Rrc7, TrajectoryCsvLayout) {
   const std::string header =
       "t,q1,q2,q3,q4,q5,q6,q7,dq1,dq2,dq3,dq4,dq5,dq6,dq7,pe_x,pe_y,pe_z,base_angle,det_JJt,"
-      "sigma_min,cTc,orientation_error,coupling_momentum,travel,path_deviation,momentum_error";
+      "sigma_min,cTc,orientation_error,coupling_momentum,travel,path_deviation,momentum_error,"
+      "base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz";
   const std::size_t ctc_column = 21;
   for (ControlLaw law : {ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace}) {
     SCOPED_TRACE(law_name(law));
@@ -367,7 +368,7 @@ TEST_F(Rrc7, TrajectoryCsvLayout) {
       ASSERT_LT(rows, r.samples.size());
       const TeleopSample& s = r.samples[rows];
       const std::vector<std::string> f = split(line);
-      ASSERT_EQ(f.size(), 27u) << line;
+      ASSERT_EQ(f.size(), 34u) << line;
       // full round-trip precision
       EXPECT_EQ(std::stod(f[0]), s.t);
       for (int i = 0; i < 7; ++i) {
@@ -377,6 +378,12 @@ TEST_F(Rrc7, TrajectoryCsvLayout) {
       EXPECT_EQ(std::stod(f[15]), s.p_WE.x());
       EXPECT_EQ(std::stod(f[19]), s.det_JJt);
       EXPECT_EQ(std::stod(f[24]), s.travel);
+      // the base pose, appended: R0 then the attitude (w, x, y, z)
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(std::stod(f[27 + i]), s.p_WB(i));
+      EXPECT_EQ(std::stod(f[30]), s.q_WB.w());
+      EXPECT_EQ(std::stod(f[31]), s.q_WB.x());
+      EXPECT_EQ(std::stod(f[32]), s.q_WB.y());
+      EXPECT_EQ(std::stod(f[33]), s.q_WB.z());
       if (law == ControlLaw::ScPseudoinverse) {
         EXPECT_TRUE(f[ctc_column].empty()) << f[ctc_column];
       } else {

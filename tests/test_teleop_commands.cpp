@@ -59,7 +59,8 @@ std::string first_line(const fs::path& p) {
 
 const std::string kHeader =
     "t,q1,q2,q3,q4,q5,q6,q7,dq1,dq2,dq3,dq4,dq5,dq6,dq7,pe_x,pe_y,pe_z,base_angle,det_JJt,"
-    "sigma_min,cTc,orientation_error,coupling_momentum,travel,path_deviation,momentum_error";
+    "sigma_min,cTc,orientation_error,coupling_momentum,travel,path_deviation,momentum_error,"
+    "base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz";
 
 TEST(TeleopCommand, WritesTrajectoryCsvWithTheContractColumns) {
   const fs::path d = fresh_dir("teleop");

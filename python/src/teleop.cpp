@@ -245,6 +245,15 @@ void bind_simulation(py::module_& m) {
           "base angular velocity [rad/s], (3,)")
       .def_readonly("base_angle", &TeleopSample::base_angle,
                     "rotation of the base from its initial attitude [rad]")
+      .def_property_readonly(
+          "p_WB", [](const TeleopSample& s) { return from_vector(s.p_WB); },
+          "base centroid position [m], (3,)")
+      .def_property_readonly(
+          "q_WB",
+          [](const TeleopSample& s) {
+            return from_vector(Eigen::Vector4d(s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z()));
+          },
+          "base attitude (w, x, y, z), base -> inertial, (4,)")
       .def_readonly("det_JJt", &TeleopSample::det_JJt, "det(J_GJ J_GJ')")
       .def_readonly("sigma_min", &TeleopSample::sigma_min, "smallest singular value of J_GJ")
       .def_readonly("cTc", &TeleopSample::cTc, "c'c, NaN where the law has no c")
@@ -288,7 +297,26 @@ void bind_simulation(py::module_& m) {
           "end-point position, (k, 3) [m]")
       .def_property_readonly(
           "w_WB", [](const TeleopResult& s) { return rows(s, &TeleopSample::w_WB); },
-          "base angular velocity, (k, 3) [rad/s]");
+          "base angular velocity, (k, 3) [rad/s]")
+      .def_property_readonly(
+          "p_WB", [](const TeleopResult& s) { return rows(s, &TeleopSample::p_WB); },
+          "base centroid position, (k, 3) [m]")
+      .def_property_readonly(
+          "q_WB",
+          [](const TeleopResult& s) {
+            py::array_t<double> a({static_cast<py::ssize_t>(s.samples.size()), py::ssize_t{4}});
+            auto w = a.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < s.samples.size(); ++i) {
+              const Eigen::Quaterniond& q = s.samples[i].q_WB;
+              const auto k = static_cast<py::ssize_t>(i);
+              w(k, 0) = q.w();
+              w(k, 1) = q.x();
+              w(k, 2) = q.y();
+              w(k, 3) = q.z();
+            }
+            return a;
+          },
+          "base attitude (w, x, y, z), (k, 4)");
   // the scalar columns, (k,) each
   const std::pair<const char*, double TeleopSample::*> scalars[] = {
       {"base_angle", &TeleopSample::base_angle},
@@ -334,7 +362,8 @@ void bind_simulation(py::module_& m) {
           py::arg("path") = py::none(),
           "The trajectory CSV as `spacedyn teleop` writes it (columns t, q1..qn, dq1..dqn, "
           "pe_x, pe_y, pe_z, base_angle, det_JJt, sigma_min, cTc, orientation_error, "
-          "coupling_momentum, travel, path_deviation, momentum_error): the text if path is "
+          "coupling_momentum, travel, path_deviation, momentum_error, base_x, base_y, base_z, "
+          "base_qw, base_qx, base_qy, base_qz): the text if path is "
           "None, else written to path (OutputError on failure) and None returned.");
 
   py::class_<TeleopSimulation>(m, "TeleopSimulation",

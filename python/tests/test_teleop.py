@@ -66,6 +66,14 @@ def test_arrays_are_the_csv_columns(cli_path, tmp_path):
     for column in ("base_angle", "det_JJt", "sigma_min", "orientation_error",
                    "coupling_momentum", "travel", "path_deviation", "momentum_error"):
         assert np.array_equal(getattr(result, column), table[column]), column
+    assert np.array_equal(result.p_WB, np.column_stack([table[c] for c in
+                                                        ("base_x", "base_y", "base_z")]))
+    assert np.array_equal(result.q_WB, np.column_stack([table[c] for c in
+                                                        ("base_qw", "base_qx", "base_qy",
+                                                         "base_qz")]))
+    assert np.array_equal(result.sample(-1).p_WB, result.p_WB[-1])
+    assert np.array_equal(result.sample(-1).q_WB, result.q_WB[-1])
+    assert np.allclose(np.linalg.norm(result.q_WB, axis=1), 1.0, atol=1e-12)
     assert np.all(np.isnan(result.cTc))  # the pseudoinverse has no c
     assert result.w_WB.shape == (k, 3)
     assert np.all(result.code == int(sd.ControlCode.Ok))

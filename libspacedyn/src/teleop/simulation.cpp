@@ -157,6 +157,8 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.qd = state_.qd;
   s.p_WE = data_.p_WE[k];
   s.w_WB = state_.w_WB;
+  s.p_WB = state_.p_WB;
+  s.q_WB = state_.q_WB;
   s.base_angle = rotation_angle(q_WB0_.conjugate() * state_.q_WB);
   s.orientation_error = Eigen::AngleAxisd(R_WE0_.transpose() * data_.R_WE[k]).angle();
   s.det_JJt = status.det_JJt;
@@ -313,7 +315,8 @@ void write_trajectory_csv_header(int n, std::ostream& out) {
   for (int i = 1; i <= n; ++i) out << ",q" << i;
   for (int i = 1; i <= n; ++i) out << ",dq" << i;
   out << ",pe_x,pe_y,pe_z,base_angle,det_JJt,sigma_min,cTc,orientation_error,coupling_momentum,"
-         "travel,path_deviation,momentum_error\n";
+         "travel,path_deviation,momentum_error,base_x,base_y,base_z,base_qw,base_qx,base_qy,base_"
+         "qz\n";
 }
 
 void write_trajectory_csv_row(const TeleopSample& s, std::ostream& out) {
@@ -327,7 +330,9 @@ void write_trajectory_csv_row(const TeleopSample& s, std::ostream& out) {
       << s.det_JJt << ',' << s.sigma_min << ',';
   if (!std::isnan(s.cTc)) out << s.cTc;
   out << ',' << s.orientation_error << ',' << s.coupling_momentum << ',' << s.travel << ','
-      << s.path_deviation << ',' << s.momentum_error << '\n';
+      << s.path_deviation << ',' << s.momentum_error << ',' << s.p_WB.x() << ',' << s.p_WB.y()
+      << ',' << s.p_WB.z() << ',' << s.q_WB.w() << ',' << s.q_WB.x() << ',' << s.q_WB.y() << ','
+      << s.q_WB.z() << '\n';
   out.precision(precision);
 }
 

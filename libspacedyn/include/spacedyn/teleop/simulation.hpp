@@ -79,6 +79,9 @@ struct TeleopSample {
       qd;  ///< joint coordinates and rates (qd: commanded in kinematic mode, actual in dynamic)
   Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();  ///< end-point position [m]
   double base_angle = 0.0;  ///< rotation angle of the base from its initial attitude [rad]
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< base centroid position R0 [m]
+  /// base attitude, base -> inertial (State::q_WB; unit, Hamilton)
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();  ///< base angular velocity [rad/s]
   double det_JJt = 0.0, sigma_min = 0.0;
   double cTc = std::numeric_limits<double>::quiet_NaN();  ///< NaN where the law has no c
@@ -160,8 +163,9 @@ TeleopResult run_teleop(const Model& model, const TeleopOptions& options, const 
 
 /// Writes the trajectory as CSV with the columns
 /// t, q1..qn, dq1..dqn, pe_x, pe_y, pe_z, base_angle, det_JJt, sigma_min, cTc,
-/// orientation_error, coupling_momentum, travel, path_deviation, momentum_error
-/// (cTc empty where not defined). Full round-trip precision.
+/// orientation_error, coupling_momentum, travel, path_deviation, momentum_error,
+/// base_x, base_y, base_z, base_qw, base_qx, base_qy, base_qz
+/// (cTc empty where not defined; base_* = p_WB and q_WB). Full round-trip precision.
 void write_trajectory_csv(const TeleopResult& result, std::ostream& out);
 /// The same CSV one line at a time, for a trajectory streamed as it is simulated: the header
 /// line for a model with n joints, then one row per sample.
