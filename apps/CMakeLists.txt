@@ -12,8 +12,35 @@ add_library(spacedyn_cli STATIC
   compose.cpp
   rt.cpp
   rt_loop.cpp
+  view.cpp
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The viewer's page embeds three.js from Debian's libjs-three and the files of viewer/, each
+# turned into a generated .cpp in the build tree (nothing is downloaded).
+set(SPACEDYN_THREE_JS_DIR "/usr/share/javascript/three" CACHE PATH
+    "three.js r111 (three.min.js, examples/js/controls/OrbitControls.js), Debian's libjs-three")
+set(spacedyn_embedded
+    three_js "${SPACEDYN_THREE_JS_DIR}/three.min.js"
+    orbit_controls_js "${SPACEDYN_THREE_JS_DIR}/examples/js/controls/OrbitControls.js"
+    viewer_html "${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.html"
+    viewer_js "${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js"
+    viewer_css "${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.css")
+foreach(file IN ITEMS three.min.js examples/js/controls/OrbitControls.js)
+  if(NOT EXISTS "${SPACEDYN_THREE_JS_DIR}/${file}")
+    message(FATAL_ERROR "spacedyn view needs ${SPACEDYN_THREE_JS_DIR}/${file}: apt-get install libjs-three (or set SPACEDYN_THREE_JS_DIR)")
+  endif()
+endforeach()
+while(spacedyn_embedded)
+  list(POP_FRONT spacedyn_embedded name input)
+  set(output "${CMAKE_CURRENT_BINARY_DIR}/embedded_${name}.cpp")
+  add_custom_command(OUTPUT "${output}"
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DNAME=${name}
+            -P "${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake"
+    DEPENDS "${input}" "${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake"
+    COMMENT "Embedding ${input}" VERBATIM)
+  target_sources(spacedyn_cli PRIVATE "${output}")
+endwhile()
 find_package(Threads REQUIRED)
 target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn spacedyn_internal Threads::Threads)
 

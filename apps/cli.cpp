@@ -11,6 +11,7 @@
 #include "rt.hpp"
 #include "spacedyn/version.hpp"
 #include "teleop_commands.hpp"
+#include "view.hpp"
 
 namespace spacedyn::cli {
 
@@ -39,13 +40,14 @@ std::string usage() {
          "  convert    a model between URDF, JSON link parameters and the built-in model\n"
          "  compose    a robot from an assembly file: a bus and the arms mounted on it\n"
          "  rt         the teleoperation loop in real time (fixed rate, latency report)\n"
+         "  view       a trajectory CSV as one self-contained 3-D HTML page\n"
          "\nExit status: 0 on success, 2 on wrong usage or bad input (one line on stderr).\n";
 }
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
     err << "spacedyn: error: no command (commands: eval, reproduce, teleop, info, convert, "
-           "compose, rt; "
+           "compose, rt, view; "
            "see spacedyn --help)\n";
     return 2;
   }
@@ -66,8 +68,10 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "convert") return run_convert(rest, out, err);
   if (command == "compose") return run_compose(rest, out, err);
   if (command == "rt") return run_rt_command(rest, out, err);
+  if (command == "view") return run_view(rest, out, err);
   err << "spacedyn: error: unknown command " << quoted(command)
-      << " (commands: eval, reproduce, teleop, info, convert, compose, rt; see spacedyn --help)\n";
+      << " (commands: eval, reproduce, teleop, info, convert, compose, rt, view; see spacedyn "
+         "--help)\n";
   return 2;
 }
 

@@ -24,6 +24,8 @@ packages=(
   libclang-rt-14-dev  # clang's sanitizer and fuzzer runtimes
   clang-format        # formatting check
   gnuplot-nox         # plots of the paper reproduction
+  libjs-three         # three.js r111, embedded in the pages of spacedyn view (read at build time)
+  chromium            # headless browser of the viewer's tests (skipped without it)
   python3-dev         # the Python module (python/): headers of Debian's python3,
   pybind11-dev        # pybind11,
   python3-numpy       # numpy
