@@ -23,6 +23,7 @@
 #include "process.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/models/rrc7.hpp"
+#include "view.hpp"
 
 namespace spacedyn::cli {
 namespace {
@@ -280,7 +281,8 @@ std::string reproduce_usage() {
   return "usage: spacedyn reproduce --out DIR [--no-plots]\n"
          "  Runs the paper's six teleoperation scenarios on the built-in rrc7 and writes\n"
          "  DIR/<scenario>.csv, DIR/<scenario>.png, DIR/fig6_base_attitude.png,\n"
-         "  DIR/summary.json and DIR/summary.md. Plots need gnuplot.\n";
+         "  DIR/summary.json, DIR/summary.md and DIR/index.html (every scenario in 3-D,\n"
+         "  as spacedyn view draws it, Fig. 6's pairs side by side). Plots need gnuplot.\n";
 }
 
 int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -317,6 +319,7 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
     summary["command"] = {{"S", std::vector<double>(command.S.data(), command.S.data() + 6)},
                           {"l", command.l}};
     summary["epsilon"] = 0.01;
+    std::vector<nlohmann::ordered_json> view_runs;
     // run every scenario, reporting progress
     int index = 0;
     for (const PaperScenario& s : scenarios) {
@@ -334,8 +337,12 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
       });
       err << "  done: " << to_string(r.reason) << " after " << r.steps << " steps\n";
       io::OutputFile csv((dir / (s.name + ".csv")).string());
-      write_trajectory_csv(thin_out(r, 3000), csv.stream());
+      const TeleopResult kept = thin_out(r, 3000);
+      write_trajectory_csv(kept, csv.stream());
       csv.commit();
+      // the page's run: at most 600 of the CSV's rows
+      view_runs.push_back(view_run(model, s.options.controller.endpoint, s.name, s.title,
+                                   thin_out(kept, 600).samples, command.S.head<3>().normalized()));
       OrderedJson m;
       m["title"] = s.title;
       m["configuration"] = s.configuration;
@@ -394,6 +401,11 @@ int run_reproduce(const std::vector<std::string>& args, std::ostream& out, std::
          << " |\n";
     }
     io::write_file((dir / "summary.md").string(), md.str());
+    // index.html: every scenario in one page, the pairs of Fig. 6 side by side
+    std::vector<std::vector<std::string>> view_pairs;
+    for (const auto& p : pairs) view_pairs.push_back({p[1], p[2]});
+    io::write_file((dir / "index.html").string(),
+                   view_page(view_document(view_runs, view_pairs), "spacedyn reproduce"));
     // plots; without them, the plots and scripts of an earlier run are removed
     const int n = model.num_q();
     std::vector<std::string> plot_names;

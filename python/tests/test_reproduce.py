@@ -8,7 +8,8 @@ import pytest
 import spacedyn as sd
 
 FILES = ["dls_q1.csv", "fig1_pinv.csv", "fig2_sc_pinv.csv", "fig3_sc_nsm_q1.csv",
-         "fig4_sc_nsm_q2.csv", "fig5_sc_pinv_q2.csv", "summary.json", "summary.md"]
+         "fig4_sc_nsm_q2.csv", "fig5_sc_pinv_q2.csv", "index.html", "summary.json",
+         "summary.md"]
 
 
 def test_reproduce_equals_the_tool(cli_path, tmp_path):
