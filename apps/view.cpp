@@ -44,7 +44,6 @@ const char* const kViewTailColumns[] = {"pe_x",
                                         "base_qx",
                                         "base_qy",
                                         "base_qz"};
-constexpr int kViewTailCount = sizeof(kViewTailColumns) / sizeof(kViewTailColumns[0]);
 constexpr int kViewDefaultSamples = 1500;
 
 [[noreturn]] void csv_error(const std::string& source, std::size_t line, const std::string& rule,
@@ -452,7 +451,8 @@ std::string view_usage() {
          "  of MODEL in 3-D, with plots of the rates and the singular measures.\n"
          "  --model MODEL  the model the run was made with: \"rrc7\" (built in), a .urdf\n"
          "                 file or a JSON model file; its q count must match RUN.csv.\n"
-         "  -o, --out FILE the page (default: RUN.csv with .html for .csv, beside it).\n"
+         "  -o, --out FILE the page (default: RUN.html beside RUN.csv, the extension .csv\n"
+         "                 replaced, or .html appended to another name).\n"
          "  --endpoint K   the end point of pe_x..pe_z (default 0).\n"
          "  --samples N    keep at most N + 1 rows, evenly spaced in time (default 1500,\n"
          "                 2..100000).\n" +

@@ -593,7 +593,9 @@ TEST_F(AdversarialCli, ReproduceLeavesNoStaleFileOfAnEarlierRun) {
   ASSERT_EQ(without.status, 0) << without.err;
   for (const auto& e : fs::directory_iterator(out)) {
     const std::string ext = e.path().extension().string();
-    EXPECT_TRUE(ext == ".csv" || ext == ".json" || ext == ".md" || ext == ".txt")
+    // index.html: the 3-D page, written with or without plots
+    EXPECT_TRUE(ext == ".csv" || ext == ".json" || ext == ".md" || ext == ".txt" ||
+                e.path().filename() == "index.html")
         << e.path().filename();
   }
   EXPECT_EQ(read_text(out / "notes.txt"), "mine");

@@ -212,6 +212,17 @@ TEST_F(ViewRun, RefusesBadCsvWithFileLineRuleAndText) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(d / "bad.html"));
   }
+  // the CSV of rrc7 (7 joints) with a six-joint model
+  {
+    const ProcessResult r = view_tool({"view", csv_path().string(), "--model",
+                                       std::string(SPACEDYN_TEST_DATA_DIR) + "/urdf/arm6.urdf",
+                                       "-o", (d / "bad.html").string()});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("run.csv:1: the header has 7 joint columns (q1..), the model 6"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(d / "bad.html"));
+  }
   // not a regular file, no file
   for (const std::string& input : {d.string(), (d / "missing.csv").string()}) {
     const ProcessResult r =
@@ -416,6 +427,27 @@ TEST(ViewReproduce, IndexHoldsEveryScenarioAndTheFig6Pairs) {
   }
   EXPECT_EQ(data["pairs"], nlohmann::json::parse(R"([["fig2_sc_pinv", "fig3_sc_nsm_q1"],
                                                      ["fig5_sc_pinv_q2", "fig4_sc_nsm_q2"]])"));
+  // the second pair side by side in the browser: both runs at one time, each as its CSV
+  if (::access(kViewChromium, X_OK) == 0) {
+    const nlohmann::json state =
+        view_browser_state(d / "index.html", "pair=1&t=3", d / "chromium-profile");
+    ASSERT_TRUE(state.is_object()) << state;
+    ASSERT_EQ(state["panes"].size(), 2u);
+    for (int p = 0; p < 2; ++p) {
+      const nlohmann::json& pane = state["panes"][p];
+      const std::string name = p == 0 ? "fig5_sc_pinv_q2" : "fig4_sc_nsm_q2";
+      EXPECT_EQ(pane["run"], name);
+      EXPECT_LE(pane["t"].get<double>(), 3.0);
+      EXPECT_GT(pane["t"].get<double>(), 2.9);
+      const ViewCsv csv = view_read_csv(d / (name + ".csv"));
+      const long row = csv.row_at(pane["t"].get<double>());
+      ASSERT_GE(row, 0);
+      const char* pe[] = {"pe_x", "pe_y", "pe_z"};
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(pane["end_point"][c].get<double>(),
+                    csv.at(static_cast<std::size_t>(row), pe[c]), 1e-9);
+    }
+  }
   fs::remove_all(d);
 }
 

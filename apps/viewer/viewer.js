@@ -119,9 +119,13 @@
     var cylinder = new THREE.CylinderGeometry(radius, radius, 1, 20, 1, true);
     var sphere = new THREE.SphereGeometry(radius, 20, 12);
     var self = this;
+    var mountMaterial = new THREE.MeshPhongMaterial({color: 0x9aa8ba});
     function addSegment(from, to) {
-      var mesh = new THREE.Mesh(cylinder, armMaterial);
-      var cap = new THREE.Mesh(sphere, armMaterial);
+      // the base's mounts (base centroid to a first joint) in the base's colour, half as thick
+      var mount = from.body === 0;
+      var mesh = new THREE.Mesh(cylinder, mount ? mountMaterial : armMaterial);
+      var cap = new THREE.Mesh(sphere, mount ? mountMaterial : armMaterial);
+      if (mount) mesh.userData.thickness = 0.5;
       root.add(mesh);
       root.add(cap);
       self.segments.push({from: from, to: to, mesh: mesh, cap: cap});
@@ -221,7 +225,8 @@
       if (seg.mesh.visible) {
         seg.mesh.position.copy(p).add(q).multiplyScalar(0.5);
         seg.mesh.quaternion.setFromUnitVectors(Y, d.divideScalar(length));
-        seg.mesh.scale.set(1, length, 1);
+        var r = seg.mesh.userData.thickness || 1;
+        seg.mesh.scale.set(r, length, r);
       }
       seg.cap.position.copy(q);
     });
@@ -291,7 +296,7 @@
     var L = Math.max.apply(null, panes.map(function (p) { return p.scale; }));
     camera.near = 0.01 * L;
     camera.far = 100 * L;
-    camera.position.set(2.4 * L, -2.4 * L, 1.7 * L);
+    camera.position.set(1.9 * L, -1.9 * L, 1.3 * L);
     camera.lookAt(0, 0, 0);
     if (controls) {
       controls.target.set(0, 0, 0);
@@ -434,6 +439,7 @@
   function writeState() {
     stateElement.textContent = JSON.stringify({
       selection: selections[selection].label, time: time, webgl: renderer !== null,
+      ms: Math.round(performance.now()),
       panes: panes.map(function (pane) { return pane.state(); })});
   }
 
