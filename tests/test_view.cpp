@@ -393,6 +393,35 @@ TEST_F(ViewRun, BrowserShowsTheCsvStateAtAGivenTime) {
   }
 }
 
+TEST(ViewLongRun, AThirtySecondRunMakesAPageUnderFiveMegabytesThatLoads) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a 30 s run: measured in the Release build";
+#endif
+  const fs::path d = view_fresh_dir("long");
+  ProcessOptions o;
+  o.timeout_s = 300;
+  ProcessResult r = view_tool({"teleop", "--law", "sc_nsm", "--config", "1", "--t-max", "30",
+                               "--out", (d / "run.csv").string()},
+                              o);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = view_tool({"view", (d / "run.csv").string(), "--model", "rrc7"}, o);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LT(fs::file_size(d / "run.html"), 5u << 20);
+  const nlohmann::json data = view_data_block(view_slurp(d / "run.html"));
+  const std::size_t k = data["runs"][0]["samples"]["t"].size();
+  EXPECT_GT(k, 1400u);
+  EXPECT_LE(k, 1501u);
+  const ViewCsv csv = view_read_csv(d / "run.csv");
+  EXPECT_EQ(data["runs"][0]["samples"]["t"][k - 1].get<double>(), csv.at(csv.rows.size() - 1, "t"));
+  EXPECT_NEAR(csv.at(csv.rows.size() - 1, "t"), 30.0, 1e-6);
+  if (::access(kViewChromium, X_OK) == 0) {
+    const nlohmann::json state = view_browser_state(d / "run.html", "t=15", d / "profile");
+    ASSERT_TRUE(state.is_object());
+    EXPECT_NEAR(state["panes"][0]["t"].get<double>(), 15.0, 30.0 / 1400);
+  }
+  fs::remove_all(d);
+}
+
 TEST(ViewReproduce, IndexHoldsEveryScenarioAndTheFig6Pairs) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "the full reproduction is checked in the Release build";
