@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
@@ -509,6 +510,9 @@ int run_view(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (input.empty()) return usage_error("missing RUN.csv");
   if (model_spec.empty()) return usage_error("--model MODEL is required");
   if (output.empty()) output = default_output(input);
+  std::error_code same_error;
+  if (std::filesystem::equivalent(input, output, same_error))
+    return usage_error("the page " + cli::quoted(output) + " would replace RUN.csv");
   try {
     const UrdfImport m = load_any_model(model_spec, options);
     print_warnings(m, "view", err);

@@ -149,12 +149,14 @@ TEST_F(ViewRun, UsageAndItsErrors) {
         {"view", csv_path().string(), "--model", "rrc7", "--endpoint", "1"},
         {"view", csv_path().string(), "--model", "rrc7", "--bogus"},
         {"view", csv_path().string(), "--model", "rrc7", "-o", ""},
-        {"view", csv_path().string(), "extra", "--model", "rrc7"}}) {
+        {"view", csv_path().string(), "extra", "--model", "rrc7"},
+        {"view", csv_path().string(), "--model", "rrc7", "-o", csv_path().string()}}) {
     r = view_tool(args);
     EXPECT_EQ(r.status, 2) << args.back();
     EXPECT_EQ(r.err.rfind("spacedyn view: error: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+  EXPECT_EQ(view_read_csv(csv_path()).header.size(), 34u) << "the run is intact";
 }
 
 TEST_F(ViewRun, RefusesBadCsvWithFileLineRuleAndText) {
