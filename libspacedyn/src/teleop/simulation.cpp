@@ -315,8 +315,8 @@ void write_trajectory_csv_header(int n, std::ostream& out) {
   for (int i = 1; i <= n; ++i) out << ",q" << i;
   for (int i = 1; i <= n; ++i) out << ",dq" << i;
   out << ",pe_x,pe_y,pe_z,base_angle,det_JJt,sigma_min,cTc,orientation_error,coupling_momentum,"
-         "travel,path_deviation,momentum_error,base_x,base_y,base_z,base_qw,base_qx,base_qy,base_"
-         "qz\n";
+         "travel,path_deviation,momentum_error,"
+         "base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz\n";
 }
 
 void write_trajectory_csv_row(const TeleopSample& s, std::ostream& out) {
