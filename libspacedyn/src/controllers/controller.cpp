@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -240,6 +241,7 @@ ControllerData::ControllerData(const Model& model)
     if (!limits || !(limits->velocity >= 0.0) || multiplier == 0.0) continue;
     double& bound = rate_limit(model.joint_coordinate(i));
     bound = std::min(bound, limits->velocity / multiplier);
+    has_rate_limits = true;
   }
 }
 
@@ -392,7 +394,11 @@ double svd_determinant(const JacobianSvd& svd) {
 // a positive option: at least the smallest normal double (a subnormal's reciprocal overflows)
 bool positive(double x) { return std::isfinite(x) && x >= DBL_MIN; }
 
-bool is_all_six(const TaskMatrix& T) { return T.rows() == 6 && T == TaskMatrix::Identity(6, 6); }
+const Matrix6d kIdentity6 = Matrix6d::Identity();
+
+bool is_all_six(const TaskMatrix& T) {
+  return T.rows() == 6 && std::memcmp(T.data(), kIdentity6.data(), sizeof(Matrix6d)) == 0;
+}
 
 // a task matrix of 1 to 6 finite rows of full row rank: det(T T') >= 1e-18 prod |T_i|^2
 // (Hadamard's ratio, 1 for orthogonal rows)
@@ -479,8 +485,13 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
     return;
   }
   // prod_{j != i} lambda_j = s^(m-1) prod (lambda_j / s); with |d_ref| = s^m divide by it
-  const double factor = d_ref != 0.0 ? (d_ref > 0.0 ? 1.0 : -1.0) / s
-                                     : (m == 6 ? s * s * s * s * s : power(s, m - 1));
+  const double sign = d_ref < 0.0 ? -1.0 : 1.0;
+  if (m == 6) {
+    const double factor = d_ref != 0.0 ? sign / s : s * s * s * s * s;
+    spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
+    return;
+  }
+  const double factor = d_ref != 0.0 ? sign / s : power(s, m - 1);
   Vector6d r = lambda / s;
   for (int i = m; i < 6; ++i) r(i) = 1.0;  // neutral in the products
   spectral_product(svd, products_of_others(r) * factor, x, out);
@@ -511,14 +522,16 @@ ControlCode check(const Model& model, const Data& data, const ControllerData& cd
   return ControlCode::Ok;
 }
 
-// after the law: the joint-rate limits (one factor for the whole vector) and the speed the
-// rates give along the task, S_t' J_t qd / (l S_t' S_t)
-void limit_rates(const ControllerData& cd, const ControllerOptions& opt, const Matrix6Xd& J,
-                 const Vector6d& S, double l, ControlStatus& st, Eigen::Ref<Eigen::VectorXd> qd) {
+// after the law: the joint-rate limits, one factor for the whole vector (the speed ratio
+// scales with it)
+void limit_rates(const ControllerData& cd, const ControllerOptions& opt, ControlStatus& st,
+                 Eigen::Ref<Eigen::VectorXd> qd) {
+  const bool model_limits = opt.model_rate_limits && cd.has_rate_limits;
+  if (!model_limits && std::isinf(opt.max_joint_rate)) return;
   double scale = 1.0;
   for (Eigen::Index k = 0; k < qd.size(); ++k) {
     const double limit =
-        opt.model_rate_limits ? std::min(cd.rate_limit(k), opt.max_joint_rate) : opt.max_joint_rate;
+        model_limits ? std::min(cd.rate_limit(k), opt.max_joint_rate) : opt.max_joint_rate;
     if (std::abs(qd(k)) * scale > limit) {
       scale = limit / std::abs(qd(k));
       st.limited_joint = static_cast<int>(k);
@@ -527,10 +540,8 @@ void limit_rates(const ControllerData& cd, const ControllerOptions& opt, const M
   if (st.limited_joint >= 0) {
     qd *= scale;
     st.rate_scale = scale;
+    st.speed_ratio *= scale;
   }
-  const Vector6d Jqd = J * qd;  // rows beyond m are not read: S is 0 there
-  const double SS = S.squaredNorm();
-  if (l > 0.0 && SS > 0.0) st.speed_ratio = S.dot(Jqd) / (l * SS);
 }
 
 }  // namespace
@@ -602,7 +613,7 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
   }
   const Matrix6Xd& J = all_six ? data.J_GJ : cd.J_t;
   ControlStatus st = law_rates(model, data, cd, J, m, S, command.l, opt, qd);
-  if (st.ok()) limit_rates(cd, opt, J, S, command.l, st, qd);
+  if (st.ok()) limit_rates(cd, opt, st, qd);
   return st;
 }
 
@@ -620,6 +631,10 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
   st.det_JJt = svd_determinant(cd.svd);
   const bool singular = !(lmin > 1e-28 * lmax);
   const Vector6d xd = l * S;
+  // the speed ratio S' J qd / (l S' S): 0 without motion, else as each law gives it
+  const double SS = S.squaredNorm();
+  const bool moving = l > 0.0 && SS > 0.0;
+  const double sc_ratio = opt.d_ref != 0.0 ? st.det_JJt / opt.d_ref : st.det_JJt;
 
   // Eq. (6) with gamma = 0, and damped least squares with variable damping
   if (opt.law == ControlLaw::Pseudoinverse || opt.law == ControlLaw::DampedLeastSquares) {
@@ -635,7 +650,10 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
       const double den = lambda(i) + st.lambda2;
       w(i) = den > 0.0 ? 1.0 / den : 0.0;
     }
-    spectral_product(cd.svd, w, xd, qd);
+    // qd = G diag(w) g, g = U' xd: S' J qd = sum lambda_i w_i g_i^2 / l
+    const Vector6d g = cd.svd.U.transpose() * xd;
+    qd.noalias() = cd.svd.G * g.cwiseProduct(w);
+    if (moving) st.speed_ratio = lambda.cwiseProduct(w).dot(g.cwiseAbs2()) / (l * l * SS);
     return st;
   }
 
@@ -643,6 +661,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
   if (opt.law == ControlLaw::ScPseudoinverse) {
     adjugate_product(cd.svd, S, opt.d_ref, qd);
     qd *= l;
+    if (moving) st.speed_ratio = sc_ratio;
     return st;
   }
 
@@ -650,6 +669,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
   if (opt.law == ControlLaw::ScAdjugate) {
     adjugate_solve(J, m, S, cd.minor, qd);
     qd *= opt.d_ref != 0.0 ? l / opt.d_ref : l;
+    if (moving) st.speed_ratio = S.dot(J * qd) / (l * SS);  // det(J) / d_ref
     return st;
   }
 
@@ -703,6 +723,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
     w.noalias() = C.transpose() * z;
     qd = cd.y;
     qd.noalias() -= N * w;
+    if (moving) st.speed_ratio = sc ? sc_ratio : 1.0;
     return st;
   }
 
@@ -739,6 +760,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
                      xd, cd.y);
     const double gamma = -cd.c.dot(data.Ht_wphi * cd.y) / st.cTc;
     qd = cd.y + gamma * cd.n;
+    if (moving) st.speed_ratio = 1.0;
     return st;
   }
 
@@ -758,6 +780,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
   adjugate_product(cd.svd, S, opt.d_ref, cd.y);
   cd.y *= l;
   qd = cd.y - (sigma_c * cd.c.dot(data.Ht_wphi * cd.y)) * cd.n;
+  if (moving) st.speed_ratio = sc_ratio;
   return st;
 }
 

@@ -193,6 +193,7 @@ struct ControllerData {
   /// per coordinate: the model's rate limit (JointLimits::velocity through the mimic
   /// multipliers), infinite where none
   Eigen::VectorXd rate_limit;
+  bool has_rate_limits = false;  ///< some rate_limit is finite
 };
 
 /// J' adj(J J') x = V diag(sigma_i prod_{j != i} sigma_j^2) U' x
