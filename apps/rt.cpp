@@ -45,8 +45,9 @@ struct RtArgs {
   int configuration = 2;
   bool configuration_given = false;
   std::string model = "rrc7";
-  UrdfOptions model_options;  // --end-point, --inertia, --strict
-  std::vector<double> q;      // --q
+  UrdfOptions model_options;                     // --end-point, --inertia, --strict
+  std::vector<double> q;                         // --q
+  TaskMatrix task = TaskMatrix::Identity(6, 6);  // --task
 
   double max_joint_speed = 10.0;
   int priority = 80;
@@ -264,7 +265,7 @@ std::string rt_usage() {
          "                   [--telemetry FILE.csv] [--telemetry-every K]\n"
          "                   [--model MODEL] [--end-point NAME] [--inertia POLICY] [--strict]\n"
          "                   [--config 1|2 | --q q1,...,qn] [--max-joint-speed W]\n"
-         "                   [--realtime [--priority P]]\n"
+         "                   [--task x,y,z,rx,ry,rz] [--realtime [--priority P]]\n"
          "  Runs the teleoperation controller and the free-floating simulation of MODEL at\n"
          "  a fixed rate (absolute deadlines on CLOCK_MONOTONIC; with --realtime, mlockall\n"
          "  and SCHED_FIFO where permitted) and prints the tick-cost and wake-up latency\n"
@@ -272,7 +273,10 @@ std::string rt_usage() {
          "  --rate HZ            ticks per second, 1..100000 (default 1000); dt = 1/HZ\n"
          "  --duration S         stop after S seconds of ticks, 0 < S <= 1e9 (default: until\n"
          "                       stop or EOF)\n"
-         "  --law LAW            pinv, nsm, sc_pinv, sc_nsm, dls (default sc_pinv)\n"
+         "  --law LAW            pinv, nsm, sc_pinv, sc_nsm, dls, sc_adj (default sc_pinv)\n"
+         "  --task DIRECTIONS    the commanded end-point directions, a comma list of x, y, z,\n"
+         "                       rx, ry, rz (default all six; cmd keeps six numbers, the\n"
+         "                       others are ignored)\n"
          "  --input SOURCE       stdin (default), udp:PORT (127.0.0.1), or a profile FILE\n"
          "                       of lines '<t> <protocol line>' (t: simulation time [s])\n"
          "  --telemetry FILE     telemetry CSV (docs/realtime.md); none if omitted\n"
@@ -319,9 +323,9 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         }
         continue;
       }
-      static const char* valued[] = {"--rate",      "--duration",        "--law",     "--input",
-                                     "--telemetry", "--telemetry-every", "--config",  "--model",
-                                     "--q",         "--max-joint-speed", "--priority"};
+      static const char* valued[] = {"--rate",      "--duration",        "--law",      "--input",
+                                     "--telemetry", "--telemetry-every", "--config",   "--model",
+                                     "--q",         "--max-joint-speed", "--priority", "--task"};
       if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
         throw InputError("unknown option " + quoted(k) + " (see spacedyn rt --help)");
       if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
@@ -354,6 +358,12 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         a.q = parse_real_list(k, v);
       } else if (k == "--max-joint-speed") {
         a.max_joint_speed = positive_real(k, v, DBL_MAX, "a positive number");
+      } else if (k == "--task") {
+        try {
+          a.task = task_from_directions(v);
+        } catch (const InputError& e) {
+          throw InputError(std::string("--task: ") + e.what());
+        }
       } else {
         a.priority = static_cast<int>(parse_integer(k, v, 1, 99));
       }
@@ -397,6 +407,7 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       throw InputError(a.model + ": the model has no end point (name one with --end-point)");
     rt::LoopOptions lo;
     lo.teleop.controller.law = rt::parse_law_name(a.law);
+    lo.teleop.controller.task = a.task;
     lo.teleop.command.S << -1.0 / std::sqrt(2.0), 0.0, -1.0 / std::sqrt(2.0), 0.0, 0.0, 0.0;
     lo.teleop.command.l = 0.0;
     lo.teleop.dt = 1.0 / a.rate;

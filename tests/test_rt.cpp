@@ -267,6 +267,20 @@ TEST(RtCommand, RealTimeSchedulingIsOptIn) {
   fs::remove_all(dir);
 }
 
+// --task: a position-only task on rrc7 runs; a bad direction list is refused with one line
+TEST(RtCommand, TaskSelectsTheCommandedDirections) {
+  const fs::path dir = temp_dir("task");
+  ASSERT_EQ(run_rt(dir, {"--task", "x,y,z", "--law", "sc_nsm", "--duration", "0.05"},
+                   {"cmd -1 0 -1 0 0 0 0.05"}, 0),
+            0)
+      << read_text(dir / "err.txt");
+  ASSERT_EQ(run_rt(dir, {"--task", "x,q", "--duration", "0.02"}, {}, 0), 2);
+  const std::string err = read_text(dir / "err.txt");
+  EXPECT_NE(err.find("--task: task \"x,q\": \"q\" is not a direction"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  fs::remove_all(dir);
+}
+
 TEST(RtCommand, BadProtocolLinesExit2WithOneLine) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"cmd 1 2", "line 2: 'cmd' needs 7 numbers"},
