@@ -381,6 +381,66 @@ TEST(TaskControl, RateLimitsScaleTheWholeRateVector) {
   EXPECT_EQ(joint_rates(limited_model, d, cd, s, Command{S, 3.0}, o, qd).limited_joint, -1);
 }
 
+// Position limits: a joint at its limit that the law would move further out stops the arm
+// (zero rates, the status names the joint); a command back inside is followed; a run stops at
+// the limit within one step's motion and stays on the commanded line.
+TEST(TaskControl, PositionLimitsStopTheArmAtTheLimit) {
+  LinkParameters p = rrc7_parameters();
+  const Eigen::VectorXd q0 = rrc7_q_init1();
+  Vector6d S = Vector6d::Zero();
+  S(0) = S(2) = -1.0 / std::sqrt(2.0);
+  // where the pseudoinverse moves joint 4 (coordinate 3): a limit 0.02 rad ahead of it
+  const Model free_model(p);
+  Data data(free_model);
+  ControllerData cdata(free_model);
+  State s(free_model);
+  s.q = q0;
+  Eigen::VectorXd qd(7);
+  ControllerOptions o;
+  o.law = ControlLaw::Pseudoinverse;
+  ASSERT_TRUE(joint_rates(free_model, data, cdata, s, Command{S, 0.1}, o, qd).ok());
+  const double direction = qd(3) > 0.0 ? 1.0 : -1.0;
+  p.joint_limits.assign(7, std::nullopt);
+  const double limit = q0(3) + 0.02 * direction;
+  p.joint_limits[3] = JointLimits{std::min(limit, q0(3) - 1.0 * direction),
+                                  std::max(limit, q0(3) - 1.0 * direction), 10.0, -1.0};
+  const Model model(p);
+  Data d(model);
+  ControllerData cd(model);
+  EXPECT_TRUE(cd.has_position_limits);
+  State at = s;
+  at.q(3) = limit;
+  ControlStatus st = joint_rates(model, d, cd, at, Command{S, 0.1}, o, qd);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st.limit, ControlLimit::JointPosition);
+  EXPECT_EQ(st.limited_joint, 3);
+  EXPECT_TRUE(qd.isZero(0.0));
+  st = joint_rates(model, d, cd, at, Command{-S, 0.1}, o, qd);  // back inside: followed
+  EXPECT_EQ(st.limit, ControlLimit::None);
+  EXPECT_GT(qd.norm(), 0.0);
+  o.model_position_limits = false;
+  EXPECT_EQ(joint_rates(model, d, cd, at, Command{S, 0.1}, o, qd).limit, ControlLimit::None);
+  // a run
+  TeleopOptions to;
+  to.controller.law = ControlLaw::Pseudoinverse;
+  to.command = Command{S, 0.1};
+  to.max_joint_step = 1e-3;
+  to.t_max = 3.0;
+  TeleopSimulation sim(model, to, s);
+  bool stopped = false;
+  double worst = 0.0, path = 0.0;
+  while (sim.step() == StopReason::None) {
+    stopped = stopped || sim.sample().limit == ControlLimit::JointPosition;
+    worst = std::max(worst, direction * (sim.state().q(3) - limit));
+    path = std::max(path, sim.sample().path_deviation);
+  }
+  EXPECT_TRUE(stopped);
+  EXPECT_LT(worst, 1e-3);  // past the limit by less than one step's motion
+  EXPECT_LT(path, 1e-9);
+  EXPECT_EQ(sim.sample().limited_joint, 3);
+  EXPECT_TRUE(sim.sample().qd.isZero(0.0));
+}
+
 TEST(TaskControl, TaskDirectionsAndTheTaskRules) {
   const TaskMatrix T = task_from_directions("rz,x,y");
   ASSERT_EQ(T.rows(), 3);

@@ -46,6 +46,10 @@ void bind_enums(py::module_& m) {
       .value("BadOptions", ControlCode::BadOptions)
       .value("NonFiniteRates", ControlCode::NonFiniteRates)
       .value("NotSquare", ControlCode::NotSquare);
+  py::enum_<ControlLimit>(m, "ControlLimit", "Which limit acted on the rates")
+      .value("None_", ControlLimit::None)
+      .value("JointRate", ControlLimit::JointRate)
+      .value("JointPosition", ControlLimit::JointPosition);
   py::enum_<SpeedScale>(m, "SpeedScale", "How a run sets the SC laws' d_ref")
       .value("Initial", SpeedScale::Initial, "d_ref = speed_reference at the start: speed l")
       .value("Given", SpeedScale::Given, "controller.d_ref as given (0: the paper's)");
@@ -109,6 +113,8 @@ void bind_controller(py::module_& m) {
                      "scale the rates down to the model's joint velocity limits")
       .def_readwrite("max_joint_rate", &ControllerOptions::max_joint_rate,
                      "a rate limit for every joint [rad/s or m/s] (inf: none)")
+      .def_readwrite("model_position_limits", &ControllerOptions::model_position_limits,
+                     "stop at the model's joint position limits")
       .def(
           "copy", [](const ControllerOptions& self) { return ControllerOptions(self); },
           "an independent copy");
@@ -149,8 +155,9 @@ void bind_controller(py::module_& m) {
                     "the task speed the rates give as a fraction of l")
       .def_readonly("rate_scale", &ControlStatus::rate_scale,
                     "factor the joint-rate limits applied (1: none)")
+      .def_readonly("limit", &ControlStatus::limit, "ControlLimit that acted")
       .def_readonly("limited_joint", &ControlStatus::limited_joint,
-                    "coordinate whose rate limit acted (0-based), or -1")
+                    "coordinate whose limit acted (0-based), or -1")
       .def("ok", &ControlStatus::ok, "code == ControlCode.Ok");
 
   py::class_<ControllerData>(m, "ControllerData",
@@ -295,8 +302,9 @@ void bind_simulation(py::module_& m) {
                     "|Ht_wphi qd| [kg m^2/s]")
       .def_readonly("speed_ratio", &TeleopSample::speed_ratio,
                     "the task speed the rates give as a fraction of l")
+      .def_readonly("limit", &TeleopSample::limit, "ControlLimit that acted")
       .def_readonly("limited_joint", &TeleopSample::limited_joint,
-                    "coordinate whose rate limit acted (0-based), or -1")
+                    "coordinate whose limit acted (0-based), or -1")
       .def_readonly("travel", &TeleopSample::travel,
                     "end-point displacement along the commanded direction [m]")
       .def_readonly("path_deviation", &TeleopSample::path_deviation,

@@ -233,11 +233,22 @@ ControllerData::ControllerData(const Model& model)
       J_t(Matrix6Xd::Zero(6, model.num_q())),
       N(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
       C(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.num_q())),
-      rate_limit(Eigen::VectorXd::Constant(model.num_q(), kInfinity)) {
+      rate_limit(Eigen::VectorXd::Constant(model.num_q(), kInfinity)),
+      lower(Eigen::VectorXd::Constant(model.num_q(), -kInfinity)),
+      upper(Eigen::VectorXd::Constant(model.num_q(), kInfinity)) {
   // a joint's velocity limit bounds its coordinate's rate through the mimic multiplier
   for (int i = 1; i <= model.num_links(); ++i) {
     const std::optional<JointLimits>& limits = model.joint_limits(i);
     const double multiplier = std::abs(model.joint_multiplier(i));
+    if (limits && model.joint_multiplier(i) != 0.0) {
+      // lower <= a q_k + b <= upper on the coordinate q_k of joint i = a q_k + b
+      const double a = model.joint_multiplier(i), b = model.joint_offset(i);
+      const double l = (limits->lower - b) / a, u = (limits->upper - b) / a;
+      const int k = model.joint_coordinate(i);
+      lower(k) = std::max(lower(k), std::min(l, u));
+      upper(k) = std::min(upper(k), std::max(l, u));
+      has_position_limits = true;
+    }
     if (!limits || !(limits->velocity >= 0.0) || multiplier == 0.0) continue;
     double& bound = rate_limit(model.joint_coordinate(i));
     bound = std::min(bound, limits->velocity / multiplier);
@@ -541,6 +552,24 @@ void limit_rates(const ControllerData& cd, const ControllerOptions& opt, Control
     qd *= scale;
     st.rate_scale = scale;
     st.speed_ratio *= scale;
+    st.limit = ControlLimit::JointRate;
+  }
+}
+
+// a coordinate at or past a position limit that the rates move further out: zero rates
+void stop_at_position_limits(const ControllerData& cd, const ControllerOptions& opt,
+                             const Eigen::VectorXd& q, ControlStatus& st,
+                             Eigen::Ref<Eigen::VectorXd> qd) {
+  if (!st.ok() || !opt.model_position_limits || !cd.has_position_limits) return;
+  for (Eigen::Index k = 0; k < qd.size(); ++k) {
+    if ((q(k) <= cd.lower(k) && qd(k) < 0.0) || (q(k) >= cd.upper(k) && qd(k) > 0.0)) {
+      qd.setZero();
+      st.limit = ControlLimit::JointPosition;
+      st.limited_joint = static_cast<int>(k);
+      st.rate_scale = 0.0;
+      st.speed_ratio = 0.0;
+      return;
+    }
   }
 }
 
@@ -573,7 +602,23 @@ ControlStatus joint_rates(const Model& model, Data& data, ControllerData& cd, co
     st.code = ControlCode::BadArgument;
   if (!st.ok()) return st;
   generalized_jacobian(model, data, state, opt.endpoint);
-  return finite_rates(controller_step(model, data, cd, command, opt, qd), qd);
+  st = finite_rates(controller_step(model, data, cd, command, opt, qd), qd);
+  stop_at_position_limits(cd, opt, state.q, st, qd);
+  return st;
+}
+
+ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cd,
+                                        const Eigen::VectorXd& q, const Command& command,
+                                        const ControllerOptions& opt,
+                                        Eigen::Ref<Eigen::VectorXd> qd) {
+  ControlStatus st;
+  if (qd.size() == model.num_q()) qd.setZero();
+  st.code = check(model, data, cd, command, opt, qd.size());
+  if (st.ok() && q.size() != model.num_q()) st.code = ControlCode::BadArgument;
+  if (!st.ok()) return st;
+  st = finite_rates(controller_step(model, data, cd, command, opt, qd), qd);
+  stop_at_position_limits(cd, opt, q, st, qd);
+  return st;
 }
 
 ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cd,

@@ -157,7 +157,7 @@ void TeleopSimulation::evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, 
                                 Eigen::Vector3d& w0, ControlStatus& status) {
   // J_GJ and, for a free base, the base coupling H_bm and H_b^-1 of x, then the law
   generalized_jacobian(model_, data_, x, opt_.controller.endpoint);
-  status = joint_rates_from_jacobian(model_, data_, cdata_, opt_.command, opt_.controller, qd);
+  status = joint_rates_from_jacobian(model_, data_, cdata_, x.q, opt_.command, opt_.controller, qd);
   v0.setZero();
   w0.setZero();
   if (!model_.free_base()) return;
@@ -184,6 +184,7 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   s.cTc = status.cTc;
   s.speed_ratio = status.speed_ratio;
   s.limited_joint = status.limited_joint;
+  s.limit = status.limit;
   s.code = status.code;
   if (model_.free_base()) {
     s.coupling_momentum = (data_.Ht_wphi * state_.qd).norm();

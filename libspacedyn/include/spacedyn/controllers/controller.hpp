@@ -85,6 +85,12 @@ struct ControllerOptions {
   /// bound its coordinate through the multiplier). max_joint_rate: positive, may be infinite.
   bool model_rate_limits = true;
   double max_joint_rate = std::numeric_limits<double>::infinity();  ///< [rad/s or m/s]
+  /// Joint-position limits from the model (JointLimits lower, upper; a mimic joint's through
+  /// its multiplier and offset): where a coordinate is at or past a limit and the rates would
+  /// move it further out, the rates are zero and the status says which joint (the arm stops;
+  /// a command that moves it back in is followed). Needs the configuration: joint_rates, and
+  /// joint_rates_from_jacobian with q.
+  bool model_position_limits = true;
 };
 
 /// The rules above (and the enums in range). Returns an empty string if the options are valid,
@@ -119,6 +125,13 @@ enum class ControlCode {
   NotSquare,       ///< ScAdjugate needs n = m (a non-redundant task): zero rates
 };
 
+/// Which limit acted on the rates (ControlStatus::limit).
+enum class ControlLimit {
+  None,
+  JointRate,      ///< the rates were scaled down to a joint's rate limit (rate_scale < 1)
+  JointPosition,  ///< a joint at or past a position limit would move further out: zero rates
+};
+
 /// Diagnostics of one controller evaluation.
 struct ControlStatus {
   ControlCode code = ControlCode::Ok;
@@ -134,8 +147,9 @@ struct ControlStatus {
   /// laws, det(J_t J_t') / d_ref for the SC laws (det(J_t) / d_ref for ScAdjugate; d_ref = 1
   /// when 0), times rate_scale. 0 where the rates are zero or l = 0.
   double speed_ratio = 0.0;
-  double rate_scale = 1.0;  ///< the factor the joint-rate limits applied (1: none acted)
-  int limited_joint = -1;   ///< the coordinate (0-based) whose rate limit acted, or -1
+  double rate_scale = 1.0;  ///< the factor the limits applied (1: none acted; 0: a position limit)
+  ControlLimit limit = ControlLimit::None;  ///< the limit that acted
+  int limited_joint = -1;                   ///< the coordinate (0-based) whose limit acted, or -1
   bool ok() const { return code == ControlCode::Ok; }
 };
 
@@ -194,6 +208,10 @@ struct ControllerData {
   /// multipliers), infinite where none
   Eigen::VectorXd rate_limit;
   bool has_rate_limits = false;  ///< some rate_limit is finite
+  /// per coordinate: the model's position limits (JointLimits through the mimic multipliers
+  /// and offsets), infinite where none
+  Eigen::VectorXd lower, upper;
+  bool has_position_limits = false;  ///< some lower or upper is finite
 };
 
 /// J' adj(J J') x = V diag(sigma_i prod_{j != i} sigma_j^2) U' x
@@ -220,6 +238,13 @@ double speed_reference(const Model& model, const Data& data, ControllerData& cda
 /// that need J_GJ anyway. Never throws; the arguments are checked as by joint_rates.
 ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cdata,
                                         const Command& command, const ControllerOptions& options,
+                                        Eigen::Ref<Eigen::VectorXd> qd);
+
+/// As above, with the joint-position limits (ControllerOptions::model_position_limits) at q, the
+/// configuration whose J_GJ is in `data` (size n, else BadArgument).
+ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, ControllerData& cdata,
+                                        const Eigen::VectorXd& q, const Command& command,
+                                        const ControllerOptions& options,
                                         Eigen::Ref<Eigen::VectorXd> qd);
 
 /// Evaluates the controller at `state` (only the configuration is used) for

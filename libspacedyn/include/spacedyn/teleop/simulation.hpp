@@ -100,7 +100,8 @@ struct TeleopSample {
   double coupling_momentum = 0.0;  ///< |Ht_wphi qd| [kg m^2/s]
   /// the commanded task speed the rates give, as a fraction of l (ControlStatus::speed_ratio)
   double speed_ratio = 0.0;
-  int limited_joint = -1;       ///< the coordinate whose rate limit acted (ControlStatus), or -1
+  int limited_joint = -1;  ///< the coordinate whose limit acted (ControlStatus), or -1
+  ControlLimit limit = ControlLimit::None;  ///< the limit that acted (ControlStatus)
   double travel = 0.0;          ///< end-point displacement along the commanded direction [m]
   double path_deviation = 0.0;  ///< distance of the end point from the commanded line [m]
   /// |(P; L_origin) - momentum| of the simulated state (its drift; with
