@@ -28,9 +28,9 @@ endif()
 if(SPACEDYN_PORTABLE)
   add_compile_definitions(SPACEDYN_PORTABLE)  # every target: the tests include private headers
 endif()
-if(SPACEDYN_BUILD_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link)  # libFuzzer coverage in every target (clang)
-endif()
+# SPACEDYN_BUILD_FUZZ puts libFuzzer's coverage (-fsanitize=fuzzer-no-link, clang) into the code
+# that reads and checks the fuzzed input only (libspacedyn/ and apps/CMakeLists.txt): the numeric
+# core runs at plain sanitizer speed, so one build serves the fuzz targets and the test suite.
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

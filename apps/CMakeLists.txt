@@ -15,6 +15,9 @@ add_library(spacedyn_cli STATIC
   view.cpp
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(SPACEDYN_BUILD_FUZZ)
+  target_compile_options(spacedyn_cli PRIVATE -fsanitize=fuzzer-no-link)  # the command parsers
+endif()
 
 # The viewer's page embeds three.js from Debian's libjs-three and the files of viewer/, each
 # turned into a generated .cpp in the build tree (nothing is downloaded).

@@ -34,6 +34,12 @@ add_library(spacedyn
   src/tree_ldlt.cpp
 )
 add_library(spacedyn::spacedyn ALIAS spacedyn)
+if(SPACEDYN_BUILD_FUZZ)
+  # libFuzzer's coverage where input is parsed and checked (the top-level CMakeLists.txt)
+  set_source_files_properties(src/model.cpp src/inertia_rules.cpp src/mimic.cpp src/checks.cpp
+    src/compose.cpp src/io/files.cpp src/io/model_json.cpp src/io/urdf_import.cpp
+    src/io/urdf_export.cpp src/io/assembly.cpp PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 target_include_directories(spacedyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # spacedyn_internal: the library's private I/O headers (src/io/: files.hpp, json_reader.hpp) for
 # the tool, the tests and the fuzzers of this build tree; never installed.
