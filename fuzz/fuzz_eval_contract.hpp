@@ -4,6 +4,7 @@
 // throws InputError or ModelError, nothing else.
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -14,7 +15,13 @@
 namespace spacedyn::fuzz {
 
 inline void check_eval_input(const std::string& bytes) {
-  static const std::string path = "/tmp/spacedyn_fuzz_eval_" + std::to_string(getpid()) + ".json";
+  // the case file, one per process, removed when the process exits
+  struct Scratch {
+    std::string path;
+    ~Scratch() { std::remove(path.c_str()); }
+  };
+  static const Scratch scratch{"/tmp/spacedyn_fuzz_eval_" + std::to_string(getpid()) + ".json"};
+  const std::string& path = scratch.path;
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

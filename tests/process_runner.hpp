@@ -22,6 +22,16 @@
 #include <thread>
 #include <vector>
 
+// SPACEDYN_TEST_SANITIZED: built with AddressSanitizer or ThreadSanitizer (g++ defines
+// __SANITIZE_*__, clang++ answers __has_feature)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SPACEDYN_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SPACEDYN_TEST_SANITIZED 1
+#endif
+#endif
+
 namespace spacedyn::test {
 
 struct ProcessResult {
@@ -62,14 +72,8 @@ inline int process_thread_count(pid_t pid) {
 
 /// Sanitizer builds reserve terabytes of address space: no RLIMIT_AS there.
 inline bool address_space_limits_work() {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(SPACEDYN_TEST_SANITIZED)
   return false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-  return false;
-#else
-  return true;
-#endif
 #else
   return true;
 #endif

@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 // Sanitizer and Debug builds run the large edge cases at a tenth of their size.
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(NDEBUG) && !defined(SPACEDYN_TEST_SANITIZED)
 constexpr bool kFullSize = true;
 #else
 constexpr bool kFullSize = false;
@@ -562,6 +562,10 @@ TEST_F(AdversarialCli, ReproduceRefusesBadUsage) {
 }
 
 TEST_F(AdversarialCli, ReproduceRunsNoShellAndTakesAnyDirectoryName) {
+#if defined(SPACEDYN_TEST_SANITIZED)
+  GTEST_SKIP() << "four full reproductions: checked in the Release builds (test_paper_figures "
+                  "runs the scenarios here)";
+#endif
   // a name that a shell would execute, and one with a quote, a space and a newline
   for (const std::string& name : {std::string("x'; touch PWNED; echo '"),
                                   std::string("Bob's results\nnew line $(touch PWNED2)")}) {
@@ -581,6 +585,9 @@ TEST_F(AdversarialCli, ReproduceRunsNoShellAndTakesAnyDirectoryName) {
 }
 
 TEST_F(AdversarialCli, ReproduceLeavesNoStaleFileOfAnEarlierRun) {
+#if defined(SPACEDYN_TEST_SANITIZED)
+  GTEST_SKIP() << "two full reproductions: checked in the Release builds";
+#endif
   if (!fs::exists("/usr/bin/gnuplot")) GTEST_SKIP() << "gnuplot not installed";
   const fs::path out = dir_ / "stale";
   const test::ProcessResult with = test::run_process(

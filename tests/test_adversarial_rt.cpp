@@ -34,14 +34,6 @@
 #include "rt_loop.hpp"
 #include "test_support.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPACEDYN_TEST_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SPACEDYN_TEST_ASAN 1
-#endif
-#endif
-
 namespace spacedyn {
 namespace {
 
@@ -445,7 +437,7 @@ TEST(AdversarialRt, OverlongLineIsRefusedWithoutReadingIt) {
   spec.args = with(kQuick, {"--duration", "5"});
   spec.input = "hold\n";
   spec.endless = std::size_t{1} << 30;
-#if !defined(SPACEDYN_TEST_ASAN)
+#if !defined(SPACEDYN_TEST_SANITIZED)
   spec.address_space = rlim_t{256} << 20;
 #endif
   const Outcome r = run_spec(spec);

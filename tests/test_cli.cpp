@@ -1,11 +1,9 @@
 // The `spacedyn` binary (run as a process) and the in-process evaluate/run API:
 // golden parity through stdout, usage, and one-line errors with exit status 2.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,6 +14,7 @@
 
 #include "cli.hpp"
 #include "eval.hpp"
+#include "process_runner.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/io/model_json.hpp"
 #include "spacedyn/io/urdf.hpp"
@@ -30,13 +29,6 @@ using Json = nlohmann::json;
 using spacedyn::test::golden_path;
 
 using spacedyn::test::read_text;
-
-// A word quoted for /bin/sh.
-std::string shell_quote(const std::string& word) {
-  std::string quoted = "'";
-  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 // Number of lines of a text (a final line without newline counts).
 int count_lines(const std::string& text) {
@@ -88,18 +80,15 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs `spacedyn args...`, capturing stdout, stderr and the exit status.
+  // Runs `spacedyn args...` (an argv, no shell), capturing stdout, stderr and the exit status.
   RunResult run(const std::vector<std::string>& args) const {
-    std::string command = shell_quote(SPACEDYN_CLI_PATH);
-    for (const std::string& arg : args) command += " " + shell_quote(arg);
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    command += " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
-    const int raw = std::system(command.c_str());
+    std::vector<std::string> argv{SPACEDYN_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const spacedyn::test::ProcessResult p = spacedyn::test::run_process(argv, {"", 0, 600.0, ""});
     RunResult r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = read_text(out);
-    r.err = read_text(err);
+    r.status = p.status;
+    r.out = p.out;
+    r.err = p.err;
     return r;
   }
 

@@ -118,9 +118,7 @@ TEST(ErrorMessages, ModelRulesNameElementValueAndRule) {
 TEST(ErrorMessages, ModelRulesNameTheOffendingValue) { check_rules(rules_missing_values()); }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("spacedyn_error_messages_" + std::to_string(::getpid()));
-  fs::create_directories(d);
+  static const fs::path d = spacedyn::test::temp_dir("error_messages");
   return d / name;
 }
 

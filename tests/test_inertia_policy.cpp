@@ -106,8 +106,7 @@ TEST(InertiaPolicyGimbal, AtTheSingularConfigurationTheResultsAreNotFinite) {
 // --- JSON models under each policy --------------------------------------------------------
 
 fs::path policy_scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("spacedyn_policy_" + std::to_string(::getpid()));
-  fs::create_directories(d);
+  static const fs::path d = spacedyn::test::temp_dir("policy");
   return d / name;
 }
 

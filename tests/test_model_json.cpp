@@ -210,9 +210,7 @@ TEST(ModelJson, WriterAddsEveryMeaningfulCcEntry) {
 }
 
 TEST(ModelJson, FilesRoundTripAndIoErrorsNameThePath) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("spacedyn_test_model_json_" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
+  const fs::path dir = spacedyn::test::temp_dir("model_json");
   const LinkParameters p = parameters_with_extensions();
   const std::string path = (dir / "model.json").string();
   spacedyn::write_link_parameters(p, path);

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -109,12 +111,25 @@ inline std::filesystem::path golden_path(const std::string& name) {
   return std::filesystem::path(SPACEDYN_TEST_DATA_DIR) / "golden" / name;
 }
 
-/// An empty directory of its own under the temporary directory, for this process.
+/// An empty directory of its own under the temporary directory, for this process (the name and
+/// the process id), removed with what it holds when the test process exits.
 inline std::filesystem::path temp_dir(const std::string& name) {
+  struct Made {
+    std::vector<std::filesystem::path> dirs;
+    ~Made() {
+      for (const std::filesystem::path& d : dirs) {
+        std::error_code ignored;
+        std::filesystem::remove_all(d, ignored);
+      }
+    }
+  };
+  static Made made;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("spacedyn_test_" + name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  if (std::find(made.dirs.begin(), made.dirs.end(), dir) == made.dirs.end())
+    made.dirs.push_back(dir);
   return dir;
 }
 

@@ -1,19 +1,17 @@
 // `spacedyn reproduce` and `spacedyn teleop` through the real binary: file
 // names, CSV columns, summary keys, exit statuses.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
+#include "process_runner.hpp"
 #include "spacedyn/frames.hpp"
 #include "spacedyn/io/urdf.hpp"
 #include "test_support.hpp"
@@ -22,33 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int status;
-  std::string out, err;
-};
-
-// runs the spacedyn binary with arguments, capturing stdout and stderr
-CommandRun spacedyn(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + SPACEDYN_CLI_PATH + "' " + args + " > '" +
-                          out.string() + "' 2> '" + err.string() + "' < /dev/null";
-  const int raw = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+// runs the spacedyn binary with these arguments (an argv, no shell), capturing its output
+spacedyn::test::ProcessResult spacedyn(std::vector<std::string> args) {
+  args.insert(args.begin(), SPACEDYN_CLI_PATH);
+  return spacedyn::test::run_process(args, {"", 0, 600.0, ""});
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("spacedyn_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using spacedyn::test::temp_dir;
 
 std::string first_line(const fs::path& p) {
   std::ifstream f(p);
@@ -63,9 +41,10 @@ const std::string kHeader =
     "base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz";
 
 TEST(TeleopCommand, WritesTrajectoryCsvWithTheContractColumns) {
-  const fs::path d = fresh_dir("teleop");
-  const CommandRun r = spacedyn(
-      "teleop --law sc_nsm --config 2 --t-max 0.2 --out '" + (d / "run.csv").string() + "'", d);
+  const fs::path d = temp_dir("teleop");
+  const spacedyn::test::ProcessResult r =
+      spacedyn({"teleop", "--law", "sc_nsm", "--config", "2", "--t-max", "0.2", "--out",
+                (d / "run.csv").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(first_line(d / "run.csv"), kHeader);
   // 0.2 s at dt = 1e-3: the initial row plus 200 steps (the adaptive step does not shrink here)
@@ -77,22 +56,29 @@ TEST(TeleopCommand, WritesTrajectoryCsvWithTheContractColumns) {
 }
 
 TEST(TeleopCommand, BadOptionsExitWithStatus2AndOneLine) {
-  const fs::path d = fresh_dir("teleop_bad");
-  for (const std::string args :
-       {"teleop --law xyz", "teleop --l -1", "teleop --S 1,0,0,0,0", "teleop --q 1,2,3",
-        "teleop --dt 0", "teleop --t-max abc", "teleop --frobnicate 1"}) {
-    const CommandRun r = spacedyn(args, d);
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
-    EXPECT_NE(r.err.find("error"), std::string::npos) << args;
-    EXPECT_TRUE(r.out.empty()) << args;
+  const fs::path d = temp_dir("teleop_bad");
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{"--law", "xyz"},
+                                             {"--l", "-1"},
+                                             {"--S", "1,0,0,0,0"},
+                                             {"--q", "1,2,3"},
+                                             {"--dt", "0"},
+                                             {"--t-max", "abc"},
+                                             {"--frobnicate", "1"}}) {
+    std::vector<std::string> argv{"teleop"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const spacedyn::test::ProcessResult r = spacedyn(argv);
+    EXPECT_EQ(r.status, 2) << args[0];
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << args[0];
+    EXPECT_TRUE(r.out.empty()) << args[0];
   }
 }
 
 // --end-point NAME on a URDF model: the trajectory's end point is the tool0 frame, whose pose
 // frame_pose gives at the initial state (base at the origin, q given).
 TEST(TeleopCommand, EndPointByNameOnAUrdfModel) {
-  const fs::path d = fresh_dir("teleop_end_point");
+  const fs::path d = temp_dir("teleop_end_point");
   const std::string arm6 = std::string(SPACEDYN_TEST_DATA_DIR) + "/urdf/arm6.urdf";
   const std::string csv = (d / "run.csv").string();
   std::ostringstream out, err;
@@ -123,14 +109,15 @@ TEST(TeleopCommand, EndPointByNameOnAUrdfModel) {
 }
 
 TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SPACEDYN_TEST_SANITIZED)
   GTEST_SKIP() << "the full reproduction is checked in the Release build (test_paper_figures runs "
                   "its scenarios here)";
 #endif
-  const fs::path d = fresh_dir("reproduce");
-  const bool plots = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
-  const CommandRun r =
-      spacedyn("reproduce --out '" + d.string() + "'" + (plots ? "" : " --no-plots"), d);
+  const fs::path d = temp_dir("reproduce");
+  const bool plots = fs::exists("/usr/bin/gnuplot");
+  const spacedyn::test::ProcessResult r =
+      plots ? spacedyn({"reproduce", "--out", d.string()})
+            : spacedyn({"reproduce", "--out", d.string(), "--no-plots"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("[6/6] dls_q1"), std::string::npos) << "progress is reported";
   const char* names[] = {"fig1_pinv",      "fig2_sc_pinv",    "fig3_sc_nsm_q1",
@@ -158,8 +145,7 @@ TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
 }
 
 TEST(ReproduceCommand, MissingOutIsAUsageError) {
-  const fs::path d = fresh_dir("reproduce_bad");
-  const CommandRun r = spacedyn("reproduce", d);
+  const spacedyn::test::ProcessResult r = spacedyn({"reproduce"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--out DIR is required"), std::string::npos);
 }

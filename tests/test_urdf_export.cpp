@@ -208,9 +208,7 @@ TEST(UrdfCli, InfoErrorsAndHelp) {
 }
 
 TEST(UrdfCli, ConvertBetweenUrdfJsonAndBuiltIn) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("spacedyn_convert_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = spacedyn::test::temp_dir("convert");
   const std::string urdf = (dir / "rrc7.urdf").string(), json = (dir / "rrc7.json").string(),
                     json2 = (dir / "rrc7_again.json").string();
   ASSERT_EQ(run_tool({"convert", "rrc7", urdf}).status, 0);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "process_runner.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -32,11 +33,7 @@ ProcessResult view_tool(std::vector<std::string> args, const ProcessOptions& opt
 }
 
 fs::path view_fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("spacedyn_view_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return spacedyn::test::temp_dir("view_" + name);
 }
 
 std::string view_slurp(const fs::path& p) {
@@ -396,7 +393,7 @@ TEST_F(ViewRun, BrowserShowsTheCsvStateAtAGivenTime) {
 }
 
 TEST(ViewLongRun, AThirtySecondRunMakesAPageUnderFiveMegabytesThatLoads) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SPACEDYN_TEST_SANITIZED)
   GTEST_SKIP() << "a 30 s run: measured in the Release build";
 #endif
   const fs::path d = view_fresh_dir("long");
@@ -425,7 +422,7 @@ TEST(ViewLongRun, AThirtySecondRunMakesAPageUnderFiveMegabytesThatLoads) {
 }
 
 TEST(ViewReproduce, IndexHoldsEveryScenarioAndTheFig6Pairs) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(SPACEDYN_TEST_SANITIZED)
   GTEST_SKIP() << "the full reproduction is checked in the Release build";
 #endif
   const fs::path d = view_fresh_dir("reproduce");
