@@ -12,6 +12,7 @@ add_library(spacedyn_cli STATIC
   compose.cpp
   rt.cpp
   rt_loop.cpp
+  rt_serve.cpp
   view.cpp
 )
 target_include_directories(spacedyn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -44,6 +45,14 @@ while(spacedyn_embedded)
     COMMENT "Embedding ${input}" VERBATIM)
   target_sources(spacedyn_cli PRIVATE "${output}")
 endwhile()
+# The live view of `rt --serve`: Debian's header-only websocketpp on standalone Asio
+# (libwebsocketpp-dev, libasio-dev), included through websocketpp.hpp as system headers.
+find_path(SPACEDYN_WEBSOCKETPP_INCLUDE_DIR websocketpp/server.hpp)
+find_path(SPACEDYN_ASIO_INCLUDE_DIR asio.hpp)
+if(NOT SPACEDYN_WEBSOCKETPP_INCLUDE_DIR OR NOT SPACEDYN_ASIO_INCLUDE_DIR)
+  message(FATAL_ERROR "spacedyn rt --serve needs websocketpp and standalone Asio: apt-get install libwebsocketpp-dev libasio-dev")
+endif()
+target_include_directories(spacedyn_cli SYSTEM PUBLIC ${SPACEDYN_WEBSOCKETPP_INCLUDE_DIR} ${SPACEDYN_ASIO_INCLUDE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn spacedyn_internal Threads::Threads)
 

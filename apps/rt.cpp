@@ -28,6 +28,7 @@
 #include "model_loader.hpp"
 #include "options.hpp"
 #include "rt_loop.hpp"
+#include "rt_serve.hpp"
 #include "spacedyn/errors.hpp"
 
 namespace spacedyn::cli {
@@ -53,6 +54,8 @@ struct RtArgs {
   int priority = 80;
   bool realtime = false;  // --realtime: try mlockall and SCHED_FIFO
   bool duration_given = false;
+  int serve_port = -1;  // --serve PORT (0: the system picks); -1: no server
+  std::string serve_address;
 };
 
 std::int64_t now_ns() {
@@ -90,6 +93,7 @@ double positive_real(const std::string& option, const std::string& text, double 
 struct Shared {
   std::atomic<bool> done{false};
   std::atomic<bool> input_closed{false};
+  std::atomic<bool> reader_finished{false};    // the stdin reader returned (it may block on read)
   std::atomic<bool> output_failed{false};      // the drain thread could not write the telemetry
   std::atomic<std::uint64_t> drained_rows{0};  // progress of the drain thread
   std::atomic<bool> drain_finished{false};     // every row written and the stream flushed
@@ -266,6 +270,7 @@ std::string rt_usage() {
          "                   [--model MODEL] [--end-point NAME] [--inertia POLICY] [--strict]\n"
          "                   [--config 1|2 | --q q1,...,qn] [--max-joint-speed W]\n"
          "                   [--task x,y,z,rx,ry,rz] [--realtime [--priority P]]\n"
+         "                   [--serve PORT [--serve-address ADDR]]\n"
          "  Runs the teleoperation controller and the free-floating simulation of MODEL at\n"
          "  a fixed rate (absolute deadlines on CLOCK_MONOTONIC; with --realtime, mlockall\n"
          "  and SCHED_FIFO where permitted) and prints the tick-cost and wake-up latency\n"
@@ -294,6 +299,11 @@ std::string rt_usage() {
          "                       one line on stderr says what was granted (default: neither)\n"
          "  --priority P         SCHED_FIFO priority 1..99 with --realtime (default 80)\n"
          "  --no-realtime        neither (the default)\n"
+         "  --serve PORT         the live view: an HTTP + WebSocket server on PORT (0: the\n"
+         "                       system picks one) serving the 3-D page, streaming the state\n"
+         "                       and taking commands; one line on stderr gives its address\n"
+         "                       with the access token (docs/realtime.md, \"Live view\")\n"
+         "  --serve-address ADDR the address it listens on (default 127.0.0.1)\n"
          "  Protocol (one per line): cmd sx sy sz wx wy wz speed | hold | law LAW | stop\n"
          "  Lines of at most 4096 bytes, datagrams of at most 512; cmd speed 0..1e6.\n"
          "  A bad line (stdin, profile) stops the run: one line on stderr, exit 2; a bad\n"
@@ -325,7 +335,8 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       }
       static const char* valued[] = {"--rate",      "--duration",        "--law",      "--input",
                                      "--telemetry", "--telemetry-every", "--config",   "--model",
-                                     "--q",         "--max-joint-speed", "--priority", "--task"};
+                                     "--q",         "--max-joint-speed", "--priority", "--task",
+                                     "--serve",     "--serve-address"};
       if (std::find(std::begin(valued), std::end(valued), k) == std::end(valued))
         throw InputError("unknown option " + quoted(k) + " (see spacedyn rt --help)");
       if (i + 1 >= args.size()) throw InputError("option " + k + " needs a value");
@@ -358,6 +369,11 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         a.q = parse_real_list(k, v);
       } else if (k == "--max-joint-speed") {
         a.max_joint_speed = positive_real(k, v, DBL_MAX, "a positive number");
+      } else if (k == "--serve") {
+        a.serve_port = static_cast<int>(parse_integer(k, v, 0, 65535));
+      } else if (k == "--serve-address") {
+        if (v.empty()) throw InputError("--serve-address: empty (an IPv4 or IPv6 address)");
+        a.serve_address = v;
       } else if (k == "--task") {
         try {
           a.task = task_from_directions(v);
@@ -369,6 +385,8 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       }
     }
     if (a.input.rfind("udp:", 0) != 0) udp_port = 0;  // a later --input replaced it
+    if (!a.serve_address.empty() && a.serve_port < 0)
+      throw InputError("--serve-address: needs --serve PORT");
   } catch (const std::exception& e) {
     err << "spacedyn rt: error: " << e.what() << "\n";
     return 2;
@@ -414,10 +432,24 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     lo.teleop.t_max = 1e300;
     lo.teleop.blowup_joint_speed = a.max_joint_speed;
     lo.telemetry_every = a.telemetry_every;
+    if (a.serve_port >= 0) {  // live records for the server: about 1000 a second at most
+      lo.live_capacity = 256;
+      lo.live_every = static_cast<int>(std::max(1.0, std::round(a.rate / 1000.0)));
+    }
     auto loop_owner = std::make_unique<rt::Loop>(model, lo, initial);
     auto shared_owner = std::make_unique<Shared>();
     rt::Loop& loop = *loop_owner;
     Shared& shared = *shared_owner;
+
+    // the live view's server: bound (or exit 2) before anything starts
+    std::unique_ptr<rt::Server> server;
+    if (a.serve_port >= 0) {
+      rt::ServeOptions so;
+      so.port = a.serve_port;
+      if (!a.serve_address.empty()) so.address = a.serve_address;
+      so.title = "spacedyn rt: " + model.parameters().name;
+      server = std::make_unique<rt::Server>(model, loop, so);
+    }
 
     int udp_fd = -1;
     if (udp_port != 0) {
@@ -449,11 +481,18 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
       csv->stream() << rt::telemetry_header(model.num_q()) << "\n";
     }
     std::thread drainer(drain, std::ref(loop), csv ? &csv->stream() : nullptr, std::ref(shared));
+    if (server) {
+      server->start();  // before raising our priority too: SCHED_OTHER
+      err << "spacedyn rt: serving " << server->url() << std::endl;
+    }
     std::thread reader;
     if (udp_fd >= 0)
       reader = std::thread(read_udp, udp_fd, std::ref(loop), std::ref(shared));
     else if (from_stdin)
-      reader = std::thread(read_lines, std::ref(loop), std::ref(shared));
+      reader = std::thread([&loop, &shared] {
+        read_lines(loop, shared);
+        shared.reader_finished.store(true);
+      });
 
     // real-time set-up where permitted
     std::string sched = "SCHED_OTHER", locked = "no";
@@ -543,13 +582,14 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
 
     // wind down: stop the threads, flush the telemetry
     shared.done.store(true);
+    if (server) server->stop(reason);
     sched_param normal{};
     pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
     if (udp_fd >= 0) shutdown(udp_fd, SHUT_RDWR);
     if (reader.joinable()) {
-      if (from_stdin && !shared.input_closed.load() && !error && reason != "stop") {
-        // stdin still open (duration ended): do not wait for the writer; the
-        // thread may still touch the loop, so it is left alive until exit
+      if (from_stdin && !shared.reader_finished.load()) {
+        // stdin still open (duration ended, or a stop from the live view): do not wait for the
+        // writer; the thread may still touch the loop, so it is left alive until exit
         reader.detach();
         keep_alive(model_owner.release());
         keep_alive(loop_owner.release());
@@ -588,6 +628,10 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
     if (udp_port != 0 && shared.udp_rejected.load() > 0)
       err << "spacedyn rt: note: " << shared.udp_rejected.load()
           << " datagram(s) rejected, the first: " << shared.first_reject << "\n";
+    if (server && server->counters().rejected.load() > 0)
+      err << "spacedyn rt: note: " << server->counters().rejected.load()
+          << " live-view request(s) or message(s) rejected, the first: " << server->first_reject()
+          << "\n";
     // report
     out << "ticks " << latency.count() << "\n"
         << "rate_hz " << a.rate << "\n"
@@ -602,6 +646,14 @@ int run_rt_command(const std::vector<std::string>& args, std::ostream& out, std:
         << "momentum_error " << loop.simulation().sample().momentum_error << "\n"
         << "stop_reason " << reason << "\n";
     if (udp_port != 0) out << "udp_rejected " << shared.udp_rejected.load() << "\n";
+    if (server) {
+      const rt::ServeCounters& c = server->counters();
+      out << "serve_clients " << c.clients.load() << "\n"
+          << "serve_commands " << c.commands.load() << "\n"
+          << "serve_rejected " << c.rejected.load() << "\n"
+          << "serve_dropped " << loop.dropped_live() << "\n"
+          << "serve_skipped " << c.skipped.load() << "\n";
+    }
     return reason == "blow_up" || reason == "controller_error" || reason == "non_finite" ? 1 : 0;
   } catch (const OutputError& e) {
     err << "spacedyn rt: error: " << e.what() << "\n";

@@ -209,7 +209,14 @@ Loop::Loop(const Model& model, const LoopOptions& options, const State& initial)
       n_(model.num_q()),
       width_(telemetry_width(model.num_q())),
       rows_(options.telemetry_capacity * static_cast<std::size_t>(telemetry_width(model.num_q()))),
-      capacity_(options.telemetry_capacity) {}
+      capacity_(options.telemetry_capacity) {
+  if (options.live_capacity > 0) {
+    if (n_ > kMaxLiveJoints)
+      throw InputError("the live view streams at most " + std::to_string(kMaxLiveJoints) +
+                       " joint coordinates, the model has " + std::to_string(n_));
+    live_ = std::make_unique<SpscRing<LiveRecord>>(options.live_capacity);
+  }
+}
 
 const double* Loop::front_row() const {
   const std::size_t tail = tail_.load(std::memory_order_relaxed);
@@ -222,21 +229,23 @@ void Loop::pop_row() {
 }
 
 LoopStop Loop::tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns) {
-  // apply the queued messages
+  // apply the queued messages: the input's, then the live view's
   LoopStop stop = LoopStop::None;
-  for (const Message* m = inbox.front(); m; m = inbox.front()) {
-    if (m->kind == Message::Command) {
-      Command c = m->command;
-      if (c.S.isZero(0.0)) c.S = sim_.options().command.S;  // hold: keep the screw
-      sim_.set_command(c);
-    } else if (m->kind == Message::Law) {
-      sim_.set_law(m->law);
-    } else if (m->kind == Message::Error) {
-      return LoopStop::InputError;
-    } else {
-      stop = LoopStop::StopCommand;
+  for (SpscRing<Message>* box : {&inbox, &serve_inbox}) {
+    for (const Message* m = box->front(); m; m = box->front()) {
+      if (m->kind == Message::Command) {
+        Command c = m->command;
+        if (c.S.isZero(0.0)) c.S = sim_.options().command.S;  // hold: keep the screw
+        sim_.set_command(c);
+      } else if (m->kind == Message::Law) {
+        sim_.set_law(m->law);
+      } else if (m->kind == Message::Error) {
+        return LoopStop::InputError;
+      } else {
+        stop = LoopStop::StopCommand;
+      }
+      box->pop();
     }
-    inbox.pop();
   }
   if (stop != LoopStop::None) return stop;
   // one step of the free-floating simulation with the controller
@@ -274,6 +283,34 @@ LoopStop Loop::tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns)
       row[k++] = static_cast<double>(wake_latency_ns);
       row[k++] = static_cast<double>(previous_cost_ns);
       head_.store(head + 1, std::memory_order_release);
+    }
+  }
+  // one live record (dropped, and counted, when the server thread falls behind)
+  if (live_ && ticks_ % static_cast<std::uint64_t>(opt_.live_every) == 0) {
+    LiveRecord* rec = live_->begin_push();
+    if (!rec) {
+      dropped_live_.store(dropped_live_.load(std::memory_order_relaxed) + 1,
+                          std::memory_order_relaxed);
+    } else {
+      const TeleopSample& s = sim_.sample();
+      const State& x = sim_.state();
+      const TeleopOptions& o = sim_.options();
+      rec->tick = ticks_;
+      rec->t = s.t;
+      rec->law = static_cast<int>(o.controller.law);
+      rec->code = static_cast<int>(s.code);
+      rec->speed = o.command.l;
+      for (int i = 0; i < 6; ++i) rec->screw[i] = o.command.S(i);
+      for (int i = 0; i < 3; ++i) rec->p_WB[i] = x.p_WB(i);
+      rec->q_WB[0] = x.q_WB.w();
+      for (int i = 0; i < 3; ++i) rec->q_WB[1 + i] = x.q_WB.vec()(i);
+      for (int i = 0; i < 3; ++i) rec->p_WE[i] = s.p_WE(i);
+      rec->det_JJt = s.det_JJt;
+      rec->sigma_min = s.sigma_min;
+      rec->n = n_;
+      for (int i = 0; i < n_; ++i) rec->q[i] = x.q(i);
+      for (int i = 0; i < n_; ++i) rec->qd[i] = x.qd(i);
+      live_->commit_push();
     }
   }
   if (r == StopReason::BlowUp) return LoopStop::BlowUp;

@@ -6,50 +6,15 @@
 // input thread, outside the tick).
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "spacedyn/models/rrc7.hpp"
 #include "spacedyn/teleop/simulation.hpp"
+#include "spsc_ring.hpp"
 
 namespace spacedyn::rt {
-
-/// Single-producer / single-consumer ring of trivially copyable T, capacity a
-/// power of two; push and pop are wait-free (acquire/release indices).
-template <typename T>
-class SpscRing {
- public:
-  explicit SpscRing(std::size_t capacity_pow2) : slots_(capacity_pow2), mask_(capacity_pow2 - 1) {}
-  /// The slot to fill, or nullptr when full (then nothing is pushed).
-  T* begin_push() {
-    const std::size_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) > mask_) return nullptr;
-    return &slots_[head & mask_];
-  }
-  void commit_push() {
-    head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
-  }
-  bool push(const T& x) {
-    T* slot = begin_push();
-    if (!slot) return false;
-    *slot = x;
-    commit_push();
-    return true;
-  }
-  /// The oldest element, or nullptr when empty.
-  const T* front() const {
-    const std::size_t tail = tail_.load(std::memory_order_relaxed);
-    if (tail == head_.load(std::memory_order_acquire)) return nullptr;
-    return &slots_[tail & mask_];
-  }
-  void pop() { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
-
- private:
-  std::vector<T> slots_;
-  std::size_t mask_;
-  alignas(64) std::atomic<std::size_t> head_{0};
-  alignas(64) std::atomic<std::size_t> tail_{0};
-};
 
 /// Durations [ns] in 50 ns bins up to 10 ms (and an overflow bin); exact max.
 class Histogram {
@@ -137,18 +102,42 @@ int telemetry_width(int n);
 /// The CSV header line (no newline).
 std::string telemetry_header(int n);
 
+/// The most joint coordinates a live record holds (`rt --serve` refuses larger models).
+constexpr int kMaxLiveJoints = 64;
+
+/// One record of the live view (`rt --serve`, docs/realtime.md): the state after a tick,
+/// fixed size (no allocation when it is filled or copied).
+struct LiveRecord {
+  std::uint64_t tick = 0;
+  double t = 0.0;
+  int law = 0;                                          ///< ControlLaw
+  int code = 0;                                         ///< ControlCode of the step
+  double speed = 0.0;                                   ///< the commanded speed l
+  double screw[6] = {};                                 ///< the commanded screw S
+  double p_WB[3] = {}, q_WB[4] = {1.0, 0.0, 0.0, 0.0};  ///< base position, attitude (w, x, y, z)
+  double p_WE[3] = {};                                  ///< end-point position
+  double det_JJt = 0.0, sigma_min = 0.0;
+  int n = 0;  ///< joint coordinates in q and qd
+  double q[kMaxLiveJoints] = {}, qd[kMaxLiveJoints] = {};
+};
+
 struct LoopOptions {
   TeleopOptions teleop;                      ///< dt = the period; command and law at start
   int telemetry_every = 1;                   ///< push every k-th tick's row
   std::size_t telemetry_capacity = 1 << 16;  ///< rows in the ring
+  /// live records (`rt --serve`): a ring of this many (a power of two; 0 = none), one record
+  /// every live_every ticks
+  std::size_t live_capacity = 0;
+  int live_every = 1;
 };
 
 /// Why tick() ends the run (None: keep going). NonFinite: the simulation refused a step that
 /// would leave the finite numbers (TeleopSimulation's StopReason::NonFinite).
 enum class LoopStop { None, StopCommand, InputError, BlowUp, ControllerError, NonFinite };
 
-/// The simulation, its command inbox and telemetry outbox. tick() is the
-/// timed work: apply queued messages, one simulation step, one telemetry row.
+/// The simulation, its command inboxes and telemetry outboxes. tick() is the
+/// timed work: apply queued messages, one simulation step, one telemetry row (and one live
+/// record).
 class Loop {
  public:
   Loop(const Model& model, const LoopOptions& options, const State& initial);
@@ -156,7 +145,14 @@ class Loop {
   /// A Stop or Error message ends the run before the step (an Error stays queued).
   LoopStop tick(std::int64_t wake_latency_ns, std::int64_t previous_cost_ns);
 
+  /// messages of the input thread (stdin, UDP) and of the profile
   SpscRing<Message> inbox{256};
+  /// messages of the live view's server thread (`rt --serve`): a second single producer
+  SpscRing<Message> serve_inbox{256};
+  /// the live records (nullptr without LoopOptions::live_capacity); a full ring drops the
+  /// newest record (counted: dropped_live())
+  SpscRing<LiveRecord>* live() { return live_.get(); }
+  std::uint64_t dropped_live() const { return dropped_live_.load(std::memory_order_relaxed); }
   const TeleopSimulation& simulation() const { return sim_; }
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t dropped_rows() const { return dropped_; }
@@ -174,6 +170,8 @@ class Loop {
   alignas(64) std::atomic<std::size_t> head_{0};
   alignas(64) std::atomic<std::size_t> tail_{0};
   std::uint64_t ticks_ = 0, dropped_ = 0;
+  std::atomic<std::uint64_t> dropped_live_{0};  // read by the server thread too
+  std::unique_ptr<SpscRing<LiveRecord>> live_;
 };
 
 }  // namespace spacedyn::rt

@@ -12,6 +12,8 @@ packages=(
   pkg-config
   libeigen3-dev       # linear algebra (the library's only public dependency)
   nlohmann-json3-dev  # JSON model and case files
+  libwebsocketpp-dev  # the live view's HTTP + WebSocket server (spacedyn rt --serve), header-only,
+  libasio-dev         # on standalone Asio
   libgtest-dev        # tests
   libgmock-dev
   libbenchmark-dev    # benchmarks (bench/)

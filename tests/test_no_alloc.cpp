@@ -468,5 +468,30 @@ TEST(NoAllocation, RtTickWithMessagesLawSwitchAndTelemetry) {
   }
 }
 
+TEST(NoAllocation, RtTickWithLiveRecordsAndServeInbox) {
+  // `rt --serve`: the live record of every tick (kept and dropped) and the server's inbox
+  const Model model(rrc7_parameters());
+  rt::LoopOptions o;
+  o.teleop.t_max = 1e300;
+  o.telemetry_capacity = 64;
+  o.live_capacity = 8;
+  State s(model);
+  s.q = rrc7_q_init2();
+  rt::Loop loop(model, o, s);
+  rt::Message cmd, hold;
+  ASSERT_TRUE(rt::parse_line("cmd 1 0 0 0 0 0 0.01", cmd));
+  ASSERT_TRUE(rt::parse_line("hold", hold));
+  loop.tick(0, 0);
+  EXPECT_NO_ALLOCATION({
+    for (int i = 0; i < 200; ++i) {
+      if (i % 50 == 0) loop.serve_inbox.push(i % 100 == 0 ? cmd : hold);
+      EXPECT_EQ(loop.tick(1000, 2000), rt::LoopStop::None);
+      if (loop.front_row()) loop.pop_row();
+      if (i % 3 == 0 && loop.live()->front()) loop.live()->pop();
+    }
+  });
+  EXPECT_GT(loop.dropped_live(), 0u);  // the live ring filled up: the drop path ran too
+}
+
 }  // namespace
 }  // namespace spacedyn

@@ -508,4 +508,179 @@
   window.addEventListener('hashchange', readHash);
   time = -Infinity;
   readHash();
+  if (data.live) startLive(data.live);
+
+  // Live mode (`spacedyn rt --serve`): the state streamed over a WebSocket replaces the one
+  // sample of the run; keys, a gamepad and buttons send commands (docs/viewer.md, "Live mode").
+  function startLive(live) {
+    var pane = panes[0], run = pane.run, s = run.samples;
+    [playButton, timeSlider, speedSelect.parentNode, trailSelect.parentNode].forEach(
+        function (e) { e.hidden = true; });
+    var bar = document.getElementById('bar');
+    function add(tag, text, title) {
+      var e = document.createElement(tag);
+      if (text) e.textContent = text;
+      if (title) e.title = title;
+      bar.appendChild(e);
+      return e;
+    }
+    var lawSelect = add('select', '', 'control law');
+    lawSelect.id = 'live-law';
+    live.laws.forEach(function (name) {
+      var option = document.createElement('option');
+      option.value = option.textContent = name;
+      lawSelect.appendChild(option);
+    });
+    lawSelect.value = live.law;
+    var speedLabel = add('label', 'speed ');
+    var speedInput = document.createElement('input');
+    speedInput.id = 'live-speed';
+    speedInput.type = 'number';
+    speedInput.min = '0';
+    speedInput.step = '0.01';
+    speedInput.value = '0.05';
+    speedInput.style.width = '5em';
+    speedLabel.appendChild(speedInput);
+    var holdButton = add('button', 'Hold', 'zero speed (space)');
+    var stopButton = add('button', 'Stop', 'end the run');
+    var status = add('span', 'connecting', '');
+    status.id = 'live-status';
+    add('span', 'keys: W/S A/D R/F move x y z, I/K J/L U/O turn about x y z, space hold', '');
+    plotsElement.textContent = '';
+    var readout = document.createElement('pre');
+    readout.id = 'live-readout';
+    readout.style.padding = '8px';
+    plotsElement.appendChild(readout);
+
+    // the trail of the end point: the last TRAIL positions
+    var TRAIL = 4000, trailCount = 0;
+    var trailPositions = new Float32Array(3 * TRAIL);
+    var trailGeometry = new THREE.BufferGeometry();
+    trailGeometry.setAttribute('position', new THREE.BufferAttribute(trailPositions, 3));
+    trailGeometry.setDrawRange(0, 0);
+    pane.trail.visible = false;
+    pane.root.add(new THREE.Line(trailGeometry, new THREE.LineBasicMaterial({color: 0x40ff80})));
+
+    var token = new URLSearchParams(location.search).get('token') || '';
+    var socket = new WebSocket('ws://' + location.host + live.path + '?token=' +
+                               encodeURIComponent(token));
+    var frames = 0, last = null, open = false, ended = null, lastError = '';
+    function send(message) {
+      if (open) socket.send(JSON.stringify(message));
+    }
+    socket.onopen = function () { open = true; status.textContent = 'connected'; show(); };
+    socket.onclose = function () {
+      open = false;
+      status.textContent = ended ? 'the run has ended (' + ended + ')' : 'disconnected';
+      show();
+    };
+    socket.onmessage = function (event) {
+      var f;
+      try { f = JSON.parse(event.data); } catch (e) { return; }
+      if (f.type === 'error') { lastError = f.message; show(); return; }
+      if (f.type !== 'state') return;
+      ++frames;
+      last = f;
+      if (f.stop) ended = f.stop;
+      s.t[0] = f.t;
+      s.q[0] = f.q;
+      s.qd[0] = f.qd;
+      s.base[0] = f.base;
+      s.end[0] = f.end;
+      s.joints[0] = f.joints;
+      s.bodies[0] = f.bodies;
+      s.centroid[0] = f.centroid;
+      s.det_JJt[0] = f.det_JJt;
+      s.sigma_min[0] = f.sigma_min;
+      if (trailCount === TRAIL) {
+        trailPositions.copyWithin(0, 3);
+        --trailCount;
+      }
+      trailPositions.set(f.end, 3 * trailCount++);
+      trailGeometry.setDrawRange(0, trailCount);
+      trailGeometry.attributes.position.needsUpdate = true;
+      trailGeometry.computeBoundingSphere();
+      if (document.activeElement !== lawSelect) lawSelect.value = f.law;
+      pane.setSample(0);
+      time = f.t;
+      clock.textContent = 't = ' + Number(f.t).toFixed(3) + ' s';
+      show();
+      render();
+    };
+    function show() {
+      var lines = ['status     ' + status.textContent];
+      if (last) {
+        lines.push('t          ' + Number(last.t).toFixed(3) + ' s', 'law        ' + last.law,
+                   'speed      ' + last.speed, 'sigma_min  ' + last.sigma_min,
+                   'det(J J^T) ' + last.det_JJt, 'dq         ' + last.qd.map(function (v) {
+                     return typeof v === 'number' ? v.toFixed(4) : String(v);
+                   }).join(' '));
+      }
+      if (lastError) lines.push('refused    ' + lastError);
+      readout.textContent = lines.join('\n');
+      var state = {live: true, connected: open, frames: frames, ended: ended, error: lastError,
+                   ms: Math.round(performance.now()), panes: [pane.state()]};
+      if (last) { state.t = last.t; state.law = last.law; state.qd = last.qd; }
+      stateElement.textContent = JSON.stringify(state);
+    }
+
+    // commands: the twist of the keys held (a unit screw times the speed), hold when none
+    var KEYS = {w: [0, 1], s: [0, -1], a: [1, 1], d: [1, -1], r: [2, 1], f: [2, -1],
+                i: [3, 1], k: [3, -1], j: [4, 1], l: [4, -1], u: [5, 1], o: [5, -1]};
+    var held = {}, sent = '';
+    function speed() {
+      var v = Number(speedInput.value);
+      return isFinite(v) && v >= 0 ? v : 0;
+    }
+    function sendTwist(screw) {
+      var norm = Math.sqrt(screw.reduce(function (a, x) { return a + x * x; }, 0));
+      var message = norm > 0 ? {cmd: screw.map(function (x) { return x / norm; }), speed: speed()}
+                             : {hold: true};
+      var text = JSON.stringify(message);
+      if (text !== sent) { sent = text; send(message); }
+    }
+    function keyTwist() {
+      var screw = [0, 0, 0, 0, 0, 0];
+      Object.keys(held).forEach(function (k) { screw[KEYS[k][0]] += KEYS[k][1]; });
+      sendTwist(screw);
+    }
+    function typing(event) {
+      var t = event.target && event.target.tagName;
+      return t === 'INPUT' || t === 'SELECT';
+    }
+    window.addEventListener('keydown', function (event) {
+      if (typing(event)) return;
+      var k = event.key.toLowerCase();
+      if (k === ' ') { held = {}; sent = ''; sendTwist([0, 0, 0, 0, 0, 0]); event.preventDefault(); }
+      if (KEYS[k] && !held[k]) { held[k] = true; keyTwist(); }
+    });
+    window.addEventListener('keyup', function (event) {
+      var k = event.key.toLowerCase();
+      if (held[k]) { delete held[k]; keyTwist(); }
+    });
+    window.addEventListener('blur', function () { held = {}; keyTwist(); });
+    holdButton.addEventListener('click', function () { held = {}; sent = ''; sendTwist([0, 0, 0, 0, 0, 0]); });
+    stopButton.addEventListener('click', function () { send({stop: true}); });
+    lawSelect.addEventListener('change', function () { send({law: lawSelect.value}); });
+
+    // a gamepad (the Gamepad API, where the browser has one): sticks 0/1 move x/y, 2/3 turn
+    // about z and move z; polled at display rate, sent when it changes
+    var padActive = false;
+    function pollPad() {
+      var pads = navigator.getGamepads ? navigator.getGamepads() : [];
+      var pad = null;
+      for (var i = 0; pads && i < pads.length; ++i) if (pads[i]) { pad = pads[i]; break; }
+      if (pad && pad.axes.length >= 4) {
+        var dead = function (x) { return Math.abs(x) > 0.15 ? x : 0; };
+        var screw = [-dead(pad.axes[1]), -dead(pad.axes[0]), -dead(pad.axes[3]), 0, 0,
+                     -dead(pad.axes[2])];
+        var any = screw.some(function (x) { return x !== 0; });
+        if (any || padActive) sendTwist(screw);
+        padActive = any;
+      }
+      requestAnimationFrame(pollPad);
+    }
+    requestAnimationFrame(pollPad);
+    show();
+  }
 })();
