@@ -179,6 +179,10 @@ struct Server::Impl {
     con->append_header("X-Content-Type-Options", "nosniff");
     con->append_header("Referrer-Policy", "no-referrer");
     const std::string resource = con->get_resource();
+    if (resource_path(resource) == "/favicon.ico") {  // a browser's own request: not a refusal
+      con->set_status(websocketpp::http::status_code::not_found);
+      return;
+    }
     if (!token_ok(resource)) {
       reject("HTTP request: wrong or missing token");
       con->set_status(websocketpp::http::status_code::forbidden);

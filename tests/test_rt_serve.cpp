@@ -526,6 +526,7 @@ TEST(RtServeBinary, TokenOriginTelemetryCommandsAndRefusals) {
   EXPECT_NE(response.find("spacedyn-data"), std::string::npos);
   EXPECT_NE(response.find("\"live\":{\"path\":\"/ws\""), std::string::npos);
   EXPECT_EQ(http_get(a.port, "/nothing?token=" + a.token, response), 404);
+  EXPECT_EQ(http_get(a.port, "/favicon.ico", response), 404);  // a browser's: not counted
 
   const std::string ws = "ws://127.0.0.1:" + std::to_string(a.port) + "/ws?token=";
   const std::string origin = "http://127.0.0.1:" + std::to_string(a.port);
