@@ -53,6 +53,11 @@ if(NOT SPACEDYN_WEBSOCKETPP_INCLUDE_DIR OR NOT SPACEDYN_ASIO_INCLUDE_DIR)
   message(FATAL_ERROR "spacedyn rt --serve needs websocketpp and standalone Asio: apt-get install libwebsocketpp-dev libasio-dev")
 endif()
 target_include_directories(spacedyn_cli SYSTEM PUBLIC ${SPACEDYN_WEBSOCKETPP_INCLUDE_DIR} ${SPACEDYN_ASIO_INCLUDE_DIR})
+if(SPACEDYN_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # g++ warns that ThreadSanitizer does not model Asio's atomic_thread_fence (-Wtsan); the TSan
+  # job checks the library's threads (test_threads), not the server's
+  set_source_files_properties(rt_serve.cpp PROPERTIES COMPILE_OPTIONS -Wno-tsan)
+endif()
 find_package(Threads REQUIRED)
 target_link_libraries(spacedyn_cli PUBLIC spacedyn::spacedyn spacedyn_internal Threads::Threads)
 
