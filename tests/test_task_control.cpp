@@ -18,11 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "assembly_support.hpp"
 #include "spacedyn/compose.hpp"
 #include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/generalized_jacobian.hpp"
 #include "spacedyn/io/urdf.hpp"
+#include "spacedyn/kinematics.hpp"
 #include "spacedyn/models/rrc7.hpp"
 #include "spacedyn/teleop/simulation.hpp"
 #include "test_support.hpp"
@@ -77,6 +79,84 @@ double relative_error(const Eigen::VectorXd& got, const Eigen::VectorXd& want) {
   return (got - want).norm() / std::max(want.norm(), 1e-300);
 }
 
+// Every law at state s for options o (law, task, stacked end points) and command c, against
+// the dense algorithms on J, the task Jacobian formed independently (m x n), and S_t: Eigen's
+// pseudoinverse, det * inverse, a JacobiSVD null basis and the bounded inverse in r-space; and
+// the identities J qd = l S_t, l det(J J') S_t, l det(J) S_t. Counts the cases checked.
+void expect_laws_match_dense(const Model& model, Data& data, ControllerData& cdata, const State& s,
+                             ControllerOptions o, const Command& c, const Eigen::MatrixXd& J,
+                             const Eigen::VectorXd& St, int& checked) {
+  const int n = model.num_q();
+  const auto m = static_cast<int>(J.rows());
+  const double l = c.l;
+  const Eigen::MatrixXd JJt = J * J.transpose();
+  const double det = JJt.determinant();
+  for (const ControlLaw law :
+       {ControlLaw::Pseudoinverse, ControlLaw::NullSpace, ControlLaw::ScPseudoinverse,
+        ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares, ControlLaw::ScAdjugate}) {
+    o.law = law;
+    o.epsilon = 1e-3;
+    cdata.reset();
+    Eigen::VectorXd qd(n);
+    const ControlStatus st = joint_rates(model, data, cdata, s, c, o, qd);
+    const Eigen::MatrixXd Ht = data.Ht_wphi;
+    SCOPED_TRACE(::testing::Message() << "n " << n << " m " << m << " law " << law_name(law));
+    const bool null_space = law == ControlLaw::NullSpace || law == ControlLaw::ScNullSpace;
+    if (null_space && n == m) {
+      EXPECT_EQ(st.code, ControlCode::NotRedundant);
+      EXPECT_TRUE(qd.isZero(0.0));
+      continue;
+    }
+    if (law == ControlLaw::ScAdjugate && n != m) {
+      EXPECT_EQ(st.code, ControlCode::NotSquare);
+      EXPECT_TRUE(qd.isZero(0.0));
+      continue;
+    }
+    ASSERT_TRUE(st.ok()) << static_cast<int>(st.code);
+    EXPECT_NEAR(st.det_JJt, det, 1e-9 * std::abs(det));
+    Eigen::VectorXd want;
+    const Eigen::VectorXd y_pinv = pseudoinverse(J) * (l * St);
+    const Eigen::VectorXd y_sc = l * J.transpose() * (det * JJt.inverse()) * St;
+    if (law == ControlLaw::Pseudoinverse) want = y_pinv;
+    if (law == ControlLaw::ScPseudoinverse) want = y_sc;
+    if (law == ControlLaw::DampedLeastSquares)
+      want =
+          J.transpose() * (JJt + st.lambda2 * Eigen::MatrixXd::Identity(m, m)).inverse() * (l * St);
+    if (law == ControlLaw::ScAdjugate) want = l * J.determinant() * J.inverse() * St;
+    if (null_space) {
+      const Eigen::MatrixXd N = null_basis(J);
+      const Eigen::MatrixXd C = Ht * N;
+      if (law == ControlLaw::NullSpace) {
+        want = y_pinv - N * (pseudoinverse(C) * (Ht * y_pinv));
+      } else {
+        want = y_sc -
+               N * (clamped_inverse(C.transpose() * C, o.epsilon) * C.transpose() * (Ht * y_sc));
+      }
+      EXPECT_NEAR(st.cTc, C.squaredNorm(), 1e-9 * C.squaredNorm());
+    }
+    EXPECT_LT(relative_error(qd, want), 1e-9) << qd.transpose() << "\n" << want.transpose();
+    // the identities: the task moves along S_t at l (pseudoinverse laws), l det (SC)
+    const Eigen::VectorXd task = J * qd;
+    if (law == ControlLaw::Pseudoinverse || law == ControlLaw::NullSpace) {
+      EXPECT_LT(relative_error(task, l * St), 1e-9);
+      EXPECT_NEAR(st.speed_ratio, 1.0, 1e-9);
+    } else if (law == ControlLaw::ScPseudoinverse || law == ControlLaw::ScNullSpace) {
+      EXPECT_LT(relative_error(task, l * det * St), 1e-9);
+      EXPECT_NEAR(st.speed_ratio, det, 1e-9 * std::abs(det));
+    } else if (law == ControlLaw::ScAdjugate) {
+      EXPECT_LT(relative_error(task, l * J.determinant() * St), 1e-9);
+      EXPECT_NEAR(st.speed_ratio, J.determinant(), 1e-9 * std::abs(J.determinant()));
+    }
+    ++checked;
+  }
+}
+
+Vector6d random_screw(std::mt19937& rng) {
+  Vector6d S;
+  for (int i = 0; i < 6; ++i) S(i) = test::uniform(rng, -1.0, 1.0);
+  return S.normalized();
+}
+
 TEST(TaskControl, EveryLawOnEveryTaskSizeMatchesADenseSecondAlgorithm) {
   std::mt19937 rng(7);
   int checked = 0;
@@ -87,76 +167,13 @@ TEST(TaskControl, EveryLawOnEveryTaskSizeMatchesADenseSecondAlgorithm) {
     State s = test::random_state(model, 200 + static_cast<unsigned>(n));
     for (int m = 1; m <= std::min(6, n); ++m)
       for (const bool weighted : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << "weighted " << weighted);
         const TaskMatrix T = random_task(m, weighted, rng);
-        Vector6d S;
-        for (int i = 0; i < 6; ++i) S(i) = test::uniform(rng, -1.0, 1.0);
-        S.normalize();
-        const double l = 0.7;
+        const Command c{random_screw(rng), 0.7};
         const Eigen::MatrixXd J = Eigen::MatrixXd(T) * generalized_jacobian(model, data, s, 0);
-        const Eigen::VectorXd St = Eigen::MatrixXd(T) * S;
-        const Eigen::MatrixXd Ht = data.Ht_wphi;
-        const Eigen::MatrixXd JJt = J * J.transpose();
-        const double det = JJt.determinant();
-        for (const ControlLaw law :
-             {ControlLaw::Pseudoinverse, ControlLaw::NullSpace, ControlLaw::ScPseudoinverse,
-              ControlLaw::ScNullSpace, ControlLaw::DampedLeastSquares, ControlLaw::ScAdjugate}) {
-          ControllerOptions o;
-          o.law = law;
-          o.task = T;
-          o.epsilon = 1e-3;
-          cdata.reset();
-          Eigen::VectorXd qd(n);
-          const ControlStatus st = joint_rates(model, data, cdata, s, Command{S, l}, o, qd);
-          SCOPED_TRACE(::testing::Message() << "n " << n << " m " << m << " weighted " << weighted
-                                            << " law " << law_name(law));
-          const bool null_space = law == ControlLaw::NullSpace || law == ControlLaw::ScNullSpace;
-          if (null_space && n == m) {
-            EXPECT_EQ(st.code, ControlCode::NotRedundant);
-            EXPECT_TRUE(qd.isZero(0.0));
-            continue;
-          }
-          if (law == ControlLaw::ScAdjugate && n != m) {
-            EXPECT_EQ(st.code, ControlCode::NotSquare);
-            EXPECT_TRUE(qd.isZero(0.0));
-            continue;
-          }
-          ASSERT_TRUE(st.ok()) << static_cast<int>(st.code);
-          EXPECT_NEAR(st.det_JJt, det, 1e-9 * std::abs(det));
-          Eigen::VectorXd want;
-          const Eigen::VectorXd y_pinv = pseudoinverse(J) * (l * St);
-          const Eigen::VectorXd y_sc = l * J.transpose() * (det * JJt.inverse()) * St;
-          if (law == ControlLaw::Pseudoinverse) want = y_pinv;
-          if (law == ControlLaw::ScPseudoinverse) want = y_sc;
-          if (law == ControlLaw::DampedLeastSquares)
-            want = J.transpose() * (JJt + st.lambda2 * Eigen::MatrixXd::Identity(m, m)).inverse() *
-                   (l * St);
-          if (law == ControlLaw::ScAdjugate) want = l * J.determinant() * J.inverse() * St;
-          if (null_space) {
-            const Eigen::MatrixXd N = null_basis(J);
-            const Eigen::MatrixXd C = Ht * N;
-            if (law == ControlLaw::NullSpace) {
-              want = y_pinv - N * (pseudoinverse(C) * (Ht * y_pinv));
-            } else {
-              want = y_sc - N * (clamped_inverse(C.transpose() * C, o.epsilon) * C.transpose() *
-                                 (Ht * y_sc));
-            }
-            EXPECT_NEAR(st.cTc, C.squaredNorm(), 1e-9 * C.squaredNorm());
-          }
-          EXPECT_LT(relative_error(qd, want), 1e-9) << qd.transpose() << "\n" << want.transpose();
-          // the identities: the task moves along S_t at l (pseudoinverse laws), l det (SC)
-          const Eigen::VectorXd task = J * qd;
-          if (law == ControlLaw::Pseudoinverse || law == ControlLaw::NullSpace) {
-            EXPECT_LT(relative_error(task, l * St), 1e-9);
-            EXPECT_NEAR(st.speed_ratio, 1.0, 1e-9);
-          } else if (law == ControlLaw::ScPseudoinverse || law == ControlLaw::ScNullSpace) {
-            EXPECT_LT(relative_error(task, l * det * St), 1e-9);
-            EXPECT_NEAR(st.speed_ratio, det, 1e-9 * std::abs(det));
-          } else if (law == ControlLaw::ScAdjugate) {
-            EXPECT_LT(relative_error(task, l * J.determinant() * St), 1e-9);
-            EXPECT_NEAR(st.speed_ratio, J.determinant(), 1e-9 * std::abs(J.determinant()));
-          }
-          ++checked;
-        }
+        ControllerOptions o;
+        o.task = T;
+        expect_laws_match_dense(model, data, cdata, s, o, c, J, Eigen::MatrixXd(T) * c.S, checked);
       }
   }
   EXPECT_GT(checked, 300);
@@ -518,6 +535,185 @@ TEST(TaskControl, TheInitialSpeedScaleStartsTheEndPointAtL) {
               1e-10 * scaled.options().controller.d_ref);
   scaled.step();
   EXPECT_NEAR(scaled.sample().speed_ratio, 1.0, 1e-3);
+}
+
+// ---------------------------------------------------------------- stacked tasks (several arms)
+
+// Two arms of `per_arm` revolute joints on one free base (random parameters): end point 0 on
+// the first arm's last link, end point 1 on the second's.
+Model two_arm_model(int per_arm, unsigned seed) {
+  test::RandomModelOptions o;
+  const int n = 2 * per_arm;
+  for (int i = 0; i < n; ++i) o.BB.push_back(i == per_arm ? 0 : i);
+  o.J_type = std::string(static_cast<std::size_t>(n), 'R');
+  o.SE.assign(static_cast<std::size_t>(n), 0);
+  o.SE[static_cast<std::size_t>(per_arm - 1)] = 1;
+  o.SE.back() = 1;
+  return Model(test::random_parameters(seed, o));
+}
+
+TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian) {
+  std::mt19937 rng(23);
+  int checked = 0;
+  for (const int per_arm : {3, 6}) {
+    const Model model = two_arm_model(per_arm, 300 + static_cast<unsigned>(per_arm));
+    ASSERT_EQ(model.num_endpoints(), 2);
+    Data data(model);
+    ControllerData cdata(model);
+    const State s = test::random_state(model, 400 + static_cast<unsigned>(per_arm));
+    for (int m0 = 1; m0 <= 5; ++m0)
+      for (int m1 = 1; m0 + m1 <= 6; ++m1) {
+        // the first end point alternates, so that the stacked one is either arm; the
+        // stacked arm commanded along its own screw, or held still
+        const int first = (m0 + m1) % 2, second = 1 - first;
+        const bool held = m1 % 2 == 0;
+        const TaskMatrix T0 = random_task(m0, m0 % 2 == 0, rng),
+                         T1 = random_task(m1, m1 % 3 == 0, rng);
+        Command c{random_screw(rng), 0.6};
+        c.S_stacked[0] = held ? Vector6d::Zero() : random_screw(rng);
+        // the stacked Jacobian from two independent generalized_jacobian calls
+        Eigen::MatrixXd J(m0 + m1, model.num_q());
+        J.topRows(m0) = Eigen::MatrixXd(T0) * generalized_jacobian(model, data, s, first);
+        J.bottomRows(m1) = Eigen::MatrixXd(T1) * generalized_jacobian(model, data, s, second);
+        Eigen::VectorXd St(m0 + m1);
+        St << Eigen::MatrixXd(T0) * c.S, Eigen::MatrixXd(T1) * c.S_stacked[0];
+        ControllerOptions o;
+        o.endpoint = first;
+        o.task = T0;
+        o.num_stacked = 1;
+        o.stacked[0] = {second, T1};
+        SCOPED_TRACE(::testing::Message() << "m0 " << m0 << " m1 " << m1 << " held " << held);
+        expect_laws_match_dense(model, data, cdata, s, o, c, J, St, checked);
+        // J_GJ of the first end point stays in data (the loops that read it)
+        EXPECT_TRUE(data.J_GJ.isApprox(generalized_jacobian(model, data, s, first), 0.0));
+      }
+  }
+  EXPECT_GE(checked, 120);
+}
+
+TEST(StackedTask, TheRulesOfTheStackedEndPointsAndCommands) {
+  const Model model = two_arm_model(3, 5);
+  Data data(model);
+  ControllerData cdata(model);
+  const State s = test::random_state(model, 6);
+  Eigen::VectorXd qd(model.num_q());
+  ControllerOptions o;
+  o.task = task_from_directions("x,y,z");
+  o.num_stacked = 1;
+  o.stacked[0] = {1, task_from_directions("x,y,z")};
+  Command c{Vector6d::Unit(0), 0.1};
+  EXPECT_EQ(check_controller_options(o), "");
+  EXPECT_TRUE(joint_rates(model, data, cdata, s, c, o, qd).ok());
+  // a stacked twist neither unit nor zero
+  c.S_stacked[0] = 0.5 * Vector6d::Unit(1);
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadCommand);
+  EXPECT_TRUE(qd.isZero(0.0));
+  c.S_stacked[0].setZero();
+  c.S_stacked[0](2) = std::nan("");
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadCommand);
+  c.S_stacked[0].setZero();
+  // an end point the model does not have
+  o.stacked[0].endpoint = 2;
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadArgument);
+  o.stacked[0].endpoint = -1;
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadArgument);
+  // the commanded end point again
+  o.stacked[0].endpoint = 0;
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadOptions);
+  EXPECT_EQ(check_controller_options(o),
+            "controller.stacked[0] (end point 0): the end point is already in the task (each end "
+            "point at most once)");
+  // more than six rows
+  o.stacked[0] = {1, task_from_directions("x,y,z,rx")};
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadOptions);
+  EXPECT_EQ(check_controller_options(o),
+            "controller.task and controller.stacked: 7 rows in all, at most 6");
+  // a rank-deficient stacked task, and too many stacked end points
+  o.stacked[0] = {1, TaskMatrix::Zero(2, 6)};
+  EXPECT_NE(check_controller_options(o).find("controller.stacked[0] (end point 1): its task"),
+            std::string::npos);
+  o.stacked[0] = {1, task_from_directions("x")};
+  o.num_stacked = 4;
+  EXPECT_EQ(check_controller_options(o), "controller.num_stacked = 4: must be 0 to 3");
+  o.num_stacked = -1;
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadOptions);
+  // the simulation refuses an end point the model does not have
+  TeleopOptions t;
+  t.controller.task = task_from_directions("x,y,z");
+  t.controller.num_stacked = 1;
+  t.controller.stacked[0] = {3, task_from_directions("x,y,z")};
+  t.command = Command{Vector6d::Unit(0), 0.1};
+  EXPECT_THROW(TeleopSimulation(model, t, s), InputError);
+  t.controller.stacked[0].endpoint = 1;
+  t.command.S_stacked[0] = 2.0 * Vector6d::Unit(0);
+  EXPECT_EQ(check_teleop_options(t),
+            "command.S_stacked[0]: must be a finite unit screw (norm 1 within 1e-9) or zero (held "
+            "still)");
+}
+
+// The dual-arm free-flyer of the composition tests (two arm6 on an 800 kg bus): one arm's tool
+// moves along a line while the other's is held still, then both move, coupled through the
+// base. The SC laws keep both end points on their lines (J_t qd = l det S_t at every RK4
+// stage), the momentum stays zero, and the base turns in reaction.
+TEST(StackedTask, DualArmTeleoperationHoldsOrMovesBothToolsThroughTheBase) {
+  const UrdfImport im = import_urdf_string(test::dual_arm_urdf(), "dual.urdf");
+  const Model model(im.parameters);
+  ASSERT_EQ(model.num_q(), 12);
+  ASSERT_EQ(model.num_endpoints(), 2);
+  State initial(model);
+  initial.q << 0.3, -0.8, 1.2, 0.4, -0.6, 0.2, -0.2, 0.7, -1.0, 0.5, 0.4, -0.3;
+  Data data(model);
+  forward_kinematics(model, data, initial);
+  const Eigen::Vector3d left0 = data.p_WE[0], right0 = data.p_WE[1];
+  for (const bool both : {false, true}) {
+    double base_angle_sc_pinv = 0.0;
+    for (const ControlLaw law :
+         {ControlLaw::ScPseudoinverse, ControlLaw::ScNullSpace, ControlLaw::Pseudoinverse}) {
+      SCOPED_TRACE(::testing::Message() << "both " << both << " law " << law_name(law));
+      TeleopOptions t;
+      t.controller.law = law;
+      t.controller.task = task_from_directions("x,y,z");
+      t.controller.num_stacked = 1;
+      t.controller.stacked[0] = {1, task_from_directions("x,y,z")};
+      t.command.S << 0.0, 0.6, 0.8, 0.0, 0.0, 0.0;
+      t.command.l = 0.05;
+      if (both) t.command.S_stacked[0] << 0.0, -0.6, 0.8, 0.0, 0.0, 0.0;
+      t.t_max = 1.0;
+      t.max_joint_step = 1e-3;
+      TeleopSimulation sim(model, t, initial);
+      double deviation = 0.0, stacked = 0.0, momentum = 0.0;
+      StopReason r = StopReason::None;
+      while ((r = sim.step()) == StopReason::None) {
+        deviation = std::max(deviation, sim.sample().path_deviation);
+        stacked = std::max(stacked, sim.sample().stacked_deviation);
+        momentum = std::max(momentum, sim.sample().momentum_error);
+      }
+      EXPECT_EQ(r, StopReason::Time);
+      EXPECT_LT(deviation, 1e-10);
+      EXPECT_LT(stacked, 1e-10);
+      EXPECT_LT(momentum, 1e-9);
+      // the base turns in reaction; the null-space law turns it less (it minimises the
+      // coupling momentum Ht_wphi qd)
+      if (law == ControlLaw::ScPseudoinverse) base_angle_sc_pinv = sim.sample().base_angle;
+      if (law == ControlLaw::ScNullSpace) {
+        EXPECT_LT(sim.sample().base_angle, base_angle_sc_pinv);
+      } else {
+        EXPECT_GT(sim.sample().base_angle, 1e-4);
+      }
+      // the tools from the final state, independently of the samples
+      forward_kinematics(model, data, sim.state());
+      const Eigen::Vector3d dl = data.p_WE[0] - left0, dr = data.p_WE[1] - right0;
+      const double travel = dl.dot(t.command.S.head<3>());
+      EXPECT_GT(travel, 0.02);
+      EXPECT_NEAR(sim.sample().travel, travel, 1e-12);
+      if (both) {
+        // one speed ratio for the whole task: the right tool travels as far as the left
+        EXPECT_NEAR(dr.dot(t.command.S_stacked[0].head<3>()), travel, 1e-10);
+      } else {
+        EXPECT_LT(dr.norm(), 1e-10);
+      }
+    }
+  }
 }
 
 }  // namespace task_control_tests

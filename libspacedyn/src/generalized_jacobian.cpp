@@ -31,18 +31,14 @@ void base_coupling_pass(const Model& model, Data& d) {
 
 namespace {
 
-// J -= J_b H_b^-1 H_bm for the point p_W (inertial) whose fixed-base Jacobian is J: the
-// generalized Jacobian of an end point or of a named frame (nothing for a fixed base).
-SPACEDYN_ALWAYS_INLINE inline void remove_base_reaction(const Model& model, Data& d, const State& s,
-                                                        const Eigen::Vector3d& p_W, Matrix6Xd& J) {
-  if (!model.free_base()) return;
-  detail::axes_pass(model, d, s);
-  detail::inertia_pass(model, d, s);
-  detail::base_coupling_pass(model, d);
+// J -= J_b H_b^-1 H_bm for the point p_W (inertial) whose fixed-base Jacobian is J, from the
+// base coupling of base_coupling_pass in d and the base centroid R0 = p_WB.
+void subtract_base_reaction(const Model& model, const Data& d, const Eigen::Vector3d& p_WB,
+                            const Eigen::Vector3d& p_W, Matrix6Xd& J) {
   // Column j of H_b^-1 H_bm is the base twist (v; w) that cancels joint j's momentum:
   // w = Ht_w^-1 Ht_wphi_j, v = P_j / m + c x w; and J_b (v; w) = (v - r_P x w; w), so with
   // r_GP = r_P - c the column is (P_j / m - r_GP x w; w).
-  const Eigen::Vector3d r_GP = p_W - s.p_WB - d.p_BG_W;
+  const Eigen::Vector3d r_GP = p_W - p_WB - d.p_BG_W;
   for (int j = 0; j < model.num_q(); ++j) {
     const Eigen::Vector3d w = d.Ht_w_inv * d.Ht_wphi.col(j);
     J.col(j).head<3>() -= d.inv_mass * d.H_bm.col(j).head<3>() - r_GP.cross(w);
@@ -50,7 +46,30 @@ SPACEDYN_ALWAYS_INLINE inline void remove_base_reaction(const Model& model, Data
   }
 }
 
+// The generalized Jacobian of an end point or of a named frame (nothing for a fixed base).
+SPACEDYN_ALWAYS_INLINE inline void remove_base_reaction(const Model& model, Data& d, const State& s,
+                                                        const Eigen::Vector3d& p_W, Matrix6Xd& J) {
+  if (!model.free_base()) return;
+  detail::axes_pass(model, d, s);
+  detail::inertia_pass(model, d, s);
+  detail::base_coupling_pass(model, d);
+  subtract_base_reaction(model, d, s.p_WB, p_W, J);
+}
+
 }  // namespace
+
+namespace detail {
+
+void generalized_jacobian_again(const Model& model, Data& d, int k, Matrix6Xd& J) {
+  if (SPACEDYN_UNLIKELY(model.has_mimic())) {
+    mimic::generalized_jacobian_again(model, d, k, J);
+    return;
+  }
+  endpoint_jacobian_pass(model, d, k, J);
+  if (model.free_base()) subtract_base_reaction(model, d, d.p_WL[0], d.p_WE[k], J);
+}
+
+}  // namespace detail
 
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k) {
   detail::check_call("generalized_jacobian", model, d, s);

@@ -3,6 +3,7 @@
 #include "mimic.hpp"
 
 #include "cholesky.hpp"
+#include "passes.hpp"
 #include "spacedyn/centroid_jacobian.hpp"
 #include "spacedyn/forward_dynamics.hpp"
 #include "spacedyn/frames.hpp"
@@ -191,6 +192,13 @@ const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& 
                   d.J_GJ);
   copy_results(model, b, d);
   return d.J_GJ;
+}
+
+// after generalized_jacobian: the body workspace holds the expanded state's coupling
+void generalized_jacobian_again(const Model& model, Data& d, int k, Matrix6Xd& J) {
+  Data& b = d.body[0];
+  detail::generalized_jacobian_again(model.body_model(), b, k, b.J_GJ);
+  project_columns(model, 0, b.J_GJ, J);
 }
 
 const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f) {

@@ -22,6 +22,7 @@ const Vector6d& frame_acceleration(const Model& model, Data& d, const State& s,
                                    const Eigen::Ref<const Eigen::VectorXd>& acc, int f);
 const Matrix6Xd& generalized_jacobian(const Model& model, Data& d, const State& s, int k);
 const Matrix6Xd& frame_generalized_jacobian(const Model& model, Data& d, const State& s, int f);
+void generalized_jacobian_again(const Model& model, Data& d, int k, Matrix6Xd& J);
 const Vector6d& generalized_jacobian_drift(const Model& model, Data& d, const State& s, int k,
                                            const Vector6d& PL);
 const Matrix3Xd& centroid_jacobian(const Model& model, Data& d, const State& s);

@@ -100,6 +100,11 @@ void composite_pass(const Model& model, Data& data);
 /// data.H_bm (the base rows of HH), and the Eq. (2) inertias data.Ht_w, data.Ht_wphi, in O(n).
 void base_coupling_pass(const Model& model, Data& data);
 
+/// After generalized_jacobian (of any end point) on d: end point k's generalized Jacobian at
+/// the same state into J (6 x n), from the kinematics and base coupling that call left; the
+/// several end points of a stacked task share one base solve (controller.cpp).
+void generalized_jacobian_again(const Model& model, Data& data, int k, Matrix6Xd& J);
+
 /// After link_poses: named frame f's Jacobian J_F (base held still) into J, with its pose
 /// data.R_WF[f], data.p_WF[f] (frames.cpp).
 void frame_jacobian_pass(const Model& model, Data& data, int f, Eigen::Ref<Matrix6Xd> J);

@@ -231,6 +231,7 @@ ControllerData::ControllerData(const Model& model)
       y(Eigen::VectorXd::Zero(model.num_q())),
       w(Eigen::VectorXd::Zero(model.num_q())),
       J_t(Matrix6Xd::Zero(6, model.num_q())),
+      J_k(Matrix6Xd::Zero(6, model.num_q())),
       N(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
       C(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.num_q())),
       rate_limit(Eigen::VectorXd::Constant(model.num_q(), kInfinity)),
@@ -422,13 +423,37 @@ bool task_ok(const TaskMatrix& T) {
   return scale > 0.0 && TTt.determinant() >= 1e-18 * scale;
 }
 
+// the stacked end points: 0 to kMaxStackedEndpoints, distinct, each a valid task, at most
+// kMaxTaskRows rows in all
+bool stacked_ok(const ControllerOptions& o) {
+  if (o.num_stacked < 0 || o.num_stacked > kMaxStackedEndpoints) return false;
+  Eigen::Index rows = o.task.rows();
+  for (int k = 0; k < o.num_stacked; ++k) {
+    const StackedEndpoint& e = o.stacked[static_cast<std::size_t>(k)];
+    if (!task_ok(e.task) || e.endpoint == o.endpoint) return false;
+    for (int j = 0; j < k; ++j)
+      if (o.stacked[static_cast<std::size_t>(j)].endpoint == e.endpoint) return false;
+    rows += e.task.rows();
+  }
+  return rows <= kMaxTaskRows;
+}
+
+// rows of the (stacked) task
+int task_rows(const ControllerOptions& o) {
+  Eigen::Index rows = o.task.rows();
+  for (int k = 0; k < o.num_stacked; ++k)
+    rows += o.stacked[static_cast<std::size_t>(k)].task.rows();
+  return static_cast<int>(rows);
+}
+
 bool options_ok(const ControllerOptions& o) {
   return static_cast<unsigned>(o.law) <= static_cast<unsigned>(ControlLaw::ScAdjugate) &&
          static_cast<unsigned>(o.sigma_rule) <= static_cast<unsigned>(SigmaRule::Literal) &&
          static_cast<unsigned>(o.null_vector) <= static_cast<unsigned>(NullVectorRule::Cofactor) &&
          positive(o.epsilon) && (o.d_ref == 0.0 || positive(std::abs(o.d_ref))) &&
          positive(o.dls_sigma_threshold) && positive(o.dls_lambda_max) &&
-         !std::isnan(o.max_joint_rate) && o.max_joint_rate >= DBL_MIN && task_ok(o.task);
+         !std::isnan(o.max_joint_rate) && o.max_joint_rate >= DBL_MIN && task_ok(o.task) &&
+         stacked_ok(o);
 }
 
 // the last guard of every law: rates that are not finite become zero, NonFiniteRates
@@ -440,8 +465,14 @@ ControlStatus finite_rates(ControlStatus st, Eigen::Ref<Eigen::VectorXd> qd) {
   return st;
 }
 
-bool command_ok(const Command& c) {
-  return c.S.allFinite() && std::isfinite(c.l) && c.l >= 0.0 && std::abs(c.S.norm() - 1.0) <= 1e-9;
+bool unit(const Vector6d& S) { return S.allFinite() && std::abs(S.norm() - 1.0) <= 1e-9; }
+
+bool command_ok(const Command& c, const ControllerOptions& o) {
+  for (int k = 0; k < o.num_stacked; ++k) {
+    const Vector6d& S = c.S_stacked[static_cast<std::size_t>(k)];
+    if (!(unit(S) || (S.array() == 0.0).all())) return false;
+  }
+  return std::isfinite(c.l) && c.l >= 0.0 && unit(c.S);
 }
 
 }  // namespace
@@ -476,12 +507,34 @@ std::string check_controller_options(const ControllerOptions& o) {
   if (std::isnan(o.max_joint_rate) || !(o.max_joint_rate >= DBL_MIN))
     return bad("max_joint_rate", o.max_joint_rate,
                "positive (>= 2.2250738585072014e-308), or infinite (no limit)");
-  os << "controller.task (" << o.task.rows()
-     << " rows): must have 1 to 6 finite rows of full row rank (det(T T') >= 1e-18 times the "
-        "product of the squared row norms)";
+  if (!task_ok(o.task)) {
+    os << "controller.task (" << o.task.rows()
+       << " rows): must have 1 to 6 finite rows of full row rank (det(T T') >= 1e-18 times the "
+          "product of the squared row norms)";
+    return os.str();
+  }
+  if (o.num_stacked < 0 || o.num_stacked > kMaxStackedEndpoints)
+    return bad("num_stacked", o.num_stacked, "0 to 3");
+  for (int k = 0; k < o.num_stacked; ++k) {
+    const StackedEndpoint& e = o.stacked[static_cast<std::size_t>(k)];
+    os << "controller.stacked[" << k << "] (end point " << e.endpoint << "): ";
+    if (!task_ok(e.task)) {
+      os << "its task (" << e.task.rows() << " rows) must have 1 to 6 finite rows of full row rank";
+      return os.str();
+    }
+    bool repeated = e.endpoint == o.endpoint;
+    for (int j = 0; j < k; ++j)
+      repeated = repeated || o.stacked[static_cast<std::size_t>(j)].endpoint == e.endpoint;
+    if (repeated) {
+      os << "the end point is already in the task (each end point at most once)";
+      return os.str();
+    }
+    os.str("");
+  }
+  os << "controller.task and controller.stacked: " << task_rows(o) << " rows in all, at most "
+     << kMaxTaskRows;
   return os.str();
 }
-
 void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
                       Eigen::Ref<Eigen::VectorXd> out) {
   if (out.size() != svd.G.rows())
@@ -510,6 +563,46 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
 
 namespace {
 
+// the stacked end points exist in the model
+bool stacked_in_model(const Model& model, const ControllerOptions& opt) {
+  for (int k = 0; k < opt.num_stacked; ++k) {
+    const int e = opt.stacked[static_cast<std::size_t>(k)].endpoint;
+    if (e < 0 || e >= model.num_endpoints()) return false;
+  }
+  return true;
+}
+
+// The task Jacobian J_t = [T J_GJ(e_0); T_1 J_GJ(e_1); ...] (first m rows) from the J_GJ of
+// opt.endpoint in data and the base coupling its call left there: data.J_GJ itself for the
+// default task (the paper's J_GJ), else cd.J_t.
+const Matrix6Xd& task_jacobian(const Model& model, Data& data, ControllerData& cd,
+                               const ControllerOptions& opt) {
+  if (opt.num_stacked == 0 && is_all_six(opt.task)) return data.J_GJ;
+  Eigen::Index row = opt.task.rows();
+  cd.J_t.topRows(row).noalias() = opt.task * data.J_GJ;
+  for (int k = 0; k < opt.num_stacked; ++k) {
+    const StackedEndpoint& e = opt.stacked[static_cast<std::size_t>(k)];
+    detail::generalized_jacobian_again(model, data, e.endpoint, cd.J_k);
+    cd.J_t.middleRows(row, e.task.rows()).noalias() = e.task * cd.J_k;
+    row += e.task.rows();
+  }
+  return cd.J_t;
+}
+
+// The task vector S_t = [T S; T_1 S_1; ...] (first m entries, zero beyond)
+Vector6d task_vector(const Command& c, const ControllerOptions& opt) {
+  if (opt.num_stacked == 0 && is_all_six(opt.task)) return c.S;
+  Vector6d S = Vector6d::Zero();
+  Eigen::Index row = opt.task.rows();
+  S.head(row).noalias() = opt.task * c.S;
+  for (int k = 0; k < opt.num_stacked; ++k) {
+    const StackedEndpoint& e = opt.stacked[static_cast<std::size_t>(k)];
+    S.segment(row, e.task.rows()).noalias() = e.task * c.S_stacked[static_cast<std::size_t>(k)];
+    row += e.task.rows();
+  }
+  return S;
+}
+
 // the laws after the checks, from data.J_GJ and the base coupling in data
 ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
                               const Command& command, const ControllerOptions& opt,
@@ -524,8 +617,9 @@ ControlCode check(const Model& model, const Data& data, const ControllerData& cd
       cd.n.size() != n || opt.endpoint < 0 || opt.endpoint >= model.num_endpoints())
     return ControlCode::BadArgument;
   if (!options_ok(opt)) return ControlCode::BadOptions;
-  if (!command_ok(command)) return ControlCode::BadCommand;
-  const int m = static_cast<int>(opt.task.rows());
+  if (!stacked_in_model(model, opt)) return ControlCode::BadArgument;
+  if (!command_ok(command, opt)) return ControlCode::BadCommand;
+  const int m = task_rows(opt);
   const bool null_space_law =
       opt.law == ControlLaw::NullSpace || opt.law == ControlLaw::ScNullSpace;
   if (n < m || (null_space_law && n == m)) return ControlCode::NotRedundant;
@@ -575,20 +669,21 @@ void stop_at_position_limits(const ControllerData& cd, const ControllerOptions& 
 
 }  // namespace
 
-double speed_reference(const Model& model, const Data& data, ControllerData& cd,
+double speed_reference(const Model& model, Data& data, ControllerData& cd,
                        const ControllerOptions& opt) {
   const bool sc_law = opt.law == ControlLaw::ScPseudoinverse ||
                       opt.law == ControlLaw::ScNullSpace || opt.law == ControlLaw::ScAdjugate;
-  const int m = static_cast<int>(opt.task.rows());
-  if (!sc_law || data.model_id != model.id() || cd.model_id != model.id() || !task_ok(opt.task) ||
-      !data.J_GJ.allFinite() || (opt.law == ControlLaw::ScAdjugate && model.num_q() != m))
+  if (!sc_law || data.model_id != model.id() || cd.model_id != model.id() || !options_ok(opt) ||
+      !data.J_GJ.allFinite() || !stacked_in_model(model, opt))
     return 0.0;
-  cd.J_t.topRows(m).noalias() = opt.task * data.J_GJ;
+  const int m = task_rows(opt);
+  if (opt.law == ControlLaw::ScAdjugate && model.num_q() != m) return 0.0;
+  const Matrix6Xd& J_t = task_jacobian(model, data, cd, opt);
   if (opt.law == ControlLaw::ScAdjugate) {
-    const TaskSquare J = cd.J_t.topLeftCorner(m, m);
+    const TaskSquare J = J_t.topLeftCorner(m, m);
     return J.determinant();
   }
-  cd.svd.compute(cd.J_t, m);
+  cd.svd.compute(J_t, m);
   return svd_determinant(cd.svd);
 }
 
@@ -647,17 +742,9 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     st.code = ControlCode::BadState;
     return st;
   }
-  // the task: J_t = T J_GJ and S_t = T S (the paper's J_GJ and S for the default task)
-  const int m = static_cast<int>(opt.task.rows());
-  const bool all_six = is_all_six(opt.task);
-  Vector6d S = command.S;
-  if (!all_six) {
-    cd.J_t.topRows(m).noalias() = opt.task * data.J_GJ;
-    S.setZero();
-    S.head(m).noalias() = opt.task * command.S;
-  }
-  const Matrix6Xd& J = all_six ? data.J_GJ : cd.J_t;
-  ControlStatus st = law_rates(model, data, cd, J, m, S, command.l, opt, qd);
+  const Matrix6Xd& J = task_jacobian(model, data, cd, opt);
+  ControlStatus st =
+      law_rates(model, data, cd, J, task_rows(opt), task_vector(command, opt), command.l, opt, qd);
   if (st.ok()) limit_rates(cd, opt, st, qd);
   return st;
 }

@@ -2,6 +2,7 @@
 // (kinematic mode) or a computed-torque velocity servo (dynamic mode).
 #include "spacedyn/teleop/simulation.hpp"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <iomanip>
@@ -48,6 +49,7 @@ bool finite(const TeleopSample& x) {
                             x.speed_ratio,
                             x.travel,
                             x.path_deviation,
+                            x.stacked_deviation,
                             x.momentum_error};
   for (const double v : scalars)
     if (!std::isfinite(v)) return false;
@@ -97,6 +99,12 @@ std::string check_teleop_options(const TeleopOptions& o) {
     }() + "): must be a finite unit screw (norm 1 within 1e-9)";
   if (!(std::isfinite(o.command.l) && o.command.l >= 0.0))
     return bad("command.l", o.command.l, "", "finite, >= 0");
+  for (int k = 0; k < std::clamp(o.controller.num_stacked, 0, kMaxStackedEndpoints); ++k) {
+    const Vector6d& S = o.command.S_stacked[static_cast<std::size_t>(k)];
+    if (!S.allFinite() || !(S.isZero(0.0) || std::abs(S.norm() - 1.0) <= 1e-9))
+      return "command.S_stacked[" + std::to_string(k) +
+             "]: must be a finite unit screw (norm 1 within 1e-9) or zero (held still)";
+  }
   return check_controller_options(o.controller);
 }
 
@@ -116,9 +124,15 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   // options and state are checked once, here
   const std::string bad_state = check_state(model, initial);
   require(bad_state.empty(), bad_state);
-  require(opt_.controller.endpoint >= 0 && opt_.controller.endpoint < model.num_endpoints(),
-          "end point " + std::to_string(opt_.controller.endpoint) + " does not exist (model has " +
-              std::to_string(model.num_endpoints()) + ")");
+  const auto require_endpoint = [&](int e) {
+    require(e >= 0 && e < model.num_endpoints(), "end point " + std::to_string(e) +
+                                                     " does not exist (model has " +
+                                                     std::to_string(model.num_endpoints()) + ")");
+  };
+  require_endpoint(opt_.controller.endpoint);
+  const int stacked = std::clamp(opt_.controller.num_stacked, 0, kMaxStackedEndpoints);
+  for (int k = 0; k < stacked; ++k)
+    require_endpoint(opt_.controller.stacked[static_cast<std::size_t>(k)].endpoint);
   const std::string bad_options = check_teleop_options(opt_);
   require(bad_options.empty(), bad_options);
   require(model.free_base() || opt_.momentum.isZero(0.0), "a fixed base has no conserved momentum");
@@ -127,8 +141,7 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
               std::to_string(model.num_links() + 1) + " bodies");
   loads_.wrench_L = opt_.wrench_L;  // held by every dynamic step
   for (auto& k : k_) k = Eigen::VectorXd::Zero(7 + model.num_q());
-  const Eigen::Vector3d Sv = opt_.command.S.head<3>();
-  direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();
+  set_directions();
 
   // the SC laws' d_ref, then the initial rates: commanded joint rates and the momentum
   // solution for the base
@@ -138,6 +151,9 @@ TeleopSimulation::TeleopSimulation(const Model& model, const TeleopOptions& opti
   q_WB0_ = state_.q_WB;
   p_WE0_ = data_.p_WE[opt_.controller.endpoint];
   R_WE0_ = data_.R_WE[opt_.controller.endpoint];
+  for (int k = 0; k < opt_.controller.num_stacked; ++k)
+    p_WS0_[static_cast<std::size_t>(k)] =
+        data_.p_WE[opt_.controller.stacked[static_cast<std::size_t>(k)].endpoint];
   qd_cmd_ = state_.qd;
   update_sample(status);
   require(finite(state_) && finite(sample_),
@@ -193,6 +209,14 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
   const Eigen::Vector3d dp = s.p_WE - p_WE0_;
   s.travel = dp.dot(direction_);
   s.path_deviation = (dp - s.travel * direction_).norm();
+  // the same distance for each stacked end point (from its start where it is held still)
+  s.stacked_deviation = 0.0;
+  for (int j = 0; j < opt_.controller.num_stacked; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const Eigen::Vector3d d = data_.p_WE[opt_.controller.stacked[i].endpoint] - p_WS0_[i];
+    const Eigen::Vector3d& u = stacked_direction_[i];
+    s.stacked_deviation = std::max(s.stacked_deviation, (d - d.dot(u) * u).norm());
+  }
   // conserved momentum check (P; L about the inertial origin): sum of I_b V_b
   // about O = R0 as momentum() forms it, on the kinematics already in data_
   s.momentum_error = 0.0;
@@ -213,10 +237,23 @@ void TeleopSimulation::update_sample(const ControlStatus& status) {
 
 void TeleopSimulation::set_command(const Command& command) {
   opt_.command = command;
-  const Eigen::Vector3d Sv = command.S.head<3>();
-  direction_ = Sv.norm() > 0.0 ? Eigen::Vector3d(Sv.normalized()) : Eigen::Vector3d::Zero();
+  set_directions();
   p_WE0_ = sample_.p_WE;
+  for (int k = 0; k < opt_.controller.num_stacked; ++k)
+    p_WS0_[static_cast<std::size_t>(k)] =
+        data_.p_WE[opt_.controller.stacked[static_cast<std::size_t>(k)].endpoint];
   refresh_rates();
+}
+
+void TeleopSimulation::set_directions() {
+  // the unit linear direction of a twist, zero where it has none
+  const auto linear = [](const Vector6d& S) -> Eigen::Vector3d {
+    const Eigen::Vector3d v = S.head<3>();
+    return v.norm() > 0.0 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero();
+  };
+  direction_ = linear(opt_.command.S);
+  for (std::size_t k = 0; k < stacked_direction_.size(); ++k)
+    stacked_direction_[k] = linear(opt_.command.S_stacked[k]);
 }
 
 void TeleopSimulation::set_law(ControlLaw law) {

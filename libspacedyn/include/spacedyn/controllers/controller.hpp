@@ -3,6 +3,7 @@
 // generalised to a task of m <= 6 end-point directions; equations in docs/teleoperation.md):
 // one interface, six laws, allocation-free per call after set-up.
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -41,6 +42,18 @@ using TaskMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 6, 
 /// only): the rows of the 6 x 6 identity in the order given. Throws InputError naming the
 /// offending text (an unknown or repeated name, an empty list or item).
 TaskMatrix task_from_directions(const std::string& list);
+
+/// A further end point of a stacked task (several arms on one base): its rows T_k J_GJ(e_k)
+/// go below the first end point's in J_t, and its commanded twist is l S_k (Command::S_stacked).
+struct StackedEndpoint {
+  int endpoint = 0;  ///< 0-based end point; must exist in the model and differ from the others
+  TaskMatrix task = TaskMatrix::Identity(6, 6);  ///< T_k (m_k x 6), the rules of `task`
+};
+
+/// Most stacked end points (ControllerOptions::stacked) besides the commanded one.
+constexpr int kMaxStackedEndpoints = 3;
+/// Most rows of a task, stacked or not.
+constexpr int kMaxTaskRows = 6;
 
 /// How Eq. (13) bounds sigma_c = 1 / c'c.
 enum class SigmaRule {
@@ -91,6 +104,14 @@ struct ControllerOptions {
   /// a command that moves it back in is followed). Needs the configuration: joint_rates, and
   /// joint_rates_from_jacobian with q.
   bool model_position_limits = true;
+  /// Stacked task: the end points stacked[0 .. num_stacked - 1] are commanded with `endpoint`:
+  /// J_t = [T J_GJ(endpoint); T_1 J_GJ(e_1); ...], S_t = [T S; T_1 S_1; ...], one task of
+  /// m = m_0 + m_1 + ... rows (at most kMaxTaskRows) for every law, the generalized Jacobians
+  /// coupled through the one base. An end point with S_k = 0 is held still. 0 to
+  /// kMaxStackedEndpoints; the end points distinct (from `endpoint` too, checked by
+  /// joint_rates against the model: ControlCode::BadArgument).
+  int num_stacked = 0;
+  std::array<StackedEndpoint, kMaxStackedEndpoints> stacked{};
 };
 
 /// The rules above (and the enums in range). Returns an empty string if the options are valid,
@@ -104,11 +125,17 @@ std::string check_controller_options(const ControllerOptions& options);
 struct Command {
   Vector6d S = Vector6d::Zero();
   double l = 0.0;
+  /// Stacked end point k (ControllerOptions::stacked[k]): its twist l S_stacked[k], S_stacked[k]
+  /// a unit screw or zero (held still), inertial; entries beyond num_stacked are ignored.
+  std::array<Vector6d, kMaxStackedEndpoints> S_stacked{
+      {Vector6d::Zero(), Vector6d::Zero(), Vector6d::Zero()}};
 };
 
 enum class ControlCode {
   Ok,
-  BadCommand,        ///< S not finite or not unit (1e-9), l negative or not finite: zero rates
+  /// S not finite or not unit (1e-9), a stacked S_k neither unit nor zero, l negative or not
+  /// finite: zero rates
+  BadCommand,
   SingularJacobian,  ///< pseudoinverse laws at rank(J_GJ) < 6 (sigma_min <= 1e-14 sigma_max): zero
                      ///< rates
   VanishingC,  ///< c = 0 exactly in Eq. (9), or in Eq. (13) with SigmaRule::Literal: zero rates
@@ -118,7 +145,7 @@ enum class ControlCode {
   BadState,  ///< J_GJ not finite (NaN or Inf in q or the base pose): zero rates
   /// an argument does not fit the model: data or cdata made for another model, state.q / qd or
   /// the rates qd not of size n, options.endpoint not an end point of the model (or the model
-  /// has none): zero rates (where qd has the right size)
+  /// has none), a stacked end point not in the model: zero rates (where qd has the right size)
   BadArgument,
   BadOptions,      ///< check_controller_options refused the options: zero rates
   NonFiniteRates,  ///< the law's rates overflowed (e.g. l = 1e308): zero rates
@@ -202,6 +229,7 @@ struct ControllerData {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();  ///< c = Ht_wphi n
   Matrix6d minor = Matrix6d::Zero();            ///< scratch for cofactors
   Matrix6Xd J_t;                                ///< task Jacobian T J_GJ (first m rows), 6 x n
+  Matrix6Xd J_k;                                ///< scratch: a stacked end point's J_GJ, 6 x n
   Eigen::MatrixXd N;  ///< orthonormal null-space basis (first n - m columns), n x n
   Eigen::Matrix<double, 3, Eigen::Dynamic> C;  ///< Ht_wphi N, 3 x n
   /// per coordinate: the model's rate limit (JointLimits::velocity through the mimic
@@ -228,8 +256,9 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
 /// J_GJ the last generalized_jacobian(model, data, state, options.endpoint) left in `data`:
 /// det(J_t J_t') for ScPseudoinverse and ScNullSpace, det(J_t) (signed) for ScAdjugate; 0 for
 /// the other laws, for a singular J_t, and where the arguments do not fit (as joint_rates
-/// checks them). Uses cdata's workspace (its warm start is kept); no allocation.
-double speed_reference(const Model& model, const Data& data, ControllerData& cdata,
+/// checks them). Uses cdata's workspace (its warm start is kept) and, for a stacked task, the
+/// other end points' Jacobians in data's scratch; no allocation.
+double speed_reference(const Model& model, Data& data, ControllerData& cdata,
                        const ControllerOptions& options);
 
 /// The controller alone: as joint_rates, from the J_GJ and base coupling that

@@ -2,6 +2,7 @@
 // Teleoperation of a free-floating robot: the controller as a vector field
 // qd = f(q; S) integrated with momentum conservation (kinematic mode), or a
 // joint-velocity servo through forward dynamics (dynamic mode).
+#include <array>
 #include <functional>
 #include <iosfwd>
 #include <limits>
@@ -104,6 +105,9 @@ struct TeleopSample {
   ControlLimit limit = ControlLimit::None;  ///< the limit that acted (ControlStatus)
   double travel = 0.0;          ///< end-point displacement along the commanded direction [m]
   double path_deviation = 0.0;  ///< distance of the end point from the commanded line [m]
+  /// the largest distance of a stacked end point (ControllerOptions::stacked) from its
+  /// commanded line, or from its start where it is held still or turns only [m]; 0 without
+  double stacked_deviation = 0.0;
   /// |(P; L_origin) - momentum| of the simulated state (its drift; with
   /// TeleopOptions::wrench_L, the change the wrenches caused)
   double momentum_error = 0.0;
@@ -147,6 +151,7 @@ class TeleopSimulation {
   void evaluate(const State& x, Eigen::Ref<Eigen::VectorXd> qd, Eigen::Vector3d& v0,
                 Eigen::Vector3d& w0, ControlStatus& status);
   void update_sample(const ControlStatus& status);
+  void set_directions();
   void refresh_rates();
   void scale_speed();
   StopReason kinematic_step(double h);
@@ -162,6 +167,8 @@ class TeleopSimulation {
   Eigen::Quaterniond q_WB0_;
   Eigen::Matrix3d R_WE0_;
   Eigen::Vector3d p_WE0_, direction_;
+  // the stacked end points' starts and linear directions (zero: held still or turning)
+  std::array<Eigen::Vector3d, kMaxStackedEndpoints> p_WS0_{}, stacked_direction_{};
   Eigen::VectorXd k_[4];  // stage derivatives (R0 3, quat 4, q n)
   Eigen::VectorXd qd_cmd_, qd_scratch_;
   Eigen::VectorXd qdd0_;
