@@ -418,6 +418,60 @@ TEST(NoAllocation, EveryTaskSizeAndLaw) {
   EXPECT_NO_ALLOCATION(joint_rates(six, data6, cdata6, s6, Command{S, 1.0}, o, qd6));
 }
 
+// stacked tasks of two end points (two arms of three joints on one base: n = 6, so the
+// non-redundant law applies to the 3 + 3 position task; with mimic joints, the slow path of
+// the stacked Jacobians), every law, and a teleop tick of each mode
+TEST(NoAllocation, StackedTasksOfTwoArms) {
+  for (const bool mimic : {false, true}) {
+    test::RandomModelOptions arms;
+    arms.BB = {0, 1, 2, 0, 4, 5};
+    arms.J_type = "RRRRRR";
+    arms.SE = {0, 0, 1, 0, 0, 1};
+    LinkParameters p = test::random_parameters(62, arms);
+    if (mimic) {
+      p.mimic.assign(6, std::nullopt);
+      p.mimic[2] = Mimic{2, 0.5, 0.1};
+    }
+    const Model model(p);
+    Data data(model);
+    ControllerData cdata(model);
+    const State s = test::random_state(model, 63);
+    Eigen::VectorXd qd(model.num_q());
+    Command c;
+    c.S(1) = 1.0;
+    c.l = 0.1;
+    c.S_stacked[0](2) = 1.0;
+    for (ControlLaw law : kAllLaws)
+      for (const int m0 : {2, 3}) {
+        ControllerOptions o;
+        o.law = law;
+        o.task = TaskMatrix::Identity(6, 6).topRows(m0);
+        o.num_stacked = 1;
+        o.stacked[0] = {1, TaskMatrix::Identity(6, 6).topRows(3)};
+        o.max_joint_rate = 0.01;
+        cdata.reset();
+        SCOPED_TRACE(::testing::Message()
+                     << "mimic " << mimic << " m0 " << m0 << " law " << law_name(law));
+        ControlStatus st;
+        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
+        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
+        EXPECT_NO_ALLOCATION(speed_reference(model, data, cdata, o));
+      }
+    for (TeleopMode mode : {TeleopMode::Kinematic, TeleopMode::Dynamic}) {
+      TeleopOptions o;
+      o.mode = mode;
+      o.command = c;
+      o.controller.task = TaskMatrix::Identity(6, 6).topRows(3);
+      o.controller.num_stacked = 1;
+      o.controller.stacked[0] = {1, TaskMatrix::Identity(6, 6).topRows(3)};
+      TeleopSimulation sim(model, o, s);
+      SCOPED_TRACE(::testing::Message() << "mimic " << mimic << " mode " << static_cast<int>(mode));
+      EXPECT_NO_ALLOCATION(sim.step());
+      EXPECT_TRUE(sim.state().q.allFinite());
+    }
+  }
+}
+
 TEST(NoAllocation, OneTeleopTickEveryModeAndLaw) {
   const Model model(rrc7_parameters());
   State s(model);

@@ -540,8 +540,9 @@ TEST(TaskControl, TheInitialSpeedScaleStartsTheEndPointAtL) {
 // ---------------------------------------------------------------- stacked tasks (several arms)
 
 // Two arms of `per_arm` revolute joints on one free base (random parameters): end point 0 on
-// the first arm's last link, end point 1 on the second's.
-Model two_arm_model(int per_arm, unsigned seed) {
+// the first arm's last link, end point 1 on the second's; with `mimic`, the second arm's
+// second joint follows its first (one coordinate fewer: the mimic path of the Jacobians).
+Model two_arm_model(int per_arm, unsigned seed, bool mimic = false) {
   test::RandomModelOptions o;
   const int n = 2 * per_arm;
   for (int i = 0; i < n; ++i) o.BB.push_back(i == per_arm ? 0 : i);
@@ -549,14 +550,20 @@ Model two_arm_model(int per_arm, unsigned seed) {
   o.SE.assign(static_cast<std::size_t>(n), 0);
   o.SE[static_cast<std::size_t>(per_arm - 1)] = 1;
   o.SE.back() = 1;
-  return Model(test::random_parameters(seed, o));
+  LinkParameters p = test::random_parameters(seed, o);
+  if (mimic) {
+    p.mimic.assign(static_cast<std::size_t>(n), std::nullopt);
+    p.mimic[static_cast<std::size_t>(per_arm + 1)] = Mimic{per_arm + 1, -0.7, 0.2};
+  }
+  return Model(p);
 }
 
 TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian) {
   std::mt19937 rng(23);
   int checked = 0;
-  for (const int per_arm : {3, 6}) {
-    const Model model = two_arm_model(per_arm, 300 + static_cast<unsigned>(per_arm));
+  for (const auto& [per_arm, mimic] : {std::pair{3, false}, {6, false}, {6, true}}) {
+    const Model model = two_arm_model(per_arm, 300 + static_cast<unsigned>(per_arm), mimic);
+    ASSERT_EQ(model.num_q(), 2 * per_arm - (mimic ? 1 : 0));
     ASSERT_EQ(model.num_endpoints(), 2);
     Data data(model);
     ControllerData cdata(model);
@@ -588,7 +595,7 @@ TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian
         EXPECT_TRUE(data.J_GJ.isApprox(generalized_jacobian(model, data, s, first), 0.0));
       }
   }
-  EXPECT_GE(checked, 120);
+  EXPECT_GE(checked, 180);
 }
 
 TEST(StackedTask, TheRulesOfTheStackedEndPointsAndCommands) {
