@@ -1,6 +1,7 @@
 // `spacedyn reproduce` and `spacedyn teleop`.
 #include "teleop_commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -451,7 +452,8 @@ std::string teleop_usage() {
          "         [--sigma-rule clamped|literal] [--null-vector unit|cofactor]\n"
          "         [--d-ref initial|D] [--task x,y,z,rx,ry,rz] [--max-joint-rate W]\n"
          "         [--rate-limits model|none] [--dls-threshold S] [--dls-lambda L]\n"
-         "         [--end-point NAME] [--endpoint K] [--mode kinematic|dynamic]\n"
+         "         [--end-point NAME] [--endpoint K] [--hold NAME[,NAME...]]\n"
+         "         [--mode kinematic|dynamic]\n"
          "         [--dt DT] [--max-joint-step H] [--t-max T] [--max-travel X] [--blowup W]\n"
          "         [--servo-gain K] [--out FILE.csv]\n"
          "  Simulates one teleoperation run and writes its trajectory CSV (stdout without\n"
@@ -465,7 +467,11 @@ std::string teleop_usage() {
          "  a .urdf file or a JSON model file. --inertia warn|repair|strict (--strict:\n"
          "  strict): what loading does with a non-physical inertia (default warn: a warning\n"
          "  on stderr). --end-point NAME: the model's end points replaced by one at the\n"
-         "  frame or link NAME (a URDF link), which --endpoint K then counts (K = 0).\n"
+         "  frame or link NAME (a URDF link), which --endpoint K then counts.\n"
+         "  --hold NAMES: up to 3 more end points held still through the base (a stacked\n"
+         "  task under the same --task, at most 6 rows in all): end points of the model,\n"
+         "  or with --end-point any frames or links; the last line then gives their\n"
+         "  largest drift, stacked_deviation [m].\n"
          "  A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
          "  Defaults: the paper's S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 0.1,\n"
@@ -494,6 +500,7 @@ const std::set<std::string> kTeleopKeys = {"model",
                                            "dls_lambda",
                                            "endpoint",
                                            "end_point",
+                                           "hold",
                                            "mode",
                                            "dt",
                                            "max_joint_step",
@@ -514,6 +521,20 @@ void add_scenario(const Json& file, const std::string& source,
   }
 }
 
+// A comma list of names (--hold), none empty.
+std::vector<std::string> split_names(const Setting& v) {
+  const std::string text = setting_string(v);
+  std::vector<std::string> names;
+  for (std::size_t begin = 0;;) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    names.push_back(text.substr(begin, end - begin));
+    if (names.back().empty())
+      throw InputError(v.name + ": " + quoted(text) + ": an empty name (a comma list of names)");
+    if (end == text.size()) return names;
+    begin = end + 1;
+  }
+}
+
 TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
   const auto model_it = settings.find("model");
   const std::string model_spec =
@@ -527,12 +548,31 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
       throw InputError(e.what());
     }
   }
+  std::string end_point;
   if (const auto it = settings.find("end_point"); it != settings.end()) {
-    const std::string name = setting_string(it->second);
-    if (name.empty()) throw InputError(it->second.name + ": empty (a frame or link name)");
-    model_options.end_points.push_back(name);
+    end_point = setting_string(it->second);
+    if (end_point.empty()) throw InputError(it->second.name + ": empty (a frame or link name)");
+    model_options.end_points.push_back(end_point);
+  }
+  // --hold: end points held still, stacked with the commanded one (with --end-point, any
+  // frames or links, made end points beside it; else end points of the model)
+  std::vector<std::string> held;
+  const auto hold_it = settings.find("hold");
+  if (hold_it != settings.end()) {
+    held = split_names(hold_it->second);
+    if (!end_point.empty())
+      model_options.end_points.insert(model_options.end_points.end(), held.begin(), held.end());
   }
   UrdfImport loaded = load_any_model(model_spec, model_options);
+  const auto end_point_index = [&](const std::string& name, const Setting& v) {
+    const auto at = std::find(loaded.end_points.begin(), loaded.end_points.end(), name);
+    if (at != loaded.end_points.end()) return static_cast<int>(at - loaded.end_points.begin());
+    std::string list;
+    for (const std::string& e : loaded.end_points) list += (list.empty() ? "" : ", ") + quoted(e);
+    throw InputError(v.name + ": " + quoted(name) + " is not an end point of the model (" +
+                     (list.empty() ? std::string("it has none") : "its end points: " + list) +
+                     "; with --end-point, any frame or link)");
+  };
   setup.warnings = std::move(loaded.warnings);
   setup.model = std::make_shared<const Model>(std::move(loaded.parameters));
   const Model& model = *setup.model;
@@ -541,6 +581,8 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
   o.command.l = 0.1;  // m/s at the start (SpeedScale::Initial); the paper's runs: d_ref 0, l 3
   o.max_joint_step = 1e-3;
   o.blowup_joint_speed = 100.0;
+  if (!end_point.empty())
+    o.controller.endpoint = end_point_index(end_point, settings.at("end_point"));
   State& initial = setup.initial;
   initial = State(model);
   if (model_spec == "rrc7") initial.q = rrc7_q_init1();
@@ -556,7 +598,7 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     throw InputError(v.name + ": " + quoted(r) + " is not " + list);
   };
   for (const auto& [key, v] : settings) {
-    if (key == "model" || key == "inertia" || key == "end_point") {
+    if (key == "model" || key == "inertia" || key == "end_point" || key == "hold") {
       continue;
     } else if (key == "law") {
       o.controller.law = parse_law(v.name, setting_string(v));
@@ -629,6 +671,15 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     } else {
       throw InputError("unknown option " + quoted("--" + key) + " (see spacedyn teleop --help)");
     }
+  }
+  // the held end points, each under the commanded end point's task
+  if (held.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
+    throw InputError(hold_it->second.name + ": " + std::to_string(held.size()) +
+                     " end points, at most " + std::to_string(kMaxStackedEndpoints));
+  for (const std::string& name : held) {
+    StackedEndpoint& e = o.controller.stacked[static_cast<std::size_t>(o.controller.num_stacked++)];
+    e.endpoint = end_point_index(name, hold_it->second);
+    e.task = o.controller.task;
   }
   return setup;
 }
@@ -706,9 +757,11 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     write_trajectory_csv_row(sim.sample(), csv);
     StopReason reason = StopReason::None;
     long long steps = 0;
+    double stacked_deviation = 0.0;
     while (reason == StopReason::None) {
       reason = sim.step();
       ++steps;
+      stacked_deviation = std::max(stacked_deviation, sim.sample().stacked_deviation);
       if (reason == StopReason::NonFinite) {
         std::ostringstream what;
         what << "the simulation left the finite numbers after t = " << sim.sample().t << " s (step "
@@ -727,7 +780,9 @@ int run_teleop_command(const std::vector<std::string>& args, std::ostream& out, 
     }
     const TeleopSample& last = sim.sample();
     err << "spacedyn teleop: stop=" << to_string(reason) << " t=" << last.t
-        << " travel=" << last.travel << " steps=" << steps << "\n";
+        << " travel=" << last.travel << " steps=" << steps;
+    if (o.controller.num_stacked > 0) err << " stacked_deviation=" << stacked_deviation;
+    err << "\n";
     return 0;
   } catch (const OutputError& e) {
     err << "spacedyn teleop: error: " << json::one_line(e.what()) << "\n";

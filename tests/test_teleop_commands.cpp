@@ -10,10 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "assembly_support.hpp"
 #include "cli.hpp"
 #include "process_runner.hpp"
 #include "spacedyn/frames.hpp"
 #include "spacedyn/io/urdf.hpp"
+#include "spacedyn/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -106,6 +108,68 @@ TEST(TeleopCommand, EndPointByNameOnAUrdfModel) {
             2);
   const std::string error = err2.str();
   EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+}
+
+// --hold on the dual-arm free-flyer (two arm6 on a bus): the left tool moves along z while the
+// right one is held still through the base; the held tool's position, recomputed from the CSV's
+// joint angles and base pose by forward kinematics, does not move, and the last line reports
+// its drift. Bad --hold values are one line and exit 2.
+TEST(TeleopCommand, HoldKeepsTheOtherArmsToolStill) {
+  const fs::path d = temp_dir("teleop_hold");
+  const fs::path urdf = d / "dual.urdf";
+  {
+    std::ofstream f(urdf);
+    f << spacedyn::test::dual_arm_urdf();
+  }
+  const std::string csv = (d / "run.csv").string();
+  const std::vector<std::string> base{"teleop",
+                                      "--model",
+                                      urdf.string(),
+                                      "--S",
+                                      "0,0,1,0,0,0",
+                                      "--q",
+                                      "0.3,-0.8,1.2,0.4,-0.6,0.2,-0.2,0.7,-1.0,0.5,0.4,-0.3",
+                                      "--t-max",
+                                      "0.5"};
+  std::vector<std::string> args = base;
+  args.insert(args.end(), {"--task", "x,y,z", "--hold", "right_tool0", "--out", csv});
+  std::ostringstream out, err;
+  ASSERT_EQ(spacedyn::cli::run(args, out, err), 0) << err.str();
+  const std::string last = err.str();
+  const std::size_t at = last.find("stacked_deviation=");
+  ASSERT_NE(at, std::string::npos) << last;
+  EXPECT_LT(std::stod(last.substr(at + 18)), 1e-12) << last;
+  const spacedyn::test::Csv run = spacedyn::test::read_csv(csv);
+  const spacedyn::Model model(
+      spacedyn::import_urdf_string(spacedyn::test::dual_arm_urdf(), "dual.urdf").parameters);
+  spacedyn::Data data(model);
+  const auto held_tool = [&](std::size_t row) -> Eigen::Vector3d {
+    spacedyn::State s(model);
+    for (int k = 0; k < 12; ++k) s.q(k) = run.at(row, "q" + std::to_string(k + 1));
+    s.p_WB = {run.at(row, "base_x"), run.at(row, "base_y"), run.at(row, "base_z")};
+    s.q_WB = Eigen::Quaterniond(run.at(row, "base_qw"), run.at(row, "base_qx"),
+                                run.at(row, "base_qy"), run.at(row, "base_qz"));
+    spacedyn::forward_kinematics(model, data, s);
+    return data.p_WE[1];
+  };
+  const std::size_t end = run.rows.size() - 1;
+  EXPECT_LT((held_tool(end) - held_tool(0)).norm(), 1e-12);
+  EXPECT_GT(run.at(end, "pe_z") - run.at(0, "pe_z"), 0.02);
+  EXPECT_GT(run.at(end, "base_angle"), 1e-4);  // the base turned: the hold acts through it
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--task", "x,y,z", "--hold", "nope"},
+           {"--task", "x,y,z", "--hold", "right_tool0,"},
+           {"--task", "x,y,z", "--hold", "left_tool0"},
+           {"--task", "x,y,z,rx", "--hold", "right_tool0"},
+           {"--task", "x,y,z", "--end-point", "left_tool0", "--hold", "left_tool0"}}) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), bad.begin(), bad.end());
+    std::ostringstream o2, e2;
+    EXPECT_EQ(spacedyn::cli::run(a, o2, e2), 2) << bad[3];
+    const std::string error = e2.str();
+    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+    EXPECT_EQ(error.rfind("spacedyn teleop: error: ", 0), 0u) << error;
+  }
 }
 
 TEST(ReproduceCommand, WritesEveryScenarioPlotAndSummary) {
