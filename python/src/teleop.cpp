@@ -115,6 +115,42 @@ void bind_controller(py::module_& m) {
                      "a rate limit for every joint [rad/s or m/s] (inf: none)")
       .def_readwrite("model_position_limits", &ControllerOptions::model_position_limits,
                      "stop at the model's joint position limits")
+      .def_property(
+          "stacked",
+          [](const ControllerOptions& self) {
+            py::list out;
+            for (int k = 0; k < self.num_stacked; ++k) {
+              const StackedEndpoint& e = self.stacked[static_cast<std::size_t>(k)];
+              out.append(py::make_tuple(e.endpoint, from_matrix(e.task)));
+            }
+            return out;
+          },
+          [](ControllerOptions& self, py::handle v) {
+            const std::string name = "ControllerOptions.stacked";
+            if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+              throw py::type_error(name + ": a list of (endpoint, task) pairs");
+            const auto items = py::reinterpret_borrow<py::sequence>(v);
+            if (items.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
+              throw py::value_error(name + ": has " + std::to_string(items.size()) +
+                                    " end points, at most " + std::to_string(kMaxStackedEndpoints));
+            ControllerOptions o = self;
+            o.num_stacked = 0;
+            for (const py::handle item : items) {
+              const std::string at = name + "[" + std::to_string(o.num_stacked) + "]";
+              if (!py::isinstance<py::sequence>(item) || py::len(item) != 2)
+                throw py::type_error(at + ": an (endpoint, task) pair");
+              StackedEndpoint& e = o.stacked[static_cast<std::size_t>(o.num_stacked++)];
+              e.endpoint = item[py::int_(0)].cast<int>();
+              const Eigen::MatrixXd T = to_matrix(item[py::int_(1)], at + ".task", -1, 6);
+              if (T.rows() < 1 || T.rows() > 6)
+                throw py::value_error(at + ".task: has " + std::to_string(T.rows()) +
+                                      " rows, must have 1 to 6");
+              e.task = T;
+            }
+            self = o;
+          },
+          "end points stacked with `endpoint` (several arms): a list of up to 3 (endpoint, "
+          "task) pairs; J_t = [T J_GJ(endpoint); T_1 J_GJ(e_1); ...], at most 6 rows in all")
       .def(
           "copy", [](const ControllerOptions& self) { return ControllerOptions(self); },
           "an independent copy");
@@ -141,7 +177,32 @@ void bind_controller(py::module_& m) {
           "S", [](const Command& self) { return from_vector(self.S); },
           [](Command& self, py::handle v) { self.S = to_vector(v, "Command.S", 6); },
           "unit screw (v; w), shape (6,)")
-      .def_readwrite("l", &Command::l, "speed along S [m/s or rad/s per unit screw]");
+      .def_readwrite("l", &Command::l, "speed along S [m/s or rad/s per unit screw]")
+      .def_property(
+          "S_stacked",
+          [](const Command& self) {
+            py::list out;
+            for (const Vector6d& S : self.S_stacked) out.append(from_vector(S));
+            return out;
+          },
+          [](Command& self, py::handle v) {
+            const std::string name = "Command.S_stacked";
+            if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+              throw py::type_error(name + ": a list of up to 3 screws (6,)");
+            const auto items = py::reinterpret_borrow<py::sequence>(v);
+            if (items.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
+              throw py::value_error(name + ": has " + std::to_string(items.size()) +
+                                    " screws, at most " + std::to_string(kMaxStackedEndpoints));
+            Command c = self;
+            for (std::size_t k = 0; k < c.S_stacked.size(); ++k)
+              c.S_stacked[k] =
+                  k < items.size()
+                      ? Vector6d(to_vector(items[k], name + "[" + std::to_string(k) + "]", 6))
+                      : Vector6d::Zero();
+            self = c;
+          },
+          "the stacked end points' screws (ControllerOptions.stacked), each unit or zero (held "
+          "still); a list of 3 (6,) arrays, missing ones zero");
 
   py::class_<ControlStatus>(m, "ControlStatus", "Diagnostics of one controller evaluation.")
       .def_readonly("code", &ControlStatus::code, "ControlCode")
@@ -309,6 +370,8 @@ void bind_simulation(py::module_& m) {
                     "end-point displacement along the commanded direction [m]")
       .def_readonly("path_deviation", &TeleopSample::path_deviation,
                     "distance of the end point from the commanded line [m]")
+      .def_readonly("stacked_deviation", &TeleopSample::stacked_deviation,
+                    "largest distance of a stacked end point from its line (held: its start) [m]")
       .def_readonly("momentum_error", &TeleopSample::momentum_error,
                     "|(P; L_origin) - momentum| [kg m/s, kg m^2/s]")
       .def_readonly("code", &TeleopSample::code, "ControlCode of the step");

@@ -77,3 +77,44 @@ def test_a_run_starts_at_the_commanded_speed():
     options.speed_scale = sd.SpeedScale.Given
     paper = sd.run_teleop(model, options, state)
     assert paper.sample(0).speed_ratio < 0.1  # the paper's l det(J J')
+
+
+def test_stacked_task_of_two_arms_against_numpy():
+    """Two arm6 on a bus (the dual-arm assembly): the left tool along z, the right held still;
+    J_t is stacked from two generalized_jacobian calls in numpy, and the SC identity holds."""
+    from conftest import DATA_DIR
+
+    model = sd.Model(sd.read_assembly_file(str(DATA_DIR / "assembly" / "dual_arm.json")).parameters)
+    data, cdata = sd.Data(model), sd.ControllerData(model)
+    state = sd.State(model)
+    state.q = np.array([0.3, -0.8, 1.2, 0.4, -0.6, 0.2, -0.2, 0.7, -1.0, 0.5, 0.4, -0.3])
+    T = sd.task_from_directions("x,y,z")
+    options = sd.ControllerOptions()
+    options.task = T
+    options.stacked = [(1, T)]
+    assert len(options.stacked) == 1 and options.stacked[0][0] == 1
+    command = sd.Command(np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), 0.2)
+    assert len(command.S_stacked) == 3 and not np.any(command.S_stacked[0])
+    J = np.vstack([T @ sd.generalized_jacobian(model, data, state, k) for k in (0, 1)])
+    St = np.concatenate([T @ command.S, np.zeros(3)])
+    qd, status = sd.joint_rates(model, data, cdata, state, command, options)
+    assert status.ok()
+    det = np.linalg.det(J @ J.T)
+    assert status.det_JJt == pytest.approx(det, rel=1e-9)
+    np.testing.assert_allclose(J @ qd, 0.2 * det * St, atol=1e-12 * abs(det))
+    # the right tool commanded too: both move by the same ratio
+    command.S_stacked = [np.array([0.0, 0.6, 0.8, 0.0, 0.0, 0.0])]
+    qd, status = sd.joint_rates(model, data, cdata, state, command, options)
+    St[3:] = T @ command.S_stacked[0]
+    np.testing.assert_allclose(J @ qd, 0.2 * det * St, atol=1e-12 * abs(det))
+    # the refusals
+    with pytest.raises(ValueError, match="at most 3"):
+        options.stacked = [(1, T)] * 4
+    with pytest.raises(TypeError, match="pair"):
+        options.stacked = [1]
+    with pytest.raises(ValueError, match="at most 3"):
+        command.S_stacked = [np.zeros(6)] * 4
+    options.stacked = [(0, T)]
+    assert "already in the task" in sd.check_controller_options(options)
+    options.stacked = [(1, sd.task_from_directions("x,y,z,rx"))]
+    assert "7 rows in all" in sd.check_controller_options(options)

@@ -49,6 +49,7 @@ class BaseType(metaclass=_pybind11_type):
 
 class Command(metaclass=_pybind11_type):
     S: _Array
+    S_stacked: list[_Array]
     l: float
     @overload
     def __init__(self) -> None: ...
@@ -166,6 +167,7 @@ class ControllerOptions(metaclass=_pybind11_type):
     model_rate_limits: bool
     null_vector: NullVectorRule
     sigma_rule: SigmaRule
+    stacked: list[tuple[int, _Array]]
     task: _Array
     def __init__(self) -> None: ...
     def copy(self) -> ControllerOptions: ...
@@ -665,6 +667,8 @@ class TeleopSample(metaclass=_pybind11_type):
     def sigma_min(self) -> float: ...
     @property
     def speed_ratio(self) -> float: ...
+    @property
+    def stacked_deviation(self) -> float: ...
     @property
     def t(self) -> float: ...
     @property
