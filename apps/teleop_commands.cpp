@@ -469,7 +469,7 @@ std::string teleop_usage() {
          "  on stderr). --end-point NAME: the model's end points replaced by one at the\n"
          "  frame or link NAME (a URDF link), which --endpoint K then counts.\n"
          "  --hold NAMES: up to 3 more end points held still through the base (a stacked\n"
-         "  task under the same --task, at most 6 rows in all): end points of the model,\n"
+         "  task under the same --task, at most 12 rows in all): end points of the model,\n"
          "  or with --end-point any frames or links; the last line then gives their\n"
          "  largest drift, stacked_deviation [m].\n"
          "  A scenario file holds the same keys without the dashes\n"

@@ -472,6 +472,39 @@ TEST(NoAllocation, StackedTasksOfTwoArms) {
   }
 }
 
+// a stacked task of two full twists (m = 12, the 12 x 12 SVD and Cramer's rule) on two
+// six-joint arms (n = 12) and on longer ones (n = 14, the null-space laws)
+TEST(NoAllocation, StackedTaskOfTwoFullTwists) {
+  for (const int per_arm : {6, 7}) {
+    test::RandomModelOptions arms;
+    for (int i = 0; i < 2 * per_arm; ++i) arms.BB.push_back(i == per_arm ? 0 : i);
+    arms.J_type = std::string(static_cast<std::size_t>(2 * per_arm), 'R');
+    arms.SE.assign(static_cast<std::size_t>(2 * per_arm), 0);
+    arms.SE[static_cast<std::size_t>(per_arm - 1)] = arms.SE.back() = 1;
+    const Model model(test::random_parameters(64, arms));
+    Data data(model);
+    ControllerData cdata(model);
+    const State s = test::random_state(model, 65);
+    Eigen::VectorXd qd(model.num_q());
+    Command c;
+    c.S(1) = 1.0;
+    c.l = 0.1;
+    c.S_stacked[0](3) = 1.0;
+    for (ControlLaw law : kAllLaws) {
+      ControllerOptions o;
+      o.law = law;
+      o.num_stacked = 1;
+      o.stacked[0] = {1, TaskMatrix::Identity(6, 6)};
+      cdata.reset();
+      SCOPED_TRACE(::testing::Message() << "n " << model.num_q() << " law " << law_name(law));
+      ControlStatus st;
+      EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
+      EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
+      EXPECT_NO_ALLOCATION(speed_reference(model, data, cdata, o));
+    }
+  }
+}
+
 TEST(NoAllocation, OneTeleopTickEveryModeAndLaw) {
   const Model model(rrc7_parameters());
   State s(model);

@@ -1,4 +1,5 @@
-// The controllers on a task of m <= 6 end-point directions, on arms of 3 to 12 joints: every
+// The controllers on a task of m <= 6 end-point directions, on arms of 3 to 12 joints, and on
+// stacked tasks of two end points (m <= 12): every
 // law against a second, dense algorithm (Eigen's pseudoinverse, determinants and SVD null
 // spaces), the SC identities J_t qd = l det(J_t J_t') S_t and J_t qd = l det(J_t) S_t, the
 // joint-rate limits, the initial speed scale, and runs on published arms (the corpus UR5 and
@@ -568,8 +569,8 @@ TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian
     Data data(model);
     ControllerData cdata(model);
     const State s = test::random_state(model, 400 + static_cast<unsigned>(per_arm));
-    for (int m0 = 1; m0 <= 5; ++m0)
-      for (int m1 = 1; m0 + m1 <= 6; ++m1) {
+    for (int m0 = 1; m0 <= 6; ++m0)
+      for (int m1 = 1; m1 <= 6 && m0 + m1 <= model.num_q(); ++m1) {
         // the first end point alternates, so that the stacked one is either arm; the
         // stacked arm commanded along its own screw, or held still
         const int first = (m0 + m1) % 2, second = 1 - first;
@@ -595,7 +596,7 @@ TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian
         EXPECT_TRUE(data.J_GJ.isApprox(generalized_jacobian(model, data, s, first), 0.0));
       }
   }
-  EXPECT_GE(checked, 180);
+  EXPECT_GE(checked, 350);
 }
 
 TEST(StackedTask, TheRulesOfTheStackedEndPointsAndCommands) {
@@ -630,11 +631,18 @@ TEST(StackedTask, TheRulesOfTheStackedEndPointsAndCommands) {
   EXPECT_EQ(check_controller_options(o),
             "controller.stacked[0] (end point 0): the end point is already in the task (each end "
             "point at most once)");
-  // more than six rows
-  o.stacked[0] = {1, task_from_directions("x,y,z,rx")};
+  // more than twelve rows (two full twists and one more direction)
+  o.task = TaskMatrix::Identity(6, 6);
+  o.num_stacked = 2;
+  o.stacked[0] = {1, TaskMatrix::Identity(6, 6)};
+  o.stacked[1] = {2, task_from_directions("z")};
   EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::BadOptions);
   EXPECT_EQ(check_controller_options(o),
-            "controller.task and controller.stacked: 7 rows in all, at most 6");
+            "controller.task and controller.stacked: 13 rows in all, at most 12");
+  // more rows than joints
+  o.num_stacked = 1;
+  EXPECT_EQ(joint_rates(model, data, cdata, s, c, o, qd).code, ControlCode::NotRedundant);
+  o.task = task_from_directions("x,y,z");
   // a rank-deficient stacked task, and too many stacked end points
   o.stacked[0] = {1, TaskMatrix::Zero(2, 6)};
   EXPECT_NE(check_controller_options(o).find("controller.stacked[0] (end point 1): its task"),
@@ -721,6 +729,56 @@ TEST(StackedTask, DualArmTeleoperationHoldsOrMovesBothToolsThroughTheBase) {
       }
     }
   }
+}
+
+// Two six-joint arms with the UR5's kinematics on one bus (docs/examples/singularities/
+// ur6_on_bus.urdf mounted on itself, the second arm upside down 0.9 m away), a full twist at
+// each tool (m = 12 = n): the non-redundant SC law moves the first tool along a screw
+// (translating and turning) and holds the second still in position and attitude, through the
+// 12 x 12 task Jacobian.
+TEST(StackedTask, TwoArmsWithFullTwistsUnderTheNonRedundantScLaw) {
+  const LinkParameters one = import_urdf_file(std::string(SPACEDYN_SOURCE_DIR) +
+                                              "/docs/examples/singularities/ur6_on_bus.urdf")
+                                 .parameters;
+  Mount mount;
+  mount.p_PM = Eigen::Vector3d(0.0, -0.9, 0.0);
+  mount.R_PM = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  mount.prefix = "b_";
+  const Model model(append_model(one, one, mount));
+  ASSERT_EQ(model.num_q(), 12);
+  ASSERT_EQ(model.num_endpoints(), 2);
+  State initial(model);
+  initial.q << -1.0, -0.8, 1.8, 1.8, -1.2, 0.9, -0.2, -1.3, 1.8, -1.0, 1.4, -1.7;
+  Data data(model);
+  forward_kinematics(model, data, initial);
+  const Eigen::Vector3d right0 = data.p_WE[1];
+  const Eigen::Matrix3d R_right0 = data.R_WE[1];
+  TeleopOptions t;
+  t.controller.law = ControlLaw::ScAdjugate;
+  t.controller.num_stacked = 1;
+  t.controller.stacked[0] = {1, TaskMatrix::Identity(6, 6)};
+  t.command.S << 0.0, 0.6, 0.0, 0.0, 0.0, 0.8;
+  t.command.l = 0.05;
+  t.t_max = 1.0;
+  t.max_joint_step = 1e-3;
+  TeleopSimulation sim(model, t, initial);
+  EXPECT_NEAR(sim.sample().speed_ratio, 1.0, 1e-9);  // d_ref = det(J_t) at the start
+  double deviation = 0.0, stacked = 0.0;
+  StopReason r = StopReason::None;
+  while ((r = sim.step()) == StopReason::None) {
+    deviation = std::max(deviation, sim.sample().path_deviation);
+    stacked = std::max(stacked, sim.sample().stacked_deviation);
+  }
+  EXPECT_EQ(r, StopReason::Time);
+  EXPECT_LT(deviation, 1e-10);
+  EXPECT_LT(stacked, 1e-10);
+  EXPECT_LT(sim.sample().momentum_error, 1e-9);
+  // the left tool turned about z as much as it moved along y (0.8 rad per 0.6 m)
+  EXPECT_NEAR(sim.sample().orientation_error, sim.sample().travel * 0.8 / 0.6, 1e-9);
+  EXPECT_GT(sim.sample().travel, 0.02);
+  forward_kinematics(model, data, sim.state());
+  EXPECT_LT((data.p_WE[1] - right0).norm(), 1e-10);
+  EXPECT_LT(Eigen::AngleAxisd(R_right0.transpose() * data.R_WE[1]).angle(), 1e-10);
 }
 
 }  // namespace task_control_tests

@@ -160,7 +160,7 @@ TEST(TeleopCommand, HoldKeepsTheOtherArmsToolStill) {
            {"--task", "x,y,z", "--hold", "nope"},
            {"--task", "x,y,z", "--hold", "right_tool0,"},
            {"--task", "x,y,z", "--hold", "left_tool0"},
-           {"--task", "x,y,z,rx", "--hold", "right_tool0"},
+           {"--task", "x,y,z", "--hold", "right_tool0,a,b,c"},
            {"--task", "x,y,z", "--end-point", "left_tool0", "--hold", "left_tool0"}}) {
     std::vector<std::string> a = base;
     a.insert(a.end(), bad.begin(), bad.end());

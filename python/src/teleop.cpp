@@ -150,7 +150,7 @@ void bind_controller(py::module_& m) {
             self = o;
           },
           "end points stacked with `endpoint` (several arms): a list of up to 3 (endpoint, "
-          "task) pairs; J_t = [T J_GJ(endpoint); T_1 J_GJ(e_1); ...], at most 6 rows in all")
+          "task) pairs; J_t = [T J_GJ(endpoint); T_1 J_GJ(e_1); ...], at most 12 rows in all")
       .def(
           "copy", [](const ControllerOptions& self) { return ControllerOptions(self); },
           "an independent copy");

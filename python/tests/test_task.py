@@ -116,5 +116,6 @@ def test_stacked_task_of_two_arms_against_numpy():
         command.S_stacked = [np.zeros(6)] * 4
     options.stacked = [(0, T)]
     assert "already in the task" in sd.check_controller_options(options)
-    options.stacked = [(1, sd.task_from_directions("x,y,z,rx"))]
-    assert "7 rows in all" in sd.check_controller_options(options)
+    options.task = np.eye(6)
+    options.stacked = [(1, np.eye(6)), (2, sd.task_from_directions("z"))]
+    assert "13 rows in all, at most 12" in sd.check_controller_options(options)

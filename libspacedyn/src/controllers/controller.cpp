@@ -72,9 +72,10 @@ TaskMatrix task_from_directions(const std::string& list) {
   return T;
 }
 
-JacobianSvd::JacobianSvd(int n)
-    : G(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6)),
-      GU(Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n + 6, 6)) {}
+template <int MaxM>
+BasicJacobianSvd<MaxM>::BasicJacobianSvd(int n)
+    : G(Eigen::Matrix<double, Eigen::Dynamic, MaxM>::Zero(n, MaxM)),
+      GU(Eigen::Matrix<double, Eigen::Dynamic, MaxM>::Zero(n + MaxM, MaxM)) {}
 
 namespace {
 
@@ -147,14 +148,14 @@ int jacobi_sweeps(double* GU, int n) {
   return 30;
 }
 
-// The same rotations for a task of m < 6 rows, one pair at a time in row-cyclic order, on
-// the first m columns of GU ((n + 6) x 6; rows n .. n + m - 1 hold U).
-int jacobi_sweeps_cyclic(double* GU, int n, int m) {
-  const int stride = n + 6, rows = n + m;
-  double* const col[6] = {
-      GU, GU + stride, GU + 2 * stride, GU + 3 * stride, GU + 4 * stride, GU + 5 * stride};
+// The same rotations for any task (m <= max_m rows), one pair at a time in row-cyclic order,
+// on the first m columns of GU ((n + max_m) x max_m; rows n .. n + m - 1 hold U).
+int jacobi_sweeps_cyclic(double* GU, int n, int m, int max_m) {
+  const int stride = n + max_m, rows = n + m;
+  double* col[kMaxTaskRows];
+  for (int i = 0; i < m; ++i) col[i] = GU + i * stride;
   for (int sweep = 1; sweep <= 30; ++sweep) {
-    double norm2[6];
+    double norm2[kMaxTaskRows];
     for (int i = 0; i < m; ++i)
       norm2[i] = Eigen::Map<const Eigen::VectorXd>(col[i], n).squaredNorm();
     bool rotated = false, large = false;
@@ -184,54 +185,66 @@ int jacobi_sweeps_cyclic(double* GU, int n, int m) {
 
 }  // namespace
 
-void JacobianSvd::compute(const Matrix6Xd& J, int rows) {
-  detail::check_out_columns("JacobianSvd::compute", "J", J.cols(), G.rows());
-  if (rows < 1 || rows > 6)
-    throw InputError("JacobianSvd::compute: m = " + std::to_string(rows) + ": must be 1 to 6");
+template <int MaxM>
+void BasicJacobianSvd<MaxM>::compute(const Rows& J, int rows) {
+  const char* const name = MaxM == 6 ? "JacobianSvd::compute" : "StackedJacobianSvd::compute";
+  detail::check_out_columns(name, "J", J.cols(), G.rows());
+  if (rows < 1 || rows > MaxM)
+    throw InputError(std::string(name) + ": m = " + std::to_string(rows) + ": must be 1 to " +
+                     std::to_string(MaxM));
   if (rows != m) warm = false;  // U is of another size
   m = rows;
   const int n = static_cast<int>(G.rows());
-  if (m < 6) {
-    // from the previous U or the identity: rotate the first m columns of [J' U; U]
-    if (!(warm && warm_start)) {
-      U.setZero();
-      U.topLeftCorner(m, m).setIdentity();
+  if constexpr (MaxM == 6) {
+    if (m == 6) {
+      // the full twist: start from the previous U (warm) or the eigenvectors of J J' (cold) ...
+      if (!(warm && warm_start)) {
+        M.noalias() = J * J.transpose();
+        eig.compute(M);
+        U = eig.eigenvectors();
+      }
+      GU.topRows(n).noalias() = J.transpose() * U;
+      GU.template bottomRows<6>() = U;
+      // ... and rotate pairs of columns of G (and U) until they are orthogonal
+      sweeps =
+          n == 7 ? jacobi_sweeps<7>(GU.data(), n) : jacobi_sweeps<Eigen::Dynamic>(GU.data(), n);
+      G = GU.topRows(n);
+      U = GU.template bottomRows<6>();
+      sigma2 = G.colwise().squaredNorm().transpose();
+      warm = true;
+      return;
     }
-    GU.setZero();
-    GU.topLeftCorner(n, m).noalias() = J.topRows(m).transpose() * U.topLeftCorner(m, m);
-    GU.block(n, 0, m, m) = U.topLeftCorner(m, m);
-    sweeps = jacobi_sweeps_cyclic(GU.data(), n, m);
-    G = GU.topRows(n);
-    U.topLeftCorner(m, m) = GU.block(n, 0, m, m);
-    sigma2 = G.colwise().squaredNorm().transpose();
-    warm = true;
-    return;
   }
-  // start from the previous U (warm) or the eigenvectors of J J' (cold) ...
+  // any other task: from the previous U or the identity, rotate the first m columns of
+  // [J' U; U]
   if (!(warm && warm_start)) {
-    M.noalias() = J * J.transpose();
-    eig.compute(M);
-    U = eig.eigenvectors();
+    U.setZero();
+    U.topLeftCorner(m, m).setIdentity();
   }
-  GU.topRows(n).noalias() = J.transpose() * U;
-  GU.bottomRows<6>() = U;
-  // ... and rotate pairs of columns of G (and U) until they are orthogonal
-  sweeps = n == 7 ? jacobi_sweeps<7>(GU.data(), n) : jacobi_sweeps<Eigen::Dynamic>(GU.data(), n);
+  GU.setZero();
+  GU.topLeftCorner(n, m).noalias() = J.topRows(m).transpose() * U.topLeftCorner(m, m);
+  GU.block(n, 0, m, m) = U.topLeftCorner(m, m);
+  sweeps = jacobi_sweeps_cyclic(GU.data(), n, m, MaxM);
   G = GU.topRows(n);
-  U = GU.bottomRows<6>();
+  U.topLeftCorner(m, m) = GU.block(n, 0, m, m);
   sigma2 = G.colwise().squaredNorm().transpose();
   warm = true;
 }
 
+template struct BasicJacobianSvd<6>;
+template struct BasicJacobianSvd<12>;
+
 ControllerData::ControllerData(const Model& model)
     : model_id(model.id()),
       svd(model.num_q()),
+      svd_stacked(model.num_q()),
       n(Eigen::VectorXd::Zero(model.num_q())),
       n_previous(Eigen::VectorXd::Zero(model.num_q())),
       y(Eigen::VectorXd::Zero(model.num_q())),
       w(Eigen::VectorXd::Zero(model.num_q())),
       J_t(Matrix6Xd::Zero(6, model.num_q())),
       J_k(Matrix6Xd::Zero(6, model.num_q())),
+      J_stacked(StackedJacobianSvd::Rows::Zero(12, model.num_q())),
       N(Eigen::MatrixXd::Zero(model.num_q(), model.num_q())),
       C(Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, model.num_q())),
       rate_limit(Eigen::VectorXd::Constant(model.num_q(), kInfinity)),
@@ -260,12 +273,13 @@ ControllerData::ControllerData(const Model& model)
 namespace {
 
 // w_i = prod_{j != i} r_j by prefix/suffix products (no division, exact at zeros)
-Vector6d products_of_others(const Vector6d& r) {
-  Vector6d prefix, suffix;
+template <int M>
+Eigen::Matrix<double, M, 1> products_of_others(const Eigen::Matrix<double, M, 1>& r) {
+  Eigen::Matrix<double, M, 1> prefix, suffix;
   prefix(0) = 1.0;
-  for (int i = 1; i < 6; ++i) prefix(i) = prefix(i - 1) * r(i - 1);
-  suffix(5) = 1.0;
-  for (int i = 4; i >= 0; --i) suffix(i) = suffix(i + 1) * r(i + 1);
+  for (int i = 1; i < M; ++i) prefix(i) = prefix(i - 1) * r(i - 1);
+  suffix(M - 1) = 1.0;
+  for (int i = M - 2; i >= 0; --i) suffix(i) = suffix(i + 1) * r(i + 1);
   return prefix.cwiseProduct(suffix);
 }
 
@@ -277,19 +291,22 @@ double power(double x, int k) {
 }
 
 // out = G diag(w) U' x (the entries beyond m of U, G and x are zero)
-void spectral_product(const JacobianSvd& svd, const Vector6d& w, const Vector6d& x,
-                      Eigen::Ref<Eigen::VectorXd> out) {
-  const Vector6d g = (svd.U.transpose() * x).cwiseProduct(w);
+template <int M>
+void spectral_product(const BasicJacobianSvd<M>& svd, const Eigen::Matrix<double, M, 1>& w,
+                      const Eigen::Matrix<double, M, 1>& x, Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Matrix<double, M, 1> g = (svd.U.transpose() * x).cwiseProduct(w);
   out.noalias() = svd.G * g;
 }
 
 // square matrices of the task's size without allocation
-using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+template <int M>
+using TaskSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, M, M>;
 
 // det(J with its column i (m x m: the first m rows and columns) replaced by x, or removed
 // when J has m + 1 columns): the cofactor forms of the null vector and of adj(J) x
-template <typename Minor>
-double column_minor(const Matrix6Xd& J, int m, int i, const Vector6d* x, Minor& minor) {
+template <int M, typename Minor>
+double column_minor(const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m, int i,
+                    const Eigen::Matrix<double, M, 1>* x, Minor& minor) {
   const int cols = static_cast<int>(J.cols());
   if (x) {
     minor = J.topRows(m);
@@ -301,34 +318,39 @@ double column_minor(const Matrix6Xd& J, int m, int i, const Vector6d* x, Minor& 
   return minor.determinant();
 }
 
-// n_i = (-1)^i det(J without column i), 0-based (the cofactor null vector of m x (m + 1) J)
-void cofactor_null_vector(const Matrix6Xd& J, int m, Matrix6d& minor,
-                          Eigen::Ref<Eigen::VectorXd> n) {
-  TaskSquare small(m, m);
+// n_i = (-1)^i det(J without column i), 0-based (the cofactor null vector of m x (m + 1) J);
+// `minor` is the scratch of the full size m = M
+template <int M>
+void cofactor_null_vector(const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m,
+                          Eigen::Matrix<double, M, M>& minor, Eigen::Ref<Eigen::VectorXd> n) {
+  TaskSquare<M> small(m, m);
   for (Eigen::Index i = 0; i < J.cols(); ++i) {
     const int k = static_cast<int>(i);
-    const double d =
-        m == 6 ? column_minor(J, 6, k, nullptr, minor) : column_minor(J, m, k, nullptr, small);
+    const double d = m == M ? column_minor<M>(J, M, k, nullptr, minor)
+                            : column_minor<M>(J, m, k, nullptr, small);
     n(i) = (i % 2 == 0 ? 1.0 : -1.0) * d;
   }
 }
 
 // (adj(J) x)_i = det(J with column i replaced by x) (Cramer's rule, J m x m): exact at every
 // rank, J adj(J) x = det(J) x
-void adjugate_solve(const Matrix6Xd& J, int m, const Vector6d& x, Matrix6d& minor,
+template <int M>
+void adjugate_solve(const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m,
+                    const Eigen::Matrix<double, M, 1>& x, Eigen::Matrix<double, M, M>& minor,
                     Eigen::Ref<Eigen::VectorXd> out) {
-  TaskSquare small(m, m);
+  TaskSquare<M> small(m, m);
   for (int i = 0; i < m; ++i)
-    out(i) = m == 6 ? column_minor(J, 6, i, &x, minor) : column_minor(J, m, i, &x, small);
+    out(i) = m == M ? column_minor<M>(J, M, i, &x, minor) : column_minor<M>(J, m, i, &x, small);
 }
 
 // 1 / sigma_i^2 of the directions the SVD resolves, 0 for round-off and the entries beyond m
 // (at an exact singularity sigma_j^2 can be subnormal and 1/sigma_j^2 infinite)
-Vector6d resolved_inverse(const JacobianSvd& svd) {
-  const Vector6d& lambda = svd.sigma2;
+template <int M>
+Eigen::Matrix<double, M, 1> resolved_inverse(const BasicJacobianSvd<M>& svd) {
+  const Eigen::Matrix<double, M, 1>& lambda = svd.sigma2;
   const double floor = 1e-30 * lambda.maxCoeff();
-  Vector6d inv = Vector6d::Zero();
-  for (int j = 0; j < 6; ++j)
+  Eigen::Matrix<double, M, 1> inv = Eigen::Matrix<double, M, 1>::Zero();
+  for (int j = 0; j < M; ++j)
     if (lambda(j) > floor) inv(j) = 1.0 / lambda(j);
   return inv;
 }
@@ -337,11 +359,12 @@ Vector6d resolved_inverse(const JacobianSvd& svd) {
 // Gram-Schmidt pass of `previous` (the last null vector, which a tick moves
 // little) if at least half of it survives; else Gram-Schmidt, twice, of the
 // unit vector e_k least in their span
-void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previous,
+template <int M>
+void orthogonal_complement(const BasicJacobianSvd<M>& svd, const Eigen::VectorXd* previous,
                            Eigen::Ref<Eigen::VectorXd> n) {
-  const Vector6d inv = resolved_inverse(svd);
+  const Eigen::Matrix<double, M, 1> inv = resolved_inverse(svd);
   auto project_out = [&] {
-    const Vector6d proj = (svd.G.transpose() * n).cwiseProduct(inv);
+    const Eigen::Matrix<double, M, 1> proj = (svd.G.transpose() * n).cwiseProduct(inv);
     n.noalias() -= svd.G * proj;
   };
   if (previous) {
@@ -370,8 +393,9 @@ void orthogonal_complement(const JacobianSvd& svd, const Eigen::VectorXd* previo
 // Gram-Schmidt of the unit vectors e_k, each time the one with the largest part outside
 // span(G) and the columns found so far, projected out twice. The laws depend on the null space
 // only, not on the basis chosen.
-void null_space_basis(const JacobianSvd& svd, int r, Eigen::MatrixXd& N) {
-  const Vector6d inv = resolved_inverse(svd);
+template <int M>
+void null_space_basis(const BasicJacobianSvd<M>& svd, int r, Eigen::MatrixXd& N) {
+  const Eigen::Matrix<double, M, 1> inv = resolved_inverse(svd);
   const Eigen::Index n = N.rows();
   for (int j = 0; j < r; ++j) {
     Eigen::Index k = 0;
@@ -385,7 +409,7 @@ void null_space_basis(const JacobianSvd& svd, int r, Eigen::MatrixXd& N) {
     v.setZero();
     v(k) = 1.0;
     for (int pass = 0; pass < 2; ++pass) {
-      const Vector6d proj = (svd.G.transpose() * v).cwiseProduct(inv);
+      const Eigen::Matrix<double, M, 1> proj = (svd.G.transpose() * v).cwiseProduct(inv);
       v.noalias() -= svd.G * proj;
       for (int i = 0; i < j; ++i) v -= N.col(i).dot(v) * N.col(i);
     }
@@ -394,13 +418,16 @@ void null_space_basis(const JacobianSvd& svd, int r, Eigen::MatrixXd& N) {
 }
 
 // det(J J') = prod sigma_i^2, formed from sigma^2 / sigma_max^2 (no overflow on the way)
-double svd_determinant(const JacobianSvd& svd) {
-  const Vector6d& lambda = svd.sigma2;
+template <int M>
+double svd_determinant(const BasicJacobianSvd<M>& svd) {
+  const Eigen::Matrix<double, M, 1>& lambda = svd.sigma2;
   const double lmax = lambda.maxCoeff();
   if (!(lmax > 0.0)) return 0.0;
   const int m = svd.m;
-  return m == 6 ? lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod()
-                : power(lmax, m) * (lambda.head(m) / lmax).prod();
+  if constexpr (M == 6) {
+    if (m == 6) return lmax * lmax * lmax * lmax * lmax * lmax * (lambda / lmax).prod();
+  }
+  return power(lmax, m) * (lambda.head(m) / lmax).prod();
 }
 
 // a positive option: at least the smallest normal double (a subnormal's reciprocal overflows)
@@ -417,7 +444,7 @@ bool is_all_six(const TaskMatrix& T) {
 bool task_ok(const TaskMatrix& T) {
   if (is_all_six(T)) return true;
   if (T.rows() < 1 || T.rows() > 6 || !T.allFinite()) return false;
-  const TaskSquare TTt = T * T.transpose();
+  const TaskSquare<6> TTt = T * T.transpose();
   double scale = 1.0;
   for (Eigen::Index i = 0; i < T.rows(); ++i) scale *= TTt(i, i);
   return scale > 0.0 && TTt.determinant() >= 1e-18 * scale;
@@ -535,12 +562,15 @@ std::string check_controller_options(const ControllerOptions& o) {
      << kMaxTaskRows;
   return os.str();
 }
-void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
-                      Eigen::Ref<Eigen::VectorXd> out) {
-  if (out.size() != svd.G.rows())
-    detail::fail_entries("adjugate_product", "out", out.size(), svd.G.rows(), "joint");
+namespace {
+
+// J' adj(J J') x from the SVD of J (adjugate_product, for either SVD size)
+template <int M>
+void adjugate_product_of(const BasicJacobianSvd<M>& svd, const Eigen::Matrix<double, M, 1>& x,
+                         double d_ref, Eigen::Ref<Eigen::VectorXd> out) {
+  using Vec = Eigen::Matrix<double, M, 1>;
   const int m = svd.m;
-  const Vector6d& lambda = svd.sigma2;
+  const Vec& lambda = svd.sigma2;
   const double s = d_ref != 0.0 ? (m == 6 ? std::pow(std::abs(d_ref), 1.0 / 6.0)
                                           : std::pow(std::abs(d_ref), 1.0 / m))
                                 : lambda.maxCoeff();
@@ -550,15 +580,26 @@ void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
   }
   // prod_{j != i} lambda_j = s^(m-1) prod (lambda_j / s); with |d_ref| = s^m divide by it
   const double sign = d_ref < 0.0 ? -1.0 : 1.0;
-  if (m == 6) {
-    const double factor = d_ref != 0.0 ? sign / s : s * s * s * s * s;
-    spectral_product(svd, products_of_others(lambda / s) * factor, x, out);
-    return;
+  if constexpr (M == 6) {
+    if (m == 6) {
+      const double factor = d_ref != 0.0 ? sign / s : s * s * s * s * s;
+      spectral_product(svd, Vec(products_of_others<M>(lambda / s) * factor), x, out);
+      return;
+    }
   }
   const double factor = d_ref != 0.0 ? sign / s : power(s, m - 1);
-  Vector6d r = lambda / s;
-  for (int i = m; i < 6; ++i) r(i) = 1.0;  // neutral in the products
-  spectral_product(svd, products_of_others(r) * factor, x, out);
+  Vec r = lambda / s;
+  for (int i = m; i < M; ++i) r(i) = 1.0;  // neutral in the products
+  spectral_product(svd, Vec(products_of_others<M>(r) * factor), x, out);
+}
+
+}  // namespace
+
+void adjugate_product(const JacobianSvd& svd, const Vector6d& x, double d_ref,
+                      Eigen::Ref<Eigen::VectorXd> out) {
+  if (out.size() != svd.G.rows())
+    detail::fail_entries("adjugate_product", "out", out.size(), svd.G.rows(), "joint");
+  adjugate_product_of(svd, x, d_ref, out);
 }
 
 namespace {
@@ -572,27 +613,34 @@ bool stacked_in_model(const Model& model, const ControllerOptions& opt) {
   return true;
 }
 
-// The task Jacobian J_t = [T J_GJ(e_0); T_1 J_GJ(e_1); ...] (first m rows) from the J_GJ of
-// opt.endpoint in data and the base coupling its call left there: data.J_GJ itself for the
-// default task (the paper's J_GJ), else cd.J_t.
-const Matrix6Xd& task_jacobian(const Model& model, Data& data, ControllerData& cd,
-                               const ControllerOptions& opt) {
-  if (opt.num_stacked == 0 && is_all_six(opt.task)) return data.J_GJ;
+// The task Jacobian J_t = [T J_GJ(e_0); T_1 J_GJ(e_1); ...] (first m rows, m <= M) from the
+// J_GJ of opt.endpoint in data and the base coupling its call left there: data.J_GJ itself for
+// the default task (the paper's J_GJ), else J_t.
+template <int M>
+const Eigen::Matrix<double, M, Eigen::Dynamic>& task_jacobian(
+    const Model& model, Data& data, ControllerData& cd, const ControllerOptions& opt,
+    Eigen::Matrix<double, M, Eigen::Dynamic>& J_t) {
+  if constexpr (M == 6) {
+    if (opt.num_stacked == 0 && is_all_six(opt.task)) return data.J_GJ;
+  }
   Eigen::Index row = opt.task.rows();
-  cd.J_t.topRows(row).noalias() = opt.task * data.J_GJ;
+  J_t.topRows(row).noalias() = opt.task * data.J_GJ;
   for (int k = 0; k < opt.num_stacked; ++k) {
     const StackedEndpoint& e = opt.stacked[static_cast<std::size_t>(k)];
     detail::generalized_jacobian_again(model, data, e.endpoint, cd.J_k);
-    cd.J_t.middleRows(row, e.task.rows()).noalias() = e.task * cd.J_k;
+    J_t.middleRows(row, e.task.rows()).noalias() = e.task * cd.J_k;
     row += e.task.rows();
   }
-  return cd.J_t;
+  return J_t;
 }
 
 // The task vector S_t = [T S; T_1 S_1; ...] (first m entries, zero beyond)
-Vector6d task_vector(const Command& c, const ControllerOptions& opt) {
-  if (opt.num_stacked == 0 && is_all_six(opt.task)) return c.S;
-  Vector6d S = Vector6d::Zero();
+template <int M>
+Eigen::Matrix<double, M, 1> task_vector(const Command& c, const ControllerOptions& opt) {
+  if constexpr (M == 6) {
+    if (opt.num_stacked == 0 && is_all_six(opt.task)) return c.S;
+  }
+  Eigen::Matrix<double, M, 1> S = Eigen::Matrix<double, M, 1>::Zero();
   Eigen::Index row = opt.task.rows();
   S.head(row).noalias() = opt.task * c.S;
   for (int k = 0; k < opt.num_stacked; ++k) {
@@ -678,11 +726,16 @@ double speed_reference(const Model& model, Data& data, ControllerData& cd,
     return 0.0;
   const int m = task_rows(opt);
   if (opt.law == ControlLaw::ScAdjugate && model.num_q() != m) return 0.0;
-  const Matrix6Xd& J_t = task_jacobian(model, data, cd, opt);
-  if (opt.law == ControlLaw::ScAdjugate) {
-    const TaskSquare J = J_t.topLeftCorner(m, m);
-    return J.determinant();
+  if (m > 6) {
+    const StackedJacobianSvd::Rows& J_t = task_jacobian<12>(model, data, cd, opt, cd.J_stacked);
+    if (opt.law == ControlLaw::ScAdjugate)
+      return TaskSquare<12>(J_t.topLeftCorner(m, m)).determinant();
+    cd.svd_stacked.compute(J_t, m);
+    return svd_determinant(cd.svd_stacked);
   }
+  const Matrix6Xd& J_t = task_jacobian<6>(model, data, cd, opt, cd.J_t);
+  if (opt.law == ControlLaw::ScAdjugate)
+    return TaskSquare<6>(J_t.topLeftCorner(m, m)).determinant();
   cd.svd.compute(J_t, m);
   return svd_determinant(cd.svd);
 }
@@ -728,9 +781,12 @@ ControlStatus joint_rates_from_jacobian(const Model& model, Data& data, Controll
 
 namespace {
 
-ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, const Matrix6Xd& J,
-                        int m, const Vector6d& S, double l, const ControllerOptions& opt,
-                        Eigen::Ref<Eigen::VectorXd> qd);
+template <int M>
+ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd,
+                        BasicJacobianSvd<M>& svd, Eigen::Matrix<double, M, M>& minor,
+                        const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m,
+                        const Eigen::Matrix<double, M, 1>& S, double l,
+                        const ControllerOptions& opt, Eigen::Ref<Eigen::VectorXd> qd);
 
 ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
                               const Command& command, const ControllerOptions& opt,
@@ -742,27 +798,41 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     st.code = ControlCode::BadState;
     return st;
   }
-  const Matrix6Xd& J = task_jacobian(model, data, cd, opt);
-  ControlStatus st =
-      law_rates(model, data, cd, J, task_rows(opt), task_vector(command, opt), command.l, opt, qd);
+  // one end point's task (m <= 6), or a stacked one of up to 12 rows
+  const int m = task_rows(opt);
+  ControlStatus st;
+  if (m <= 6) {
+    const Matrix6Xd& J = task_jacobian<6>(model, data, cd, opt, cd.J_t);
+    st = law_rates<6>(model, data, cd, cd.svd, cd.minor, J, m, task_vector<6>(command, opt),
+                      command.l, opt, qd);
+  } else {
+    StackedJacobianSvd::Square minor;
+    const StackedJacobianSvd::Rows& J = task_jacobian<12>(model, data, cd, opt, cd.J_stacked);
+    st = law_rates<12>(model, data, cd, cd.svd_stacked, minor, J, m, task_vector<12>(command, opt),
+                       command.l, opt, qd);
+  }
   if (st.ok()) limit_rates(cd, opt, st, qd);
   return st;
 }
 
-ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, const Matrix6Xd& J,
-                        int m, const Vector6d& S, double l, const ControllerOptions& opt,
-                        Eigen::Ref<Eigen::VectorXd> qd) {
+template <int M>
+ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd,
+                        BasicJacobianSvd<M>& svd, Eigen::Matrix<double, M, M>& minor,
+                        const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m,
+                        const Eigen::Matrix<double, M, 1>& S, double l,
+                        const ControllerOptions& opt, Eigen::Ref<Eigen::VectorXd> qd) {
+  using Vec = Eigen::Matrix<double, M, 1>;
   ControlStatus st;
   const int n = static_cast<int>(qd.size());
   // the SVD of J_t; det = prod sigma^2 formed from sigma^2 / sigma_max^2
-  cd.svd.compute(J, m);
-  const Vector6d& lambda = cd.svd.sigma2;
+  svd.compute(J, m);
+  const Vec& lambda = svd.sigma2;
   const double lmax = lambda.maxCoeff(),
-               lmin = m == 6 ? lambda.minCoeff() : lambda.head(m).minCoeff();
+               lmin = m == M ? lambda.minCoeff() : lambda.head(m).minCoeff();
   st.sigma_min = std::sqrt(lmin);
-  st.det_JJt = svd_determinant(cd.svd);
+  st.det_JJt = svd_determinant(svd);
   const bool singular = !(lmin > 1e-28 * lmax);
-  const Vector6d xd = l * S;
+  const Vec xd = l * S;
   // the speed ratio S' J qd / (l S' S): 0 without motion, else as each law gives it
   const double SS = S.squaredNorm();
   const bool moving = l > 0.0 && SS > 0.0;
@@ -777,21 +847,21 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
     const double ratio = st.sigma_min / opt.dls_sigma_threshold;
     if (opt.law == ControlLaw::DampedLeastSquares && ratio < 1.0)
       st.lambda2 = (1.0 - ratio * ratio) * opt.dls_lambda_max * opt.dls_lambda_max;
-    Vector6d w;
-    for (int i = 0; i < 6; ++i) {
+    Vec w;
+    for (int i = 0; i < M; ++i) {
       const double den = lambda(i) + st.lambda2;
       w(i) = den > 0.0 ? 1.0 / den : 0.0;
     }
     // qd = G diag(w) g, g = U' xd: S' J qd = sum lambda_i w_i g_i^2 / l
-    const Vector6d g = cd.svd.U.transpose() * xd;
-    qd.noalias() = cd.svd.G * g.cwiseProduct(w);
+    const Vec g = svd.U.transpose() * xd;
+    qd.noalias() = svd.G * g.cwiseProduct(w);
     if (moving) st.speed_ratio = lambda.cwiseProduct(w).dot(g.cwiseAbs2()) / (l * l * SS);
     return st;
   }
 
   // Eq. (14): l J' adj(J J') S
   if (opt.law == ControlLaw::ScPseudoinverse) {
-    adjugate_product(cd.svd, S, opt.d_ref, qd);
+    adjugate_product_of(svd, S, opt.d_ref, qd);
     qd *= l;
     if (moving) st.speed_ratio = sc_ratio;
     return st;
@@ -799,7 +869,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
 
   // the non-redundant SC law: l adj(J) S, J adj(J) S = det(J) S
   if (opt.law == ControlLaw::ScAdjugate) {
-    adjugate_solve(J, m, S, cd.minor, qd);
+    adjugate_solve(J, m, S, minor, qd);
     qd *= opt.d_ref != 0.0 ? l / opt.d_ref : l;
     if (moving) st.speed_ratio = S.dot(J * qd) / (l * SS);  // det(J) / d_ref
     return st;
@@ -811,7 +881,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
     // Eq. (9) and (13) with a null-space basis N: qd = y - N C' f(C C') Ht_wphi y, C = Ht_wphi N,
     // f the pseudoinverse (Eq. 9) or the bounded inverse of sigma_c (Eq. 13) on C C''s
     // eigenvalues (for r = 1 the paper's c' / c'c)
-    null_space_basis(cd.svd, r, cd.N);
+    null_space_basis(svd, r, cd.N);
     const auto N = cd.N.leftCols(r);
     auto C = cd.C.leftCols(r);
     C.noalias() = data.Ht_wphi * N;
@@ -826,10 +896,10 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
       return st;
     }
     if (sc) {
-      adjugate_product(cd.svd, S, opt.d_ref, cd.y);
+      adjugate_product_of(svd, S, opt.d_ref, cd.y);
       cd.y *= l;
     } else {
-      spectral_product(cd.svd, resolved_inverse(cd.svd), xd, cd.y);
+      spectral_product(svd, resolved_inverse(svd), xd, cd.y);
     }
     const Eigen::Matrix3d CCt = C * C.transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(CCt);
@@ -863,13 +933,13 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
   // trajectory, or at rank < m, the unit vector orthogonal to the m right
   // singular vectors G_i (sign continuity makes the two the same)
   if (opt.null_vector == NullVectorRule::Cofactor || !cd.has_previous_n)
-    cofactor_null_vector(J, m, cd.minor, cd.n);
+    cofactor_null_vector(J, m, minor, cd.n);
   if (opt.null_vector == NullVectorRule::UnitContinuous) {
     const double norm = cd.n.norm();
     if (!cd.has_previous_n && norm > 1e-150 && !singular)
       cd.n /= norm;
     else
-      orthogonal_complement(cd.svd, cd.has_previous_n ? &cd.n_previous : nullptr, cd.n);
+      orthogonal_complement(svd, cd.has_previous_n ? &cd.n_previous : nullptr, cd.n);
     if (cd.has_previous_n && cd.n.dot(cd.n_previous) < 0.0) cd.n = -cd.n;
     cd.n_previous = cd.n;
     cd.has_previous_n = true;
@@ -888,8 +958,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
       st.code = ControlCode::VanishingC;
       return st;
     }
-    spectral_product(cd.svd, m == 6 ? Vector6d(lambda.cwiseInverse()) : resolved_inverse(cd.svd),
-                     xd, cd.y);
+    spectral_product(svd, m == M ? Vec(lambda.cwiseInverse()) : resolved_inverse(svd), xd, cd.y);
     const double gamma = -cd.c.dot(data.Ht_wphi * cd.y) / st.cTc;
     qd = cd.y + gamma * cd.n;
     if (moving) st.speed_ratio = 1.0;
@@ -909,7 +978,7 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd, cons
     st.sigma_saturated = !(1.0 / st.cTc > opt.epsilon);
     sigma_c = st.sigma_saturated ? opt.epsilon : 1.0 / st.cTc;
   }
-  adjugate_product(cd.svd, S, opt.d_ref, cd.y);
+  adjugate_product_of(svd, S, opt.d_ref, cd.y);
   cd.y *= l;
   qd = cd.y - (sigma_c * cd.c.dot(data.Ht_wphi * cd.y)) * cd.n;
   if (moving) st.speed_ratio = sc_ratio;

@@ -1,6 +1,7 @@
 #pragma once
 // Cartesian velocity teleoperation controllers of a free-flying arm (Nenchev & Yoshida 1999,
-// generalised to a task of m <= 6 end-point directions; equations in docs/teleoperation.md):
+// generalised to a task of m <= 6 directions per end point and up to four end points, m <= 12
+// in all; equations in docs/teleoperation.md):
 // one interface, six laws, allocation-free per call after set-up.
 #include <Eigen/Eigenvalues>
 #include <array>
@@ -52,8 +53,8 @@ struct StackedEndpoint {
 
 /// Most stacked end points (ControllerOptions::stacked) besides the commanded one.
 constexpr int kMaxStackedEndpoints = 3;
-/// Most rows of a task, stacked or not.
-constexpr int kMaxTaskRows = 6;
+/// Most rows of a task, stacked or not (two end points' twists).
+constexpr int kMaxTaskRows = 12;
 
 /// How Eq. (13) bounds sigma_c = 1 / c'c.
 enum class SigmaRule {
@@ -180,33 +181,45 @@ struct ControlStatus {
   bool ok() const { return code == ControlCode::Ok; }
 };
 
-/// SVD of an m x n Jacobian (m <= 6), J = U diag(sigma) V', stored as U (m x m, the top-left
-/// block of a 6 x 6) and G = J' U = V diag(sigma) (n x m, the left columns of n x 6) with
-/// sigma_i^2 = |G_i|^2; the entries beyond m are zero. One-sided Jacobi rotations of G (and U)
-/// until its columns are orthogonal to round-off, so that the small singular values keep the
-/// accuracy of an SVD of J (an eigen-decomposition of J J' alone loses them as cond(J)^2).
-/// Cold start: the eigenvectors of J J' (m = 6) or the identity (m < 6); warm start (the
-/// default after a first compute of the same m): the previous U, which along a trajectory
-/// leaves one or two sweeps. No allocation.
-struct JacobianSvd {
-  explicit JacobianSvd(int n);
-  /// The SVD of J's first m rows (1 <= m <= 6, default all six). Throws InputError if J does
+/// SVD of an m x n Jacobian (m <= MaxM: 6 for one end point's twist, 12 for a stacked task),
+/// J = U diag(sigma) V', stored as U (m x m, the top-left block of MaxM x MaxM) and
+/// G = J' U = V diag(sigma) (n x m, the left columns of n x MaxM) with sigma_i^2 = |G_i|^2; the
+/// entries beyond m are zero. One-sided Jacobi rotations of G (and U) until its columns are
+/// orthogonal to round-off, so that the small singular values keep the accuracy of an SVD of J
+/// (an eigen-decomposition of J J' alone loses them as cond(J)^2). Cold start: the eigenvectors
+/// of J J' (m = MaxM = 6) or the identity; warm start (the default after a first compute of the
+/// same m): the previous U, which along a trajectory leaves one or two sweeps. No allocation.
+template <int MaxM>
+struct BasicJacobianSvd {
+  using Vector = Eigen::Matrix<double, MaxM, 1>;
+  using Square = Eigen::Matrix<double, MaxM, MaxM>;
+  using Rows = Eigen::Matrix<double, MaxM, Eigen::Dynamic>;  ///< a Jacobian of up to MaxM rows
+
+  explicit BasicJacobianSvd(int n);
+  /// The SVD of J's first m rows (1 <= m <= MaxM, default all). Throws InputError if J does
   /// not have the n columns this SVD was made for, or m is out of range.
-  void compute(const Matrix6Xd& J, int m = 6);
+  void compute(const Rows& J, int m = MaxM);
   /// Make the next compute start cold (from the eigenvectors of J J').
   void reset() { warm = false; }
 
-  int m = 6;  ///< rows of the last J
-  Matrix6d U = Matrix6d::Identity();
-  Eigen::Matrix<double, Eigen::Dynamic, 6> G;
-  Vector6d sigma2 = Vector6d::Zero();  ///< squared singular values (unsorted; 0 beyond m)
+  int m = MaxM;  ///< rows of the last J
+  Square U = Square::Identity();
+  Eigen::Matrix<double, Eigen::Dynamic, MaxM> G;
+  Vector sigma2 = Vector::Zero();  ///< squared singular values (unsorted; 0 beyond m)
   int sweeps = 0;          ///< Jacobi sweeps the last compute needed (incl. the checking one)
   bool warm = false;       ///< the next compute starts from U
   bool warm_start = true;  ///< false: always start cold
-  Matrix6d M = Matrix6d::Zero();
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eig;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> GU;  ///< scratch [G; U], (n + 6) x 6
+  Square M = Square::Zero();
+  Eigen::SelfAdjointEigenSolver<Square> eig;
+  Eigen::Matrix<double, Eigen::Dynamic, MaxM> GU;  ///< scratch [G; U], (n + MaxM) x MaxM
 };
+
+/// The SVD of one end point's task Jacobian (m <= 6).
+using JacobianSvd = BasicJacobianSvd<6>;
+/// The SVD of a stacked task's Jacobian (m <= 12: two end points' twists).
+using StackedJacobianSvd = BasicJacobianSvd<12>;
+extern template struct BasicJacobianSvd<6>;
+extern template struct BasicJacobianSvd<12>;
 
 /// Per-model controller workspace (one per thread): the SVD of the task Jacobian, the previous
 /// null vector for sign continuity, and the model's joint-rate limits.
@@ -220,8 +233,9 @@ struct ControllerData {
     svd.reset();
   }
 
-  JacobianSvd svd;    ///< of J_t
-  Eigen::VectorXd n;  ///< null vector used (null-space laws, one degree of redundancy)
+  JacobianSvd svd;                 ///< of J_t (m <= 6)
+  StackedJacobianSvd svd_stacked;  ///< of J_t (a stacked task of m > 6)
+  Eigen::VectorXd n;               ///< null vector used (null-space laws, one degree of redundancy)
   Eigen::VectorXd n_previous;
   bool has_previous_n = false;
   Eigen::VectorXd y;                            ///< scratch, n
@@ -230,6 +244,8 @@ struct ControllerData {
   Matrix6d minor = Matrix6d::Zero();            ///< scratch for cofactors
   Matrix6Xd J_t;                                ///< task Jacobian T J_GJ (first m rows), 6 x n
   Matrix6Xd J_k;                                ///< scratch: a stacked end point's J_GJ, 6 x n
+  /// a stacked task Jacobian of m > 6 rows (its first m rows), 12 x n
+  StackedJacobianSvd::Rows J_stacked;
   Eigen::MatrixXd N;  ///< orthonormal null-space basis (first n - m columns), n x n
   Eigen::Matrix<double, 3, Eigen::Dynamic> C;  ///< Ht_wphi N, 3 x n
   /// per coordinate: the model's rate limit (JointLimits::velocity through the mimic
