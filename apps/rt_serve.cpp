@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "options.hpp"
+#include "spacedyn/controllers/controller.hpp"
 #include "spacedyn/errors.hpp"
 #include "spacedyn/kinematics.hpp"
 #include "view.hpp"
@@ -110,7 +111,11 @@ std::string serve_message_line(const std::string& text) {
   if (j.contains("law")) {
     require_only(j, "law");
     if (!j["law"].is_string()) throw InputError("'law' must be a string");
-    return "law " + j["law"].get<std::string>();  // parse_line checks the name
+    const std::string name = j["law"].get<std::string>();
+    ControlLaw law{};
+    if (!law_from_name(name, law))  // exactly a name: no blanks around it, no second word
+      throw InputError("law " + shown_text(name) + " is not one of " + law_names());
+    return "law " + name;
   }
   if (j.contains("stop")) {
     require_only(j, "stop");
@@ -237,6 +242,15 @@ struct Server::Impl {
   }
 
   void on_open(Handle h) {
+    // a small kernel send buffer (no autotuning to megabytes): a client that stops reading is
+    // behind, and skipped, after seconds of frames, not after half a minute of them
+    websocketpp::lib::error_code ec;
+    WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
+    if (!ec) {
+      asio::error_code ignored;
+      con->get_raw_socket().set_option(
+          asio::socket_base::send_buffer_size(kServeSocketSendBufferBytes), ignored);
+    }
     clients[h] = Client{};
     counters.clients.fetch_add(1);
     if (have_latest) send_frame(h, frame_text());  // the state at once
@@ -246,7 +260,7 @@ struct Server::Impl {
     websocketpp::lib::error_code ec;
     WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
     if (!ec && con->get_local_close_code() == websocketpp::close::status::message_too_big)
-      reject("WebSocket message: longer than " + std::to_string(64 * kServeMaxMessageBytes) +
+      reject("WebSocket message: longer than " + std::to_string(kServeMaxFrameBytes) +
              " bytes (the connection was closed)");
     clients.erase(h);
   }
@@ -330,16 +344,19 @@ struct Server::Impl {
     f["det_JJt"] = r.det_JJt;
     f["sigma_min"] = r.sigma_min;
     f["code"] = r.code;
-    f["dropped"] = loop.dropped_live();  // read racily: a display value only
+    f["dropped"] = loop.dropped_live();      // read racily: a display value only
+    f["skipped"] = counters.skipped.load();  // frames not sent to clients that were behind
     f["stop"] = stopping ? Json(stop_reason) : Json(nullptr);
     return f.dump(-1, ' ', false, Json::error_handler_t::replace);  // NaN, inf -> null
   }
 
-  void send_frame(Handle h, const std::string& text) {
+  // `last`: the frame that names the run's end, queued even for a client that is behind (one
+  // frame more, then the close)
+  void send_frame(Handle h, const std::string& text, bool last = false) {
     websocketpp::lib::error_code ec;
     WsServer::connection_ptr con = ws.get_con_from_hdl(h, ec);
     if (ec || con->get_state() != websocketpp::session::state::open) return;
-    if (con->get_buffered_amount() > kServeMaxBufferedBytes) {  // behind: skip, never queue
+    if (!last && con->get_buffered_amount() > kServeMaxBufferedBytes) {  // behind: skip
       counters.skipped.fetch_add(1);
       return;
     }
@@ -365,7 +382,7 @@ struct Server::Impl {
     }
     if (!have_latest || (sent_latest && !stopping) || clients.empty()) return;
     const std::string text = frame_text();
-    for (const Handle& h : handles()) send_frame(h, text);
+    for (const Handle& h : handles()) send_frame(h, text, stopping);
     sent_latest = true;
   }
 
@@ -408,7 +425,7 @@ Server::Server(const Model& model, Loop& loop, const ServeOptions& options)
   ws.init_asio(ec);
   if (!ec) {
     ws.set_reuse_addr(false);
-    ws.set_max_message_size(64 * kServeMaxMessageBytes);  // larger: closed (1009), counted
+    ws.set_max_message_size(kServeMaxFrameBytes);  // larger: closed (1009), counted
     ws.set_max_http_body_size(kServeMaxMessageBytes);
     ws.set_open_handshake_timeout(5000);
     ws.set_close_handshake_timeout(500);

@@ -18,10 +18,12 @@ namespace spacedyn::rt {
 
 /// Limits of the live view (docs/realtime.md).
 constexpr std::size_t kServeMaxMessageBytes = 4096;      ///< one WebSocket message from the page
+constexpr std::size_t kServeMaxFrameBytes = 1 << 16;     ///< larger: the connection is closed
 constexpr int kServeMaxMessagesPerSecond = 200;          ///< per connection
 constexpr int kServeMaxClients = 8;                      ///< WebSocket connections open at once
 constexpr double kServeFrameHz = 60.0;                   ///< telemetry frames per second (at most)
 constexpr std::size_t kServeMaxBufferedBytes = 1 << 18;  ///< a slower client skips frames
+constexpr int kServeSocketSendBufferBytes = 1 << 16;     ///< SO_SNDBUF of each connection
 
 struct ServeOptions {
   int port = 0;                       ///< 0: the system picks one
@@ -75,8 +77,9 @@ std::string resource_path(const std::string& resource);
 /// {"cmd":[sx,sy,sz,wx,wy,wz],"speed":v} -> "cmd ...", {"hold":true} -> "hold",
 /// {"law":"NAME"} -> "law NAME", {"stop":true} -> "stop". Throws InputError naming the problem
 /// for anything else: not JSON, not an object, an unknown or missing key, a wrong type, a
-/// number out of range, more than kServeMaxMessageBytes bytes. The line still goes through
-/// rt::parse_line.
+/// number out of range, a law that is not exactly one of law_names(), more than
+/// kServeMaxMessageBytes bytes. The line still goes through rt::parse_line (the fuzz target
+/// fuzz/fuzz_serve_message.cpp checks the pair).
 std::string serve_message_line(const std::string& text);
 
 class Server {
