@@ -2,7 +2,10 @@
 // the rate limit, the token and the JSON message rules directly; then the built binary as a
 // child process: the token and Origin rules of HTTP and the WebSocket handshake (403), the
 // telemetry frames, a command from a client that moves the arm, malformed messages refused
-// and counted in the final report, option errors and a port that cannot be bound (exit 2).
+// and counted in the final report, option errors and a port that cannot be bound (exit 2); the
+// limits (eight connections, a message over 64 KiB, a client that never reads, IPv6); and the
+// page itself in headless Chromium, driven over the DevTools protocol: keys, the law selector
+// and Stop sent from the page, answered in the telemetry and shown by the page.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -18,7 +21,10 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,6 +36,7 @@
 #include "spacedyn/errors.hpp"
 #include "spacedyn/models/rrc7.hpp"
 #include "spsc_ring.hpp"
+#include "test_support.hpp"
 #include "websocketpp.hpp"
 
 namespace spacedyn::rt_serve_test {
@@ -199,6 +206,8 @@ TEST(RtServeMessages, BadMessagesAreRefusedByTheOneRuleSet) {
                                       R"({"hold":1})",
                                       R"({"stop":"yes"})",
                                       R"({"law":3})",
+                                      R"({"law":" sc_nsm"})",  // a name, exactly
+                                      R"({"law":"sc_nsm\t"})",
                                       R"({"law":"pinv","stop":true})",
                                       R"({"foo":1})",
                                       R"({"cmd":[true,0,0,0,0,0],"speed":1})"};
@@ -334,17 +343,21 @@ struct Address {
 Address parse_url(const std::string& url) {
   // http://127.0.0.1:PORT/?token=TOKEN
   Address a;
-  const std::size_t colon = url.find(':', 7), slash = url.find('/', 7);
+  const std::size_t slash = url.find('/', 7), colon = url.rfind(':', slash);  // [::1]:PORT too
   const std::size_t eq = url.find("token=");
-  if (colon == std::string::npos || slash == std::string::npos || eq == std::string::npos) return a;
+  if (colon == std::string::npos || colon < 7 || slash == std::string::npos ||
+      eq == std::string::npos)
+    return a;
   a.host = url.substr(7, colon - 7);
   a.port = std::atoi(url.substr(colon + 1, slash - colon - 1).c_str());
   a.token = url.substr(eq + 6);
   return a;
 }
 
-// one HTTP/1.0 request over a plain socket: the status code (0: no answer) and the response
-int http_get(int port, const std::string& resource, std::string& response) {
+// one HTTP request (HTTP/1.0, or 1.1 with "Connection: close") over a plain socket: the status
+// code (0: no answer) and the response
+int http_get(int port, const std::string& resource, std::string& response,
+             const std::string& version = "HTTP/1.0") {
   response.clear();
   const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return 0;
@@ -358,8 +371,9 @@ int http_get(int port, const std::string& resource, std::string& response) {
     close(fd);
     return 0;
   }
-  const std::string request =
-      "GET " + resource + " HTTP/1.0\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n\r\n";
+  const std::string request = "GET " + resource + " " + version +
+                              "\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                              (version == "HTTP/1.0" ? "" : "\r\nConnection: close") + "\r\n\r\n";
   if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) !=
       static_cast<ssize_t>(request.size())) {
     close(fd);
@@ -370,6 +384,12 @@ int http_get(int port, const std::string& resource, std::string& response) {
     const ssize_t got = recv(fd, buf, sizeof buf, 0);
     if (got <= 0) break;
     response.append(buf, static_cast<std::size_t>(got));
+    // the whole body once its length is known (a keep-alive server need not close)
+    const std::size_t head = response.find("\r\n\r\n");
+    const std::size_t length = response.find("\r\nContent-Length:");
+    if (head != std::string::npos && length != std::string::npos && length < head &&
+        response.size() >= head + 4 + std::stoul(response.substr(length + 17, 20)))
+      break;
   }
   close(fd);
   if (response.compare(0, 9, "HTTP/1.1 ") != 0 && response.compare(0, 9, "HTTP/1.0 ") != 0)
@@ -388,17 +408,8 @@ class WsSession {
     client_.init_asio();
     client_.set_open_handler(
         [this](websocketpp::connection_hdl) { update([this] { open_ = true; }); });
-    client_.set_fail_handler([this](websocketpp::connection_hdl h) {
-      websocketpp::lib::error_code ec;
-      Client::connection_ptr con = client_.get_con_from_hdl(h, ec);
-      const int status = ec ? 0 : static_cast<int>(con->get_response_code());
-      update([this, status] {
-        failed_ = true;
-        status_ = status;
-      });
-    });
-    client_.set_close_handler(
-        [this](websocketpp::connection_hdl) { update([this] { closed_ = true; }); });
+    client_.set_fail_handler([this](websocketpp::connection_hdl h) { ended(h, false); });
+    client_.set_close_handler([this](websocketpp::connection_hdl h) { ended(h, true); });
     client_.set_message_handler([this](websocketpp::connection_hdl, Client::message_ptr m) {
       const std::string text = m->get_payload();
       update([this, text] { messages_.push_back(text); });
@@ -468,8 +479,25 @@ class WsSession {
     std::lock_guard<std::mutex> lock(mutex_);
     return closed_;
   }
+  // the status of the server's close frame (0: none yet)
+  int close_code() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return close_code_;
+  }
 
  private:
+  // the handshake refused (and its HTTP status) or the connection closed (and the server's code)
+  void ended(websocketpp::connection_hdl h, bool closed) {
+    websocketpp::lib::error_code ec;
+    Client::connection_ptr con = client_.get_con_from_hdl(h, ec);
+    const int code = ec       ? 0
+                     : closed ? static_cast<int>(con->get_remote_close_code())
+                              : static_cast<int>(con->get_response_code());
+    update([this, closed, code] {
+      (closed ? closed_ : failed_) = true;
+      (closed ? close_code_ : status_) = code;
+    });
+  }
   void update(const std::function<void()>& change) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -488,12 +516,14 @@ class WsSession {
   std::mutex mutex_;
   std::condition_variable changed_;
   bool open_ = false, failed_ = false, closed_ = false;
-  int status_ = 0;
+  int status_ = 0, close_code_ = 0;
   std::vector<std::string> messages_;
 };
 
 bool is_state(const nlohmann::json& j) { return j.value("type", "") == "state"; }
 bool is_error(const nlohmann::json& j) { return j.value("type", "") == "error"; }
+bool is_nsm_state(const nlohmann::json& j) { return is_state(j) && j["law"] == "sc_nsm"; }
+bool is_stop_state(const nlohmann::json& j) { return is_state(j) && j["stop"] == "stop"; }
 
 double max_abs_qd(const nlohmann::json& frame) {
   double m = 0.0;
@@ -506,6 +536,35 @@ std::string report_value(const std::string& report, const std::string& key) {
   if (k == std::string::npos) return "";
   const std::size_t start = k + key.size() + 2;
   return report.substr(start, report.find('\n', start) - start);
+}
+
+// `spacedyn rt --serve 0` for a test that ends the run itself with a client's stop (the
+// duration only bounds a failing test), and the address it serves
+Address serve_start(Child& child) {
+  const std::string url = child.wait_url(30.0);
+  EXPECT_FALSE(url.empty()) << child.err();
+  return parse_url(url);
+}
+
+std::string serve_ws_uri(const Address& a) {
+  return "ws://" + a.host + ":" + std::to_string(a.port) + "/ws?token=" + a.token;
+}
+
+std::string serve_origin(const Address& a) {
+  return "http://" + a.host + ":" + std::to_string(a.port);
+}
+
+// a state frame later than `t` (the server and the loop still run)
+bool serve_is_later(const nlohmann::json& j, double t) { return is_state(j) && j["t"] > t; }
+
+// the client's stop, the last frame naming it, the connection closed, the exit and the report on
+// stdout
+void serve_stop_and_exit(Child& child, WsSession& session, std::size_t& at) {
+  session.send(R"({"stop":true})");
+  EXPECT_TRUE(session.next(at, is_stop_state, 30.0).is_object());
+  EXPECT_TRUE(session.wait_closed(30.0));
+  ASSERT_EQ(child.wait_exit(30.0), 0) << child.out() << child.err();
+  EXPECT_EQ(report_value(child.out(), "stop_reason"), "stop") << child.out();
 }
 
 TEST(RtServeBinary, TokenOriginTelemetryCommandsAndRefusals) {
@@ -570,22 +629,10 @@ TEST(RtServeBinary, TokenOriginTelemetryCommandsAndRefusals) {
   for (int k = 0; k < 4; ++k)
     EXPECT_TRUE(session.next(at, is_error, 10.0).is_object()) << "error reply " << k;
   session.send(R"({"law":"sc_nsm"})");
-  EXPECT_TRUE(
-      session
-          .next(
-              at, [](const nlohmann::json& j) { return is_state(j) && j["law"] == "sc_nsm"; }, 10.0)
-          .is_object());
+  EXPECT_TRUE(session.next(at, is_nsm_state, 10.0).is_object());
 
   // the stop: a last frame naming it, the connection closed, the report
-  session.send(R"({"stop":true})");
-  EXPECT_TRUE(
-      session
-          .next(
-              at, [](const nlohmann::json& j) { return is_state(j) && j["stop"] == "stop"; }, 10.0)
-          .is_object());
-  EXPECT_TRUE(session.wait_closed(10.0));
-  ASSERT_EQ(child.wait_exit(30.0), 0) << child.out() << child.err();
-  EXPECT_EQ(report_value(child.out(), "stop_reason"), "stop") << child.out();
+  serve_stop_and_exit(child, session, at);
   EXPECT_EQ(report_value(child.out(), "serve_clients"), "1") << child.out();
   EXPECT_EQ(report_value(child.out(), "serve_commands"), "3") << child.out();
   EXPECT_EQ(report_value(child.out(), "serve_rejected"), "8") << child.out();
@@ -652,6 +699,451 @@ TEST(RtServeBinary, OptionErrorsAreOneLineAndExit2) {
     EXPECT_EQ(std::count(child.err().begin(), child.err().end(), '\n'), 1) << child.err();
     EXPECT_EQ(child.err().rfind("spacedyn rt: error: --serve", 0), 0u) << child.err();
   }
+}
+
+// ---------------------------------------------------------------- the limits
+
+TEST(RtServeLimits, EightConnectionsWorkTheNinthIsRefusedUntilOneCloses) {
+  Child child({"--serve", "0", "--duration", "120", "--rate", "200"});
+  const Address a = serve_start(child);
+  ASSERT_GT(a.port, 0);
+  std::vector<std::unique_ptr<WsSession>> sessions;
+  std::vector<std::size_t> at(rt::kServeMaxClients, 0);
+  for (int k = 0; k < rt::kServeMaxClients; ++k) {
+    sessions.push_back(std::make_unique<WsSession>(serve_ws_uri(a), serve_origin(a)));
+    ASSERT_TRUE(sessions.back()->wait_open(20.0)) << "connection " << k + 1;
+  }
+  for (int k = 0; k < rt::kServeMaxClients; ++k)  // every one of them gets the telemetry
+    EXPECT_TRUE(sessions[k]->next(at[k], is_state, 20.0).is_object()) << "connection " << k + 1;
+  {
+    WsSession ninth(serve_ws_uri(a), serve_origin(a));
+    EXPECT_FALSE(ninth.wait_open(20.0));
+    EXPECT_EQ(ninth.status(), 503);
+  }
+  // the eight still work: a command from the last one reaches the loop, the first one sees it
+  sessions.back()->send(R"({"cmd":[0,0,1,0,0,0],"speed":0.03})");
+  EXPECT_TRUE(sessions.front()
+                  ->next(
+                      at[0],
+                      [](const nlohmann::json& j) {
+                        return is_state(j) && j["speed"] == 0.03 && max_abs_qd(j) > 1e-6;
+                      },
+                      20.0)
+                  .is_object());
+  // one closes: a new connection is accepted (retried until the server has seen the close)
+  sessions.erase(sessions.begin());
+  at.erase(at.begin());
+  std::unique_ptr<WsSession> again;
+  for (const Clock::time_point end = Clock::now() + std::chrono::seconds(20); Clock::now() < end;) {
+    again = std::make_unique<WsSession>(serve_ws_uri(a), serve_origin(a));
+    if (again->wait_open(20.0)) break;
+    again.reset();
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(again) << "no connection accepted after one of eight closed";
+  std::size_t again_at = 0;
+  EXPECT_TRUE(again->next(again_at, is_state, 20.0).is_object());
+  serve_stop_and_exit(child, *again, again_at);
+  EXPECT_EQ(report_value(child.out(), "serve_clients"), "9") << child.out();
+  EXPECT_EQ(report_value(child.out(), "serve_commands"), "2") << child.out();
+  EXPECT_GE(std::stoi(report_value(child.out(), "serve_rejected")), 1) << child.out();
+  EXPECT_NE(child.err().find("the first: WebSocket handshake: too many connections (at most 8)"),
+            std::string::npos)
+      << child.err();
+}
+
+TEST(RtServeLimits, AMessageOver64KiBClosesThatConnectionOnly) {
+  Child child({"--serve", "0", "--duration", "120", "--rate", "200"});
+  const Address a = serve_start(child);
+  ASSERT_GT(a.port, 0);
+  WsSession big(serve_ws_uri(a), serve_origin(a)), other(serve_ws_uri(a), serve_origin(a));
+  ASSERT_TRUE(big.wait_open(20.0));
+  ASSERT_TRUE(other.wait_open(20.0));
+  std::size_t big_at = 0, at = 0;
+  ASSERT_TRUE(big.next(big_at, is_state, 20.0).is_object());
+  // one byte over the limit: closed with 1009 (message too big)
+  big.send(std::string(rt::kServeMaxFrameBytes + 1, ' '));
+  EXPECT_TRUE(big.wait_closed(20.0));
+  EXPECT_EQ(big.close_code(), 1009);
+  // the other connection is served as before: newer frames, and a message of exactly the limit
+  // is refused as a message (an error reply), not by closing the connection
+  const nlohmann::json now = other.next(at, is_state, 20.0);
+  ASSERT_TRUE(now.is_object());
+  const double t = now["t"];
+  EXPECT_TRUE(other
+                  .next(
+                      at, [t](const nlohmann::json& j) { return serve_is_later(j, t); }, 20.0)
+                  .is_object());
+  other.send(std::string(rt::kServeMaxFrameBytes - 13, ' ') + R"({"stop":true})");
+  const nlohmann::json error = other.next(at, is_error, 20.0);
+  ASSERT_TRUE(error.is_object());
+  EXPECT_NE(error["message"].get<std::string>().find("65536 bytes, longer than 4096"),
+            std::string::npos)
+      << error;
+  other.send(R"({"law":"sc_nsm"})");
+  EXPECT_TRUE(other.next(at, is_nsm_state, 20.0).is_object());
+  serve_stop_and_exit(child, other, at);
+  EXPECT_EQ(report_value(child.out(), "serve_rejected"), "2") << child.out();
+  EXPECT_EQ(report_value(child.out(), "serve_commands"), "2") << child.out();
+  EXPECT_NE(child.err().find("the first: WebSocket message: longer than 65536 bytes (the "
+                             "connection was closed)"),
+            std::string::npos)
+      << child.err();
+}
+
+// A WebSocket client over a plain socket that does the handshake and then never reads: its
+// receive buffer is made small, so the server's unsent data pile up at once.
+class SlowReader {
+ public:
+  SlowReader(int port, const std::string& token) {
+    fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd_ < 0) return;
+    const int small = 4096;
+    setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);  // before connect: the window
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return;
+    const std::string request = "GET /ws?token=" + token +
+                                " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
+                                "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+                                "Sec-WebSocket-Version: 13\r\n\r\n";
+    sent_ = send(fd_, request.data(), request.size(), MSG_NOSIGNAL) ==
+            static_cast<ssize_t>(request.size());
+  }
+  ~SlowReader() {
+    if (fd_ >= 0) close(fd_);
+  }
+  SlowReader(const SlowReader&) = delete;
+  SlowReader& operator=(const SlowReader&) = delete;
+  bool sent() const { return sent_; }
+
+ private:
+  int fd_ = -1;
+  bool sent_ = false;
+};
+
+TEST(RtServeLimits, AClientThatNeverReadsIsSkippedAndStallsNothing) {
+  Child child({"--serve", "0", "--duration", "120", "--rate", "200"});
+  const Address a = serve_start(child);
+  ASSERT_GT(a.port, 0);
+  WsSession watch(serve_ws_uri(a), "");
+  ASSERT_TRUE(watch.wait_open(20.0));
+  std::size_t at = 0;
+  ASSERT_TRUE(watch.next(at, is_state, 20.0).is_object());
+  const SlowReader slow(a.port, a.token);
+  ASSERT_TRUE(slow.sent());
+  // the frames skipped for the slow client are counted in the frames the others get...
+  const nlohmann::json skipping = watch.next(
+      at, [](const nlohmann::json& j) { return is_state(j) && j["skipped"] > 0; }, 60.0);
+  ASSERT_TRUE(skipping.is_object()) << "no frame skipped for a client that never reads";
+  // ...which keep coming, later in time, the slow client still skipped
+  const double t = skipping["t"];
+  const std::uint64_t skipped = skipping["skipped"];
+  const nlohmann::json later = watch.next(
+      at,
+      [t, skipped](const nlohmann::json& j) {
+        return serve_is_later(j, t + 0.5) && j["skipped"] > skipped;
+      },
+      60.0);
+  ASSERT_TRUE(later.is_object()) << "the loop or the server stalled behind the slow client";
+  // a command still reaches the loop at once
+  watch.send(R"({"cmd":[0,1,0,0,0,0],"speed":0.02})");
+  EXPECT_TRUE(watch
+                  .next(
+                      at,
+                      [](const nlohmann::json& j) {
+                        return is_state(j) && j["speed"] == 0.02 && max_abs_qd(j) > 1e-6;
+                      },
+                      20.0)
+                  .is_object());
+  // the end is not held up by the client that does not answer the close
+  serve_stop_and_exit(child, watch, at);
+  EXPECT_EQ(report_value(child.out(), "serve_clients"), "2") << child.out();
+  EXPECT_GE(std::stoull(report_value(child.out(), "serve_skipped")),
+            later["skipped"].get<std::uint64_t>())
+      << child.out();
+  EXPECT_EQ(report_value(child.out(), "serve_rejected"), "0") << child.out();
+}
+
+bool serve_has_ipv6_loopback() {
+  const int fd = socket(AF_INET6, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_in6 addr{};
+  addr.sin6_family = AF_INET6;
+  addr.sin6_addr = in6addr_loopback;
+  const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  close(fd);
+  return ok;
+}
+
+TEST(RtServeLimits, ServesOverIpv6Loopback) {
+  if (!serve_has_ipv6_loopback()) GTEST_SKIP() << "no IPv6 loopback (::1) on this machine";
+  Child child({"--serve", "0", "--serve-address", "::1", "--duration", "120", "--rate", "200"});
+  const std::string url = child.wait_url(30.0);
+  ASSERT_EQ(url.rfind("http://[::1]:", 0), 0u) << url << child.err();
+  const Address a = parse_url(url);
+  ASSERT_EQ(a.host, "[::1]");
+  ASSERT_GT(a.port, 0);
+  {  // the token and the Origin rules hold there too
+    WsSession wrong("ws://[::1]:" + std::to_string(a.port) + "/ws?token=" + std::string(32, 'f'),
+                    serve_origin(a));
+    EXPECT_FALSE(wrong.wait_open(20.0));
+    EXPECT_EQ(wrong.status(), 403);
+    WsSession foreign(serve_ws_uri(a), "http://evil.example");
+    EXPECT_FALSE(foreign.wait_open(20.0));
+    EXPECT_EQ(foreign.status(), 403);
+  }
+  WsSession session(serve_ws_uri(a), serve_origin(a));  // Origin http://[::1]:PORT
+  ASSERT_TRUE(session.wait_open(20.0));
+  std::size_t at = 0;
+  ASSERT_TRUE(session.next(at, is_state, 20.0).is_object());
+  session.send(R"({"cmd":[1,0,0,0,0,0],"speed":0.01})");
+  EXPECT_TRUE(
+      session
+          .next(
+              at, [](const nlohmann::json& j) { return is_state(j) && max_abs_qd(j) > 1e-6; }, 20.0)
+          .is_object());
+  serve_stop_and_exit(child, session, at);
+  EXPECT_EQ(report_value(child.out(), "serve_rejected"), "2") << child.out();
+}
+
+// ---------------------------------------------------------------- the page in headless Chromium
+
+const char* const kServeChromium = "/usr/bin/chromium";
+
+// A program in a process group of its own, its output into a file, killed with its group (a
+// browser's renderer and GPU processes too) at the end.
+class ServeBrowser {
+ public:
+  ServeBrowser(std::vector<std::string> argv, const std::string& log_path) {
+    std::vector<char*> cargv;
+    for (std::string& s : argv) cargv.push_back(s.data());
+    cargv.push_back(nullptr);
+    pid_ = fork();
+    if (pid_ == 0) {
+      setpgid(0, 0);
+      const int null = open("/dev/null", O_RDONLY | O_CLOEXEC);
+      const int log = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (null < 0 || log < 0) _exit(127);
+      dup2(null, 0);
+      dup2(log, 1);
+      dup2(log, 2);
+      execv(cargv[0], cargv.data());
+      _exit(127);
+    }
+    if (pid_ > 0) setpgid(pid_, pid_);
+  }
+  ~ServeBrowser() {
+    if (pid_ <= 0) return;
+    kill(-pid_, SIGKILL);
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  ServeBrowser(const ServeBrowser&) = delete;
+  ServeBrowser& operator=(const ServeBrowser&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Calls `step` every 100 ms until it returns true or the timeout has passed; its last answer.
+bool serve_poll(double timeout_s, const std::function<bool()>& step) {
+  const Clock::time_point end =
+      Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  for (;;) {
+    if (step()) return true;
+    if (Clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+// The DevTools protocol of one page: a command with an id, the answer with the same id.
+class DevToolsPage {
+ public:
+  explicit DevToolsPage(const std::string& ws_url) : session_(ws_url, "") {}
+  bool wait_open(double timeout_s) { return session_.wait_open(timeout_s); }
+  // the answer's "result" (null when the call failed or timed out)
+  nlohmann::json call(const std::string& method, const nlohmann::json& params) {
+    const int id = ++id_;
+    session_.send(nlohmann::json{{"id", id}, {"method", method}, {"params", params}}.dump());
+    const nlohmann::json answer = session_.next(
+        at_, [id](const nlohmann::json& j) { return j.is_object() && j.value("id", 0) == id; },
+        30.0);
+    if (!answer.is_object() || !answer.contains("result")) return nullptr;
+    return answer["result"];
+  }
+  // the value of a JavaScript expression in the page (null if it threw)
+  nlohmann::json evaluate(const std::string& expression) {
+    const nlohmann::json r =
+        call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}});
+    if (!r.is_object() || r.contains("exceptionDetails") || !r.contains("result")) return nullptr;
+    return r["result"].value("value", nlohmann::json());
+  }
+  // the page's #spacedyn-state (docs/viewer.md, "Live mode")
+  nlohmann::json state() {
+    const nlohmann::json text = evaluate("document.getElementById('spacedyn-state').textContent");
+    return text.is_string() ? nlohmann::json::parse(text.get<std::string>(), nullptr, false)
+                            : nlohmann::json();
+  }
+  // a key pressed (keyDown) or released (keyUp), as the keyboard sends it
+  void key(const std::string& type, const std::string& key, const std::string& code, int vk) {
+    nlohmann::json params = {{"type", type},
+                             {"key", key},
+                             {"code", code},
+                             {"windowsVirtualKeyCode", vk},
+                             {"nativeVirtualKeyCode", vk}};
+    if (type == "keyDown" && key.size() == 1) params["text"] = key;
+    call("Input.dispatchKeyEvent", params);
+  }
+  // a left click at the centre of the element that `finder` (an expression) returns
+  bool click(const std::string& finder) {
+    const nlohmann::json xy =
+        evaluate("(function () { var r = (" + finder +
+                 ").getBoundingClientRect();"
+                 " return [r.left + r.width / 2, r.top + r.height / 2]; })()");
+    if (!xy.is_array() || xy.size() != 2) return false;
+    for (const char* type : {"mousePressed", "mouseReleased"})
+      call("Input.dispatchMouseEvent",
+           {{"type", type}, {"x", xy[0]}, {"y", xy[1]}, {"button", "left"}, {"clickCount", 1}});
+    return true;
+  }
+
+ private:
+  WsSession session_;
+  std::size_t at_ = 0;
+  int id_ = 0;
+};
+
+// the DevTools address of the page at `url` that Chromium (profile `profile`) shows, or ""
+std::string serve_devtools_page(const std::filesystem::path& profile, const std::string& url) {
+  std::string found;
+  serve_poll(60.0, [&] {
+    std::ifstream in(profile / "DevToolsActivePort");
+    int port = 0;
+    if (!(in >> port) || port <= 0) return false;
+    std::string response;
+    if (http_get(port, "/json/list", response, "HTTP/1.1") != 200) return false;  // not 1.0
+    const std::size_t body = response.find("\r\n\r\n");
+    const nlohmann::json list = nlohmann::json::parse(response.substr(body + 4), nullptr, false);
+    if (!list.is_array()) return false;
+    for (const nlohmann::json& target : list)
+      if (target.value("type", "") == "page" && target.value("url", "") == url)
+        found = target.value("webSocketDebuggerUrl", "");
+    return !found.empty();
+  });
+  return found;
+}
+
+bool serve_same_vector(const nlohmann::json& a, const nlohmann::json& b, double tolerance) {
+  if (!a.is_array() || !b.is_array() || a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::fabs(a[i].get<double>() - b[i].get<double>()) <= tolerance)) return false;
+  return true;
+}
+
+// the page's state against the telemetry frame of the same t that `watch` received
+void serve_expect_page_shows_telemetry(DevToolsPage& page, WsSession& watch) {
+  const nlohmann::json shown = page.state();
+  ASSERT_TRUE(shown.is_object() && shown.contains("t")) << shown;
+  std::size_t from = 0;
+  const nlohmann::json frame = watch.next(
+      from, [&](const nlohmann::json& j) { return is_state(j) && j["t"] == shown["t"]; }, 20.0);
+  ASSERT_TRUE(frame.is_object()) << "no telemetry frame of t = " << shown["t"];
+  EXPECT_EQ(shown["law"], frame["law"]);
+  EXPECT_EQ(shown["qd"], frame["qd"]);  // the same numbers, through JSON both ways
+  EXPECT_TRUE(serve_same_vector(shown["panes"][0]["end_point"], frame["end"], 1e-9))
+      << shown["panes"][0]["end_point"] << " drawn, " << frame["end"] << " sent";
+  EXPECT_TRUE(serve_same_vector(
+      shown["panes"][0]["base_position"],
+      nlohmann::json(std::vector<double>(frame["base"].begin(), frame["base"].begin() + 3)), 1e-9));
+}
+
+// a frame of the commanded screw and speed, with the arm moving (speed > 0) or still
+std::function<bool(const nlohmann::json&)> serve_commanded(const std::vector<double>& screw,
+                                                           double speed) {
+  return [screw, speed](const nlohmann::json& j) {
+    if (!is_state(j) || j["speed"] != speed || !serve_same_vector(j["screw"], screw, 1e-12))
+      return false;
+    return speed > 0 ? max_abs_qd(j) > 1e-6 : max_abs_qd(j) < 1e-9;
+  };
+}
+
+TEST(RtServeBrowser, KeysLawAndStopFromThePageReachTheLoopAndThePageShowsTheTelemetry) {
+  if (::access(kServeChromium, X_OK) != 0) GTEST_SKIP() << kServeChromium << " is not installed";
+#if defined(SPACEDYN_TEST_SANITIZED)
+  GTEST_SKIP() << "a browser beside a sanitized build is too slow for this test";
+#endif
+  Child child({"--serve", "0", "--duration", "120", "--rate", "200"});
+  const std::string url = child.wait_url(30.0);
+  ASSERT_FALSE(url.empty()) << child.err();
+  const Address a = parse_url(url);
+  WsSession watch(serve_ws_uri(a), "");  // the test's own view of the telemetry
+  ASSERT_TRUE(watch.wait_open(20.0));
+  std::size_t at = 0;
+  ASSERT_TRUE(watch.next(at, is_state, 20.0).is_object());
+
+  const std::filesystem::path dir = test::temp_dir("rt_serve_browser");
+  const ServeBrowser browser(
+      {kServeChromium, "--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
+       "--enable-unsafe-swiftshader", "--no-first-run", "--window-size=800,500",
+       "--user-data-dir=" + (dir / "profile").string(), "--remote-debugging-port=0", url},
+      (dir / "chromium.log").string());
+  const std::string devtools = serve_devtools_page(dir / "profile", url);
+  ASSERT_FALSE(devtools.empty()) << "no DevTools page for " << url;
+  DevToolsPage page(devtools);
+  ASSERT_TRUE(page.wait_open(20.0));
+  ASSERT_TRUE(serve_poll(60.0,
+                         [&] {
+                           const nlohmann::json s = page.state();
+                           return s.is_object() && s.value("connected", false) &&
+                                  s.value("frames", 0) > 0;
+                         }))
+      << "the page did not connect: " << page.state();
+  serve_expect_page_shows_telemetry(page, watch);
+
+  // R held: +z at the page's speed (0.05); A as well: the sum, normalised; both released: hold
+  const double r = std::sqrt(0.5);
+  page.key("keyDown", "r", "KeyR", 82);
+  EXPECT_TRUE(watch.next(at, serve_commanded({0, 0, 1, 0, 0, 0}, 0.05), 30.0).is_object())
+      << "R held: no +z twist in the telemetry";
+  page.key("keyDown", "a", "KeyA", 65);
+  EXPECT_TRUE(watch.next(at, serve_commanded({0, r, r, 0, 0, 0}, 0.05), 30.0).is_object())
+      << "R and A held: no +y+z twist in the telemetry";
+  serve_expect_page_shows_telemetry(page, watch);
+  page.key("keyUp", "r", "KeyR", 82);
+  EXPECT_TRUE(watch.next(at, serve_commanded({0, 1, 0, 0, 0, 0}, 0.05), 30.0).is_object());
+  page.key("keyUp", "a", "KeyA", 65);  // hold: the screw kept, the speed zero
+  EXPECT_TRUE(watch.next(at, serve_commanded({0, 1, 0, 0, 0, 0}, 0.0), 30.0).is_object())
+      << "no hold in the telemetry after the keys were released";
+
+  // the law selector, with the keyboard: focused, one option down (sc_pinv -> sc_nsm)
+  ASSERT_TRUE(page.evaluate("document.getElementById('live-law').focus(), "
+                            "document.activeElement.id") == "live-law");
+  page.key("keyDown", "ArrowDown", "ArrowDown", 40);
+  page.key("keyUp", "ArrowDown", "ArrowDown", 40);
+  EXPECT_TRUE(watch.next(at, is_nsm_state, 30.0).is_object())
+      << "the law selector did not switch the law";
+  EXPECT_TRUE(serve_poll(30.0, [&] { return page.state().value("law", "") == "sc_nsm"; }));
+  serve_expect_page_shows_telemetry(page, watch);
+
+  // Stop, clicked: the run ends, the page says so
+  ASSERT_TRUE(
+      page.click("Array.prototype.find.call(document.querySelectorAll('#bar button'), "
+                 "function (b) { return b.textContent === 'Stop'; })"));
+  EXPECT_TRUE(watch.next(at, is_stop_state, 30.0).is_object()) << "Stop did not end the run";
+  ASSERT_EQ(child.wait_exit(30.0), 0) << child.out() << child.err();
+  EXPECT_TRUE(serve_poll(30.0, [&] {
+    const nlohmann::json s = page.state();
+    return s.is_object() && s["ended"] == "stop" && s["connected"] == false;
+  })) << page.state();
+  EXPECT_EQ(report_value(child.out(), "stop_reason"), "stop") << child.out();
+  EXPECT_EQ(report_value(child.out(), "serve_clients"), "2") << child.out();
+  // R, R+A, A, hold, the law, stop
+  EXPECT_EQ(report_value(child.out(), "serve_commands"), "6") << child.out();
+  EXPECT_EQ(report_value(child.out(), "serve_rejected"), "0") << child.out();
 }
 
 }  // namespace
