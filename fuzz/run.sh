@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 build=$1
 seconds=${2:-60}
 mkdir -p "$build/artifacts"
-for t in model_json eval_input urdf teleop_scenario rt_line; do
+for t in model_json eval_input urdf teleop_scenario rt_line serve_message; do
   bin="$build/fuzz/fuzz_$t"
   [ -x "$bin" ] || { echo "fuzz_$t: not built, skipped"; continue; }
   seeds=(fuzz/corpus/$t)

@@ -11,6 +11,7 @@
 #include "../fuzz/fuzz_contracts.hpp"
 #include "../fuzz/fuzz_eval_contract.hpp"
 #include "../fuzz/fuzz_rt_line_contract.hpp"
+#include "../fuzz/fuzz_serve_message_contract.hpp"
 #include "../fuzz/fuzz_teleop_contract.hpp"
 #include "test_support.hpp"
 #if __has_include("spacedyn/io/urdf.hpp")
@@ -63,6 +64,7 @@ TEST(FuzzRegressions, EvalInput) { replay("eval_input", fuzz::check_eval_input);
 TEST(FuzzRegressions, TeleopScenario) { replay("teleop_scenario", fuzz::check_teleop_scenario); }
 
 TEST(FuzzRegressions, RtLine) { replay("rt_line", fuzz::check_rt_line); }
+TEST(FuzzRegressions, ServeMessage) { replay("serve_message", fuzz::check_serve_message); }
 
 TEST(FuzzRegressions, Urdf) {
 #if defined(SPACEDYN_HAS_URDF)
