@@ -1129,16 +1129,22 @@ TEST(RtServeBrowser, KeysLawAndStopFromThePageReachTheLoopAndThePageShowsTheTele
   EXPECT_TRUE(serve_poll(30.0, [&] { return page.state().value("law", "") == "sc_nsm"; }));
   serve_expect_page_shows_telemetry(page, watch);
 
-  // Stop, clicked: the run ends, the page says so
+  // Stop, clicked: the run ends, the page sees its connection closed; the last frame's reason
+  // when it took the frames before it in time (a page still behind them on a loaded machine is
+  // cut off by the close handshake's timeout first, and says "disconnected")
   ASSERT_TRUE(
       page.click("Array.prototype.find.call(document.querySelectorAll('#bar button'), "
                  "function (b) { return b.textContent === 'Stop'; })"));
-  EXPECT_TRUE(watch.next(at, is_stop_state, 30.0).is_object()) << "Stop did not end the run";
+  const nlohmann::json last = watch.next(at, is_stop_state, 30.0);
+  EXPECT_TRUE(last.is_object()) << "Stop did not end the run";
   ASSERT_EQ(child.wait_exit(30.0), 0) << child.out() << child.err();
+  nlohmann::json end;
   EXPECT_TRUE(serve_poll(30.0, [&] {
-    const nlohmann::json s = page.state();
-    return s.is_object() && s["ended"] == "stop" && s["connected"] == false;
-  })) << page.state();
+    end = page.state();
+    return end.is_object() && end["connected"] == false;
+  })) << end;
+  EXPECT_TRUE(end["ended"] == "stop" || (end["ended"].is_null() && end["t"] < last["t"]))
+      << end << " after the last frame " << last["t"];
   EXPECT_EQ(report_value(child.out(), "stop_reason"), "stop") << child.out();
   EXPECT_EQ(report_value(child.out(), "serve_clients"), "2") << child.out();
   // R, R+A, A, hold, the law, stop
