@@ -418,21 +418,19 @@ TEST(NoAllocation, EveryTaskSizeAndLaw) {
   EXPECT_NO_ALLOCATION(joint_rates(six, data6, cdata6, s6, Command{S, 1.0}, o, qd6));
 }
 
-// stacked tasks of two end points (two arms of three joints on one base: n = 6, so the
-// non-redundant law applies to the 3 + 3 position task; with mimic joints, the slow path of
-// the stacked Jacobians), every law, and a teleop tick of each mode
-TEST(NoAllocation, StackedTasksOfTwoArms) {
-  for (const bool mimic : {false, true}) {
-    test::RandomModelOptions arms;
-    arms.BB = {0, 1, 2, 0, 4, 5};
-    arms.J_type = "RRRRRR";
-    arms.SE = {0, 0, 1, 0, 0, 1};
-    LinkParameters p = test::random_parameters(62, arms);
-    if (mimic) {
-      p.mimic.assign(6, std::nullopt);
-      p.mimic[2] = Mimic{2, 0.5, 0.1};
-    }
-    const Model model(p);
+// stacked tasks of two end points, every law: two arms of three joints (n = 6: the
+// non-redundant law on the 3 + 3 position task; with a mimic joint, the slow path of the
+// stacked Jacobians) with a teleop tick of each mode, and two full twists (m = 12: the 12 x 12
+// SVD, Cramer's rule) on arms of six and seven joints (n = 12, 14)
+TEST(NoAllocation, StackedTasks) {
+  struct Case {
+    int per_arm;
+    bool mimic;
+    int m0, m1;
+  };
+  for (const Case& k : {Case{3, false, 2, 3}, Case{3, false, 3, 3}, Case{3, true, 2, 3},
+                        Case{6, false, 6, 6}, Case{7, false, 6, 6}}) {
+    const Model model(test::two_arm_parameters(k.per_arm, 62, k.mimic));
     Data data(model);
     ControllerData cdata(model);
     const State s = test::random_state(model, 63);
@@ -441,66 +439,32 @@ TEST(NoAllocation, StackedTasksOfTwoArms) {
     c.S(1) = 1.0;
     c.l = 0.1;
     c.S_stacked[0](2) = 1.0;
-    for (ControlLaw law : kAllLaws)
-      for (const int m0 : {2, 3}) {
-        ControllerOptions o;
-        o.law = law;
-        o.task = TaskMatrix::Identity(6, 6).topRows(m0);
-        o.num_stacked = 1;
-        o.stacked[0] = {1, TaskMatrix::Identity(6, 6).topRows(3)};
-        o.max_joint_rate = 0.01;
-        cdata.reset();
-        SCOPED_TRACE(::testing::Message()
-                     << "mimic " << mimic << " m0 " << m0 << " law " << law_name(law));
-        ControlStatus st;
-        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
-        EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
-        EXPECT_NO_ALLOCATION(speed_reference(model, data, cdata, o));
-      }
+    ControllerOptions o;
+    o.task = TaskMatrix::Identity(6, 6).topRows(k.m0);
+    o.num_stacked = 1;
+    o.stacked[0] = {1, TaskMatrix::Identity(6, 6).topRows(k.m1)};
+    o.max_joint_rate = 0.01;
+    for (ControlLaw law : kAllLaws) {
+      o.law = law;
+      cdata.reset();
+      SCOPED_TRACE(::testing::Message()
+                   << "n " << model.num_q() << " m " << k.m0 + k.m1 << " law " << law_name(law));
+      EXPECT_NO_ALLOCATION(joint_rates(model, data, cdata, s, c, o, qd));
+      EXPECT_NO_ALLOCATION(joint_rates(model, data, cdata, s, c, o, qd));
+      EXPECT_NO_ALLOCATION(speed_reference(model, data, cdata, o));
+    }
+    if (k.per_arm != 3) continue;
     for (TeleopMode mode : {TeleopMode::Kinematic, TeleopMode::Dynamic}) {
-      TeleopOptions o;
-      o.mode = mode;
-      o.command = c;
-      o.controller.task = TaskMatrix::Identity(6, 6).topRows(3);
-      o.controller.num_stacked = 1;
-      o.controller.stacked[0] = {1, TaskMatrix::Identity(6, 6).topRows(3)};
-      TeleopSimulation sim(model, o, s);
-      SCOPED_TRACE(::testing::Message() << "mimic " << mimic << " mode " << static_cast<int>(mode));
+      TeleopOptions t;
+      t.mode = mode;
+      t.command = c;
+      t.controller = o;
+      t.controller.law = ControlLaw::ScPseudoinverse;
+      TeleopSimulation sim(model, t, s);
+      SCOPED_TRACE(::testing::Message()
+                   << "mimic " << k.mimic << " mode " << static_cast<int>(mode));
       EXPECT_NO_ALLOCATION(sim.step());
       EXPECT_TRUE(sim.state().q.allFinite());
-    }
-  }
-}
-
-// a stacked task of two full twists (m = 12, the 12 x 12 SVD and Cramer's rule) on two
-// six-joint arms (n = 12) and on longer ones (n = 14, the null-space laws)
-TEST(NoAllocation, StackedTaskOfTwoFullTwists) {
-  for (const int per_arm : {6, 7}) {
-    test::RandomModelOptions arms;
-    for (int i = 0; i < 2 * per_arm; ++i) arms.BB.push_back(i == per_arm ? 0 : i);
-    arms.J_type = std::string(static_cast<std::size_t>(2 * per_arm), 'R');
-    arms.SE.assign(static_cast<std::size_t>(2 * per_arm), 0);
-    arms.SE[static_cast<std::size_t>(per_arm - 1)] = arms.SE.back() = 1;
-    const Model model(test::random_parameters(64, arms));
-    Data data(model);
-    ControllerData cdata(model);
-    const State s = test::random_state(model, 65);
-    Eigen::VectorXd qd(model.num_q());
-    Command c;
-    c.S(1) = 1.0;
-    c.l = 0.1;
-    c.S_stacked[0](3) = 1.0;
-    for (ControlLaw law : kAllLaws) {
-      ControllerOptions o;
-      o.law = law;
-      o.num_stacked = 1;
-      o.stacked[0] = {1, TaskMatrix::Identity(6, 6)};
-      cdata.reset();
-      SCOPED_TRACE(::testing::Message() << "n " << model.num_q() << " law " << law_name(law));
-      ControlStatus st;
-      EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
-      EXPECT_NO_ALLOCATION(st = joint_rates(model, data, cdata, s, c, o, qd));
-      EXPECT_NO_ALLOCATION(speed_reference(model, data, cdata, o));
     }
   }
 }

@@ -327,6 +327,25 @@ inline LinkParameters random_parameters(unsigned seed, const RandomModelOptions&
   return p;
 }
 
+/// Two arms of `per_arm` revolute joints on one free base (random_parameters): end point 0 on
+/// the first arm's last link, end point 1 on the second's; with `mimic`, the second arm's
+/// second joint follows its first (one coordinate fewer: the mimic path of the Jacobians).
+inline LinkParameters two_arm_parameters(int per_arm, unsigned seed, bool mimic = false) {
+  RandomModelOptions o;
+  const int n = 2 * per_arm;
+  for (int i = 0; i < n; ++i) o.BB.push_back(i == per_arm ? 0 : i);
+  o.J_type = std::string(static_cast<std::size_t>(n), 'R');
+  o.SE.assign(static_cast<std::size_t>(n), 0);
+  o.SE[static_cast<std::size_t>(per_arm - 1)] = 1;
+  o.SE.back() = 1;
+  LinkParameters p = random_parameters(seed, o);
+  if (mimic) {
+    p.mimic.assign(static_cast<std::size_t>(n), std::nullopt);
+    p.mimic[static_cast<std::size_t>(per_arm + 1)] = Mimic{per_arm + 1, -0.7, 0.2};
+  }
+  return p;
+}
+
 /// A base with two arms (a tree): arm A = links 1-2-3, arm B = links 4-5,
 /// plus a branch 6 on link 1; end points on links 3, 5 and 6.
 inline LinkParameters two_arm_parameters(unsigned seed, BaseType base = BaseType::Free) {

@@ -540,23 +540,8 @@ TEST(TaskControl, TheInitialSpeedScaleStartsTheEndPointAtL) {
 
 // ---------------------------------------------------------------- stacked tasks (several arms)
 
-// Two arms of `per_arm` revolute joints on one free base (random parameters): end point 0 on
-// the first arm's last link, end point 1 on the second's; with `mimic`, the second arm's
-// second joint follows its first (one coordinate fewer: the mimic path of the Jacobians).
 Model two_arm_model(int per_arm, unsigned seed, bool mimic = false) {
-  test::RandomModelOptions o;
-  const int n = 2 * per_arm;
-  for (int i = 0; i < n; ++i) o.BB.push_back(i == per_arm ? 0 : i);
-  o.J_type = std::string(static_cast<std::size_t>(n), 'R');
-  o.SE.assign(static_cast<std::size_t>(n), 0);
-  o.SE[static_cast<std::size_t>(per_arm - 1)] = 1;
-  o.SE.back() = 1;
-  LinkParameters p = test::random_parameters(seed, o);
-  if (mimic) {
-    p.mimic.assign(static_cast<std::size_t>(n), std::nullopt);
-    p.mimic[static_cast<std::size_t>(per_arm + 1)] = Mimic{per_arm + 1, -0.7, 0.2};
-  }
-  return Model(p);
+  return Model(test::two_arm_parameters(per_arm, seed, mimic));
 }
 
 TEST(StackedTask, EveryLawOnTwoArmsMatchesTheDenseAlgorithmsOnTheStackedJacobian) {

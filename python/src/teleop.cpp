@@ -83,6 +83,17 @@ void bind_enums(py::module_& m) {
       "'non_finite'.");
 }
 
+// v as a list of at most kMaxStackedEndpoints items (TypeError, ValueError otherwise)
+py::sequence stacked_items(py::handle v, const std::string& name, const char* what) {
+  if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+    throw py::type_error(name + ": a list of up to 3 " + what);
+  auto items = py::reinterpret_borrow<py::sequence>(v);
+  if (items.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
+    throw py::value_error(name + ": has " + std::to_string(items.size()) + " items, at most " +
+                          std::to_string(kMaxStackedEndpoints));
+  return items;
+}
+
 void bind_controller(py::module_& m) {
   py::class_<ControllerOptions>(m, "ControllerOptions",
                                 "Controller options; check_controller_options states the rules.")
@@ -127,12 +138,7 @@ void bind_controller(py::module_& m) {
           },
           [](ControllerOptions& self, py::handle v) {
             const std::string name = "ControllerOptions.stacked";
-            if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
-              throw py::type_error(name + ": a list of (endpoint, task) pairs");
-            const auto items = py::reinterpret_borrow<py::sequence>(v);
-            if (items.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
-              throw py::value_error(name + ": has " + std::to_string(items.size()) +
-                                    " end points, at most " + std::to_string(kMaxStackedEndpoints));
+            const py::sequence items = stacked_items(v, name, "(endpoint, task) pairs");
             ControllerOptions o = self;
             o.num_stacked = 0;
             for (const py::handle item : items) {
@@ -187,12 +193,7 @@ void bind_controller(py::module_& m) {
           },
           [](Command& self, py::handle v) {
             const std::string name = "Command.S_stacked";
-            if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
-              throw py::type_error(name + ": a list of up to 3 screws (6,)");
-            const auto items = py::reinterpret_borrow<py::sequence>(v);
-            if (items.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
-              throw py::value_error(name + ": has " + std::to_string(items.size()) +
-                                    " screws, at most " + std::to_string(kMaxStackedEndpoints));
+            const py::sequence items = stacked_items(v, name, "screws (6,)");
             Command c = self;
             for (std::size_t k = 0; k < c.S_stacked.size(); ++k)
               c.S_stacked[k] =
