@@ -453,6 +453,7 @@ std::string teleop_usage() {
          "         [--d-ref initial|D] [--task x,y,z,rx,ry,rz] [--max-joint-rate W]\n"
          "         [--rate-limits model|none] [--dls-threshold S] [--dls-lambda L]\n"
          "         [--end-point NAME] [--endpoint K] [--hold NAME[,NAME...]]\n"
+         "         [--stack NAME=s1,...,s6]\n"
          "         [--mode kinematic|dynamic]\n"
          "         [--dt DT] [--max-joint-step H] [--t-max T] [--max-travel X] [--blowup W]\n"
          "         [--servo-gain K] [--out FILE.csv]\n"
@@ -470,8 +471,10 @@ std::string teleop_usage() {
          "  frame or link NAME (a URDF link), which --endpoint K then counts.\n"
          "  --hold NAMES: up to 3 more end points held still through the base (a stacked\n"
          "  task under the same --task, at most 12 rows in all): end points of the model,\n"
-         "  or with --end-point any frames or links; the last line then gives their\n"
-         "  largest drift, stacked_deviation [m].\n"
+         "  or with --end-point any frames or links. --stack NAME=S: one more end point\n"
+         "  commanded along its own unit screw S at the same l. The last line then gives\n"
+         "  the stacked end points' largest distance from their lines, stacked_deviation\n"
+         "  [m].\n"
          "  A scenario file holds the same keys without the dashes\n"
          "  (e.g. {\"law\": \"sc_nsm\", \"config\": 1, \"t_max\": 5}); options override it.\n"
          "  Defaults: the paper's S = (-1/sqrt2, 0, -1/sqrt2, 0, 0, 0), l = 0.1,\n"
@@ -501,6 +504,7 @@ const std::set<std::string> kTeleopKeys = {"model",
                                            "endpoint",
                                            "end_point",
                                            "hold",
+                                           "stack",
                                            "mode",
                                            "dt",
                                            "max_joint_step",
@@ -563,6 +567,24 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     if (!end_point.empty())
       model_options.end_points.insert(model_options.end_points.end(), held.begin(), held.end());
   }
+  // --stack NAME=S: one more end point commanded along its own screw S (the same kinds of name)
+  std::string stacked_name;
+  Vector6d stacked_S = Vector6d::Zero();
+  const auto stack_it = settings.find("stack");
+  if (stack_it != settings.end()) {
+    const std::string text = setting_string(stack_it->second);
+    const std::size_t eq = text.rfind('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(stack_it->second.name + ": " + quoted(text) +
+                       ": must be NAME=s1,s2,s3,s4,s5,s6 (an end point and its unit screw)");
+    stacked_name = text.substr(0, eq);
+    const auto S = setting_list({Json(text.substr(eq + 1)), stack_it->second.name});
+    if (S.size() != 6 || std::abs(Eigen::Map<const Vector6d>(S.data()).norm() - 1.0) > 1e-9)
+      throw InputError(stack_it->second.name + ": " + quoted(text.substr(eq + 1)) +
+                       ": the screw must have 6 values of norm 1 (to 1e-9)");
+    stacked_S = Eigen::Map<const Vector6d>(S.data());
+    if (!end_point.empty()) model_options.end_points.push_back(stacked_name);
+  }
   UrdfImport loaded = load_any_model(model_spec, model_options);
   const auto end_point_index = [&](const std::string& name, const Setting& v) {
     const auto at = std::find(loaded.end_points.begin(), loaded.end_points.end(), name);
@@ -598,7 +620,8 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
     throw InputError(v.name + ": " + quoted(r) + " is not " + list);
   };
   for (const auto& [key, v] : settings) {
-    if (key == "model" || key == "inertia" || key == "end_point" || key == "hold") {
+    if (key == "model" || key == "inertia" || key == "end_point" || key == "hold" ||
+        key == "stack") {
       continue;
     } else if (key == "law") {
       o.controller.law = parse_law(v.name, setting_string(v));
@@ -672,10 +695,19 @@ TeleopSetup setup_from(const std::map<std::string, Setting>& settings) {
       throw InputError("unknown option " + quoted("--" + key) + " (see spacedyn teleop --help)");
     }
   }
-  // the held end points, each under the commanded end point's task
-  if (held.size() > static_cast<std::size_t>(kMaxStackedEndpoints))
+  // the stacked end points, each under the commanded end point's task: --stack's first (its
+  // screw), then the held ones (screw zero)
+  if (!stacked_name.empty()) {
+    StackedEndpoint& e = o.controller.stacked[static_cast<std::size_t>(o.controller.num_stacked)];
+    e.endpoint = end_point_index(stacked_name, stack_it->second);
+    e.task = o.controller.task;
+    o.command.S_stacked[static_cast<std::size_t>(o.controller.num_stacked++)] = stacked_S;
+  }
+  if (held.size() + static_cast<std::size_t>(o.controller.num_stacked) >
+      static_cast<std::size_t>(kMaxStackedEndpoints))
     throw InputError(hold_it->second.name + ": " + std::to_string(held.size()) +
-                     " end points, at most " + std::to_string(kMaxStackedEndpoints));
+                     " end points, at most " +
+                     std::to_string(kMaxStackedEndpoints - o.controller.num_stacked));
   for (const std::string& name : held) {
     StackedEndpoint& e = o.controller.stacked[static_cast<std::size_t>(o.controller.num_stacked++)];
     e.endpoint = end_point_index(name, hold_it->second);

@@ -143,20 +143,43 @@ TEST(TeleopCommand, HoldKeepsTheOtherArmsToolStill) {
   const spacedyn::Model model(
       spacedyn::import_urdf_string(spacedyn::test::dual_arm_urdf(), "dual.urdf").parameters);
   spacedyn::Data data(model);
-  const auto held_tool = [&](std::size_t row) -> Eigen::Vector3d {
+  // the right tool's position at a row, by forward kinematics of the row's state
+  const auto tool = [&](const spacedyn::test::Csv& c, std::size_t row) -> Eigen::Vector3d {
     spacedyn::State s(model);
-    for (int k = 0; k < 12; ++k) s.q(k) = run.at(row, "q" + std::to_string(k + 1));
-    s.p_WB = {run.at(row, "base_x"), run.at(row, "base_y"), run.at(row, "base_z")};
-    s.q_WB = Eigen::Quaterniond(run.at(row, "base_qw"), run.at(row, "base_qx"),
-                                run.at(row, "base_qy"), run.at(row, "base_qz"));
+    for (int k = 0; k < 12; ++k) s.q(k) = c.at(row, "q" + std::to_string(k + 1));
+    s.p_WB = {c.at(row, "base_x"), c.at(row, "base_y"), c.at(row, "base_z")};
+    s.q_WB = Eigen::Quaterniond(c.at(row, "base_qw"), c.at(row, "base_qx"), c.at(row, "base_qy"),
+                                c.at(row, "base_qz"));
     spacedyn::forward_kinematics(model, data, s);
     return data.p_WE[1];
   };
   const std::size_t end = run.rows.size() - 1;
-  EXPECT_LT((held_tool(end) - held_tool(0)).norm(), 1e-12);
+  EXPECT_LT((tool(run, end) - tool(run, 0)).norm(), 1e-12);
   EXPECT_GT(run.at(end, "pe_z") - run.at(0, "pe_z"), 0.02);
   EXPECT_GT(run.at(end, "base_angle"), 1e-4);  // the base turned: the hold acts through it
+  // --stack: the right tool commanded too, along (0, 0.6, 0.8) at the same l and speed ratio
+  const std::string csv2 = (d / "both.csv").string();
+  args = base;
+  args.insert(args.end(),
+              {"--task", "x,y,z", "--stack", "right_tool0=0,0.6,0.8,0,0,0", "--out", csv2});
+  std::ostringstream out2, err2;
+  ASSERT_EQ(spacedyn::cli::run(args, out2, err2), 0) << err2.str();
+  const std::string last2 = err2.str();
+  ASSERT_NE(last2.find("stacked_deviation="), std::string::npos) << last2;
+  EXPECT_LT(std::stod(last2.substr(last2.find("stacked_deviation=") + 18)), 1e-12) << last2;
+  const spacedyn::test::Csv both = spacedyn::test::read_csv(csv2);
+  const std::size_t end2 = both.rows.size() - 1;
+  const Eigen::Vector3d moved = tool(both, end2) - tool(both, 0);
+  EXPECT_NEAR(moved.dot(Eigen::Vector3d(0.0, 0.6, 0.8)), both.at(end2, "travel"), 1e-10);
+  EXPECT_LT(
+      (moved - moved.dot(Eigen::Vector3d(0.0, 0.6, 0.8)) * Eigen::Vector3d(0.0, 0.6, 0.8)).norm(),
+      1e-10);
+  EXPECT_GT(both.at(end2, "travel"), 0.02);
   for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--task", "x,y,z", "--stack", "right_tool0"},
+           {"--task", "x,y,z", "--stack", "right_tool0=0,0,2,0,0,0"},
+           {"--task", "x,y,z", "--stack", "right_tool0=0,0,1", "--hold", "right_tool0"},
+           {"--task", "x,y,z", "--stack", "right_tool0=0,0,1,0,0,0", "--hold", "right_tool0"},
            {"--task", "x,y,z", "--hold", "nope"},
            {"--task", "x,y,z", "--hold", "right_tool0,"},
            {"--task", "x,y,z", "--hold", "left_tool0"},
