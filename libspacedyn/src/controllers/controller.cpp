@@ -613,16 +613,12 @@ bool stacked_in_model(const Model& model, const ControllerOptions& opt) {
   return true;
 }
 
-// The task Jacobian J_t = [T J_GJ(e_0); T_1 J_GJ(e_1); ...] (first m rows, m <= M) from the
-// J_GJ of opt.endpoint in data and the base coupling its call left there: data.J_GJ itself for
-// the default task (the paper's J_GJ), else J_t.
+// The task Jacobian J_t = [T J_GJ(e_0); T_1 J_GJ(e_1); ...] into J_t (first m rows, m <= M)
+// from the J_GJ of opt.endpoint in data and the base coupling its call left there.
 template <int M>
 const Eigen::Matrix<double, M, Eigen::Dynamic>& task_jacobian(
     const Model& model, Data& data, ControllerData& cd, const ControllerOptions& opt,
     Eigen::Matrix<double, M, Eigen::Dynamic>& J_t) {
-  if constexpr (M == 6) {
-    if (opt.num_stacked == 0 && is_all_six(opt.task)) return data.J_GJ;
-  }
   Eigen::Index row = opt.task.rows();
   J_t.topRows(row).noalias() = opt.task * data.J_GJ;
   for (int k = 0; k < opt.num_stacked; ++k) {
@@ -637,9 +633,6 @@ const Eigen::Matrix<double, M, Eigen::Dynamic>& task_jacobian(
 // The task vector S_t = [T S; T_1 S_1; ...] (first m entries, zero beyond)
 template <int M>
 Eigen::Matrix<double, M, 1> task_vector(const Command& c, const ControllerOptions& opt) {
-  if constexpr (M == 6) {
-    if (opt.num_stacked == 0 && is_all_six(opt.task)) return c.S;
-  }
   Eigen::Matrix<double, M, 1> S = Eigen::Matrix<double, M, 1>::Zero();
   Eigen::Index row = opt.task.rows();
   S.head(row).noalias() = opt.task * c.S;
@@ -733,7 +726,9 @@ double speed_reference(const Model& model, Data& data, ControllerData& cd,
     cd.svd_stacked.compute(J_t, m);
     return svd_determinant(cd.svd_stacked);
   }
-  const Matrix6Xd& J_t = task_jacobian<6>(model, data, cd, opt, cd.J_t);
+  const Matrix6Xd& J_t = opt.num_stacked == 0 && is_all_six(opt.task)
+                             ? data.J_GJ
+                             : task_jacobian<6>(model, data, cd, opt, cd.J_t);
   if (opt.law == ControlLaw::ScAdjugate)
     return TaskSquare<6>(J_t.topLeftCorner(m, m)).determinant();
   cd.svd.compute(J_t, m);
@@ -787,6 +782,9 @@ ControlStatus law_rates(const Model& model, Data& data, ControllerData& cd,
                         const Eigen::Matrix<double, M, Eigen::Dynamic>& J, int m,
                         const Eigen::Matrix<double, M, 1>& S, double l,
                         const ControllerOptions& opt, Eigen::Ref<Eigen::VectorXd> qd);
+ControlStatus stacked_step(const Model& model, Data& data, ControllerData& cd,
+                           const Command& command, const ControllerOptions& opt, int m,
+                           Eigen::Ref<Eigen::VectorXd> qd);
 
 ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd,
                               const Command& command, const ControllerOptions& opt,
@@ -798,19 +796,26 @@ ControlStatus controller_step(const Model& model, Data& data, ControllerData& cd
     st.code = ControlCode::BadState;
     return st;
   }
-  // one end point's task (m <= 6), or a stacked one of up to 12 rows
+  // a stacked task of more than 6 rows, or one end point's task (m <= 6): the paper's J_GJ and
+  // S for the default task
   const int m = task_rows(opt);
-  ControlStatus st;
-  if (m <= 6) {
-    const Matrix6Xd& J = task_jacobian<6>(model, data, cd, opt, cd.J_t);
-    st = law_rates<6>(model, data, cd, cd.svd, cd.minor, J, m, task_vector<6>(command, opt),
-                      command.l, opt, qd);
-  } else {
-    StackedJacobianSvd::Square minor;
-    const StackedJacobianSvd::Rows& J = task_jacobian<12>(model, data, cd, opt, cd.J_stacked);
-    st = law_rates<12>(model, data, cd, cd.svd_stacked, minor, J, m, task_vector<12>(command, opt),
-                       command.l, opt, qd);
-  }
+  if (m > 6) return stacked_step(model, data, cd, command, opt, m, qd);
+  const bool paper = opt.num_stacked == 0 && is_all_six(opt.task);
+  const Matrix6Xd& J = paper ? data.J_GJ : task_jacobian<6>(model, data, cd, opt, cd.J_t);
+  ControlStatus st =
+      law_rates<6>(model, data, cd, cd.svd, cd.minor, J, m,
+                   paper ? command.S : task_vector<6>(command, opt), command.l, opt, qd);
+  if (st.ok()) limit_rates(cd, opt, st, qd);
+  return st;
+}
+
+ControlStatus stacked_step(const Model& model, Data& data, ControllerData& cd,
+                           const Command& command, const ControllerOptions& opt, int m,
+                           Eigen::Ref<Eigen::VectorXd> qd) {
+  StackedJacobianSvd::Square minor;
+  const StackedJacobianSvd::Rows& J = task_jacobian<12>(model, data, cd, opt, cd.J_stacked);
+  ControlStatus st = law_rates<12>(model, data, cd, cd.svd_stacked, minor, J, m,
+                                   task_vector<12>(command, opt), command.l, opt, qd);
   if (st.ok()) limit_rates(cd, opt, st, qd);
   return st;
 }
