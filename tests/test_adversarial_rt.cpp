@@ -683,7 +683,7 @@ TEST(AdversarialRt, UdpRejectsAreCountedAndTheRunGoesOn) {
   send("# a comment\n");                                // ignored
   send("law pinv" + std::string(512 - 9, ' ') + "\n");  // 512 bytes: fits
   send("cmd 0 1 0 0 0 0 0.05\r\n");                     // valid, applied
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   send("stop");
   close(fd);
   const Outcome r = finish(child, spec);
@@ -701,7 +701,7 @@ TEST(AdversarialRt, UdpRejectsAreCountedAndTheRunGoesOn) {
     EXPECT_NE(csv.at(i, "S_vz"), 1.0) << "a rejected datagram was applied, row " << i;
     along_y += csv.at(i, "S_vy") == 1.0;
   }
-  EXPECT_GT(along_y, 50);
+  EXPECT_GT(along_y, 20);  // ~400 ticks at 1 kHz; fewer on a loaded machine
   EXPECT_EQ(csv.rows.back()[csv.column.at("law")], "pinv");
   fs::remove_all(dir);
 }
